@@ -1,0 +1,3 @@
+from jointlang_kernel.kernel.app import main
+
+main()
