@@ -1,0 +1,45 @@
+"""The live 3D arm view: meshcat over the kernel's own comm channel.
+
+* :class:`HeadlessView` -- a robot observer that records the meshcat commands it
+  would send (tests, and any place without a browser);
+* :class:`ArmViewWidget` -- the anywidget carrying those commands to the browser;
+* :func:`view_panel` (``%view``), :func:`dh_editor` (``%dh``) and
+  :func:`export_html` (``%export html``).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+with warnings.catch_warnings():
+    # meshcat imports its ZMQ server module, which uses a deprecated pyzmq API; the view never
+    # starts that server (it talks over the kernel's comm), so the warning is noise for students.
+    warnings.simplefilter("ignore", DeprecationWarning)
+    import meshcat  # noqa: F401
+
+from .view import ArmView, HeadlessView, WidgetView
+from .widget import ArmViewWidget
+
+
+def view_panel(session, **kwargs):
+    """The ``%view`` panel: the 3D arm beside joint sliders and controls (an ipywidgets box)."""
+    from .panel import view_panel as build
+
+    return build(session, **kwargs)
+
+
+def dh_editor(session):
+    """The ``%dh`` editor: an editable table of the arm's DH parameters (an ipywidgets box)."""
+    from .dh_editor import dh_editor as build
+
+    return build(session)
+
+
+def export_html(session, path):
+    """Write the self-contained replay page of the last run; returns the path written."""
+    from .export import export_html as write
+
+    return write(session, path)
+
+
+__all__ = ["ArmView", "ArmViewWidget", "HeadlessView", "WidgetView", "dh_editor", "export_html", "view_panel"]

@@ -1,0 +1,8 @@
+# recursive fib(25)
+def fib(n):
+    if n < 2:
+        return n
+    return fib(n - 1) + fib(n - 2)
+
+
+print("%d" % fib(25))

@@ -1,0 +1,116 @@
+"""``jointlang``: run or check a JointLang program from the command line.
+
+Exit status: 0 success, 1 an error in the program (compile or run time), 2 a usage error
+(bad flag, unreadable file).  Errors go to stderr, first line ``FILE:LINE:COL: error: MESSAGE``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.lang.interpreter import Interpreter
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="jointlang", description="Run JointLang (.jc) programs.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    run = sub.add_parser("run", help="compile and run a program; its output goes to stdout")
+    run.add_argument("program", metavar="PROGRAM.jc")
+    run.add_argument("--arm", default="two_link_planar", metavar="NAME|PATH",
+                     help="the arm to drive: a shipped arm name or an arm .toml file (default: two_link_planar)")
+    run.add_argument("--plot", metavar="OUT.png", help="write the joint plots of the run to this PNG")
+    run.add_argument("--export-m", metavar="OUT.m", help="write the run as a MATLAB/Octave script")
+    run.add_argument("--trace", metavar="OUT.png", help="write the hand trace of the run to this PNG")
+    check = sub.add_parser("check", help="compile a program without running it")
+    check.add_argument("program", metavar="PROGRAM.jc")
+    return p
+
+
+def _make_runner(args: argparse.Namespace):
+    """The object that runs a program for `jointlang run` (anything with execute(source, filename))."""
+    return _RobotRunner(args)
+
+
+class _RobotRunner:
+    """A Session on the chosen arm; after the run (even one a limit switch stopped) it writes
+    --plot, --trace and --export-m, and saves each Plot() figure as PROGRAM-figN.png."""
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        from jointlang_kernel.session import Session
+
+        self.args = args
+        self.figures = 0
+        self.session = Session(args.arm, display=self._save_figure)
+
+    def _save_figure(self, fig) -> None:
+        self.figures += 1
+        out = Path(f"{Path(self.args.program).stem}-fig{self.figures}.png")
+        fig.savefig(out)
+        print(f"jointlang: wrote {out}", file=sys.stderr)
+
+    def execute(self, source: str, filename: str):
+        try:
+            return self.session.execute(source, filename)
+        finally:
+            self._write_outputs()
+
+    def _write_outputs(self) -> None:
+        from jointlang_kernel.robot import plots
+        from jointlang_kernel.robot.mfile import write_m
+
+        rec = self.session.robot.recording
+        wanted = [self.args.plot, self.args.trace, self.args.export_m]
+        if rec is None:
+            if any(wanted):
+                print("jointlang: warning: the program never called StartTimer(), so there is no run to "
+                      "plot or export", file=sys.stderr)
+            return
+        if self.args.plot:
+            plots.joints_figure(rec).savefig(self.args.plot)
+        if self.args.trace:
+            plots.trace_figure(rec).savefig(self.args.trace)
+        if self.args.export_m:
+            write_m(rec, self.args.export_m)
+
+
+def _read(parser: argparse.ArgumentParser, name: str) -> str:
+    try:
+        return Path(name).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        parser.exit(2, f"jointlang: error: no such file: {name}\n")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else "not a readable UTF-8 text file"
+        parser.exit(2, f"jointlang: error: cannot read {name}: {reason}\n")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    source = _read(parser, args.program)
+    try:
+        if args.command == "check":
+            from jointlang_kernel.session import Session
+
+            Session().interpreter.check(source, args.program)  # knows the robot built-ins
+        else:
+            _make_runner(args).execute(source, args.program)
+    except JointLangError as err:
+        sys.stdout.flush()
+        if err.filename is None:
+            err.filename = args.program
+        print(err.render(), file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        sys.stdout.flush()
+        print(f"{args.program}: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""Shift-Tab inspection and ``%help``: what a name under the cursor is.
+
+Built-ins show their signature and one-paragraph doc, user functions their declared
+signature, variables their type and value, magics their usage, keywords a line
+saying what they do. The names come from the live session (its interpreter's
+built-ins include the robot interface), so what is shown is what the cell can call.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+__all__ = ["all_builtins", "describe", "name_at", "inspect_reply", "KEYWORD_DOCS", "SPECIAL_FORM_DOCS"]
+
+KEYWORD_DOCS = {
+    "int": "int: the integer type, e.g. 'int n = 3;'.",
+    "double": "double: the real-number type, e.g. 'double t = 2.5;'.",
+    "string": "string: the text type, e.g. 'string s = \"hi\";'.",
+    "matrix": "matrix: a 2-D matrix of doubles in MATLAB syntax, e.g. 'matrix A = [1 2; 3 4];'.",
+    "void": "void: the return type of a function that returns nothing.",
+    "if": "if (condition) { ... } else { ... }: run a block when the condition is non-zero.",
+    "else": "else: the block an 'if' runs when its condition is zero.",
+    "while": "while (condition) { ... }: repeat the block while the condition is non-zero.",
+    "for": "for (init; condition; step) { ... }: C's counting loop.",
+    "break": "break: leave the innermost loop.",
+    "continue": "continue: go on with the next iteration of the innermost loop.",
+    "return": "return value;: leave the function, giving its result.",
+}
+
+SPECIAL_FORM_DOCS = {
+    "printf": ("void printf(string format, ...)",
+               "Print the values formatted by the C format string (%d, %f, %g, %s, %e, \\n ...) to the cell's output."),
+    "disp": ("void disp(value)",
+             "Print a value on its own line, matrices as a MATLAB-style table."),
+    "assert": ("void assert(int condition)",
+               "Stop with an error if the condition is zero; use it to check your assumptions."),
+}
+
+_IDENT = re.compile(r"[A-Za-z_]\w*")
+
+
+def all_builtins(session: Any) -> dict[str, Any]:
+    """The built-ins a cell can call in this session, by name."""
+    builtins = getattr(getattr(session, "interpreter", None), "builtins", None)
+    if builtins is None:
+        from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
+
+        builtins = STANDARD_BUILTINS
+    return dict(builtins)
+
+
+def _signature(builtin: Any) -> str:
+    from jointlang_kernel.lang.builtins import signature
+
+    return signature(builtin)
+
+
+def describe(name: str, session: Any) -> str | None:
+    """Plain text about ``name`` (no leading ``%`` needed for magics), or None."""
+    from jointlang_kernel.kernel.magics import MAGICS
+
+    bare = name.lstrip("%")
+    if name.startswith("%"):
+        entry = MAGICS.get(bare)
+        return f"{entry.usage}\n\n{entry.doc}" if entry else None
+    interpreter = getattr(session, "interpreter", None)
+    if interpreter is not None:
+        for fn in interpreter.functions():
+            if fn.name == name:
+                return f"{fn.signature}\n\nA function defined in this notebook."
+    builtin = all_builtins(session).get(name)
+    if builtin is not None:
+        return f"{_signature(builtin)}\n\n{builtin.doc}"
+    from jointlang_kernel.lang.builtins import CONSTANT_DOCS, CONSTANTS
+
+    if name in CONSTANTS:
+        return f"{CONSTANTS[name][0]} {name}\n\n{CONSTANT_DOCS.get(name, 'A built-in constant.')}"
+    if name in SPECIAL_FORM_DOCS:
+        sig, doc = SPECIAL_FORM_DOCS[name]
+        return f"{sig}\n\n{doc}"
+    if interpreter is not None:
+        for var in interpreter.variables():
+            if var.name == name:
+                from jointlang_kernel.lang.display import format_value
+
+                return f"{var.type} {var.name} =\n{format_value(var.value, var.type)}"
+    if name in KEYWORD_DOCS:
+        return KEYWORD_DOCS[name]
+    entry = MAGICS.get(bare)
+    if entry is not None:
+        return f"{entry.usage}\n\n{entry.doc}"
+    return None
+
+
+def name_at(code: str, cursor_pos: int) -> str | None:
+    """The name under the cursor; else the function whose call the cursor is in."""
+    cursor_pos = max(0, min(cursor_pos, len(code)))
+    line_start = code.rfind("\n", 0, cursor_pos) + 1
+    line_end = code.find("\n", cursor_pos)
+    line = code[line_start: len(code) if line_end < 0 else line_end]
+    col = cursor_pos - line_start
+    stripped = line.lstrip()
+    if stripped.startswith("%"):
+        match = re.match(r"%[A-Za-z_]\w*", stripped)
+        if match and col <= len(line) - len(stripped) + match.end():
+            return match.group(0)
+    for match in _IDENT.finditer(line):
+        if match.start() <= col <= match.end():
+            return match.group(0)
+    # inside a call: the identifier before the innermost open parenthesis
+    depth = 0
+    for i in range(cursor_pos - 1, -1, -1):
+        ch = code[i]
+        if ch == ")":
+            depth += 1
+        elif ch == "(":
+            if depth == 0:
+                match = re.search(r"([A-Za-z_]\w*)\s*$", code[:i])
+                return match.group(1) if match else None
+            depth -= 1
+        elif ch in ";{}":
+            return None
+    return None
+
+
+def inspect_reply(code: str, cursor_pos: int, session: Any) -> dict:
+    """The content of an ``inspect_reply``."""
+    name = name_at(code, cursor_pos)
+    text = describe(name, session) if name else None
+    if text is None:
+        return {"status": "ok", "found": False, "data": {}, "metadata": {}}
+    return {"status": "ok", "found": True, "data": {"text/plain": text}, "metadata": {}}

@@ -1,0 +1,219 @@
+"""The built-in function table: every built-in has a typed signature and one paragraph of docs.
+
+Other parts add their own (the robot's PushJointPoly, StartTimer, ...) through
+``Interpreter(builtins=...)``; the checker treats them exactly like these.  printf, disp and
+assert are special forms the checker handles itself (printf is variadic, disp takes any type);
+their entries here carry the documentation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang.limits import check_elements
+from jointlang_kernel.lang.runtime import inverse, size
+from jointlang_kernel.lang.types import Type
+
+I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    type: Type
+
+
+@dataclass(frozen=True)
+class Builtin:
+    name: str
+    params: tuple[Param, ...]
+    returns: Type
+    doc: str
+    func: Callable[..., object]
+    required: int | None = None
+
+    @property
+    def min_args(self) -> int:
+        return len(self.params) if self.required is None else self.required
+
+
+SPECIAL_FORMS = frozenset({"printf", "disp", "assert"})
+
+
+def signature(b: Builtin) -> str:
+    """The C-style prototype, e.g. ``double atan2(double y, double x)``."""
+    if b.name == "printf":
+        return "void printf(string format, ...)"
+    if b.name == "disp":
+        return "void disp(value)"
+    parts = []
+    for k, p in enumerate(b.params):
+        text = f"{p.type} {p.name}"
+        parts.append(f"[{text}]" if k >= b.min_args else text)
+    return f"{b.returns} {b.name}({', '.join(parts)})"
+
+
+# ---- implementations ---------------------------------------------------------------------
+
+def _domain(name: str, f: Callable[[float], float], ok: Callable[[float], bool], why: str):
+    def checked(x: float) -> float:
+        if not ok(x):
+            raise JointLangRuntimeError(f"{name}({_num(x)}) is undefined: {why}")
+        return f(x)
+    return checked
+
+
+def _num(x) -> str:
+    return str(int(x)) if float(x).is_integer() else repr(float(x))
+
+
+def _log(x: float) -> float:
+    if x <= 0:
+        raise JointLangRuntimeError(f"log({_num(x)}) is undefined: the logarithm needs a positive number")
+    return math.log(x)
+
+
+def _log10(x: float) -> float:
+    if x <= 0:
+        raise JointLangRuntimeError(f"log10({_num(x)}) is undefined: the logarithm needs a positive number")
+    return math.log10(x)
+
+
+def _exp(x: float) -> float:
+    try:
+        return math.exp(x)
+    except OverflowError:
+        raise JointLangRuntimeError(f"exp({_num(x)}) is too large for a double") from None
+
+
+def _pow(x: float, y: float) -> float:
+    from jointlang_kernel.lang.runtime import spow
+    return spow(x, y)
+
+
+def _fmod(x: float, y: float) -> float:
+    if y == 0:
+        raise JointLangRuntimeError("fmod(x, 0) is undefined: the divisor is zero")
+    return math.fmod(x, y)
+
+
+def _round(x: float) -> float:
+    """C's round: halves away from zero (Python's round() rounds halves to even)."""
+    return float(math.floor(x + 0.5)) if x >= 0 else -float(math.floor(-x + 0.5))
+
+
+def _dims(name: str, r: int, c: int) -> None:
+    if r < 0 or c < 0:
+        raise JointLangRuntimeError(f"{name} needs sizes of 0 or more, not {r}x{c}")
+    check_elements(r, c)
+
+
+def _zeros(r: int, c: int) -> np.ndarray:
+    _dims("zeros", r, c)
+    return np.zeros((r, c))
+
+
+def _ones(r: int, c: int) -> np.ndarray:
+    _dims("ones", r, c)
+    return np.ones((r, c))
+
+
+def _eye(n: int) -> np.ndarray:
+    _dims("eye", n, n)
+    return np.eye(n)
+
+
+def _det(a: np.ndarray) -> float:
+    if a.shape[0] != a.shape[1]:
+        raise JointLangRuntimeError(f"det needs a square matrix; this one is {size(a)}")
+    return float(np.linalg.det(a)) if a.size else 1.0
+
+
+def _norm(a: np.ndarray) -> float:
+    """The 2-norm: Euclidean length of a vector, largest singular value of a matrix."""
+    if a.size == 0:
+        return 0.0
+    if 1 in a.shape:
+        return float(np.linalg.norm(a.ravel()))
+    return float(np.linalg.norm(a, 2))
+
+
+def _fn(name: str, params: str, returns: Type, doc: str, func, required=None) -> Builtin:
+    ps = []
+    for item in params.split(","):
+        item = item.strip()
+        if item:
+            t, n = item.split()
+            ps.append(Param(n, {"int": I, "double": D, "string": S, "matrix": M}[t]))
+    return Builtin(name, tuple(ps), returns, doc, func, required)
+
+
+_RAD, _DEG = math.pi / 180.0, 180.0 / math.pi
+_in_unit = lambda x: -1.0 <= x <= 1.0  # noqa: E731
+
+_TABLE = [
+    _fn("sin", "double x", D, "Sine of x, with x in radians (sind takes degrees).", math.sin),
+    _fn("cos", "double x", D, "Cosine of x, with x in radians (cosd takes degrees).", math.cos),
+    _fn("tan", "double x", D, "Tangent of x, with x in radians (tand takes degrees).", math.tan),
+    _fn("asin", "double x", D, "Arc sine of x in radians, for x between -1 and 1.",
+        _domain("asin", math.asin, _in_unit, "the arc sine needs a value between -1 and 1")),
+    _fn("acos", "double x", D, "Arc cosine of x in radians, for x between -1 and 1.",
+        _domain("acos", math.acos, _in_unit, "the arc cosine needs a value between -1 and 1")),
+    _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan),
+    _fn("atan2", "double y, double x", D,
+        "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2),
+    _fn("sind", "double x", D, "Sine of x, with x in degrees.", lambda x: math.sin(x * _RAD)),
+    _fn("cosd", "double x", D, "Cosine of x, with x in degrees.", lambda x: math.cos(x * _RAD)),
+    _fn("tand", "double x", D, "Tangent of x, with x in degrees.", lambda x: math.tan(x * _RAD)),
+    _fn("asind", "double x", D, "Arc sine of x in degrees, for x between -1 and 1.",
+        _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1")),
+    _fn("acosd", "double x", D, "Arc cosine of x in degrees, for x between -1 and 1.",
+        _domain("acosd", lambda x: math.acos(x) * _DEG, _in_unit, "the arc cosine needs a value between -1 and 1")),
+    _fn("atand", "double x", D, "Arc tangent of x in degrees, between -90 and 90.", lambda x: math.atan(x) * _DEG),
+    _fn("atan2d", "double y, double x", D,
+        "Angle in degrees of the point (x, y) from the x axis, between -180 and 180; note y comes first.",
+        lambda y, x: math.atan2(y, x) * _DEG),
+    _fn("sqrt", "double x", D, "Square root of x, for x of 0 or more.",
+        _domain("sqrt", math.sqrt, lambda x: x >= 0, "the square root needs a number of 0 or more")),
+    _fn("abs", "double x", D, "Absolute value of x.", lambda x: abs(x)),
+    _fn("exp", "double x", D, "e raised to the power x.", _exp),
+    _fn("log", "double x", D, "Natural logarithm of x, for x greater than 0.", _log),
+    _fn("log10", "double x", D, "Base-10 logarithm of x, for x greater than 0.", _log10),
+    _fn("pow", "double x, double y", D, "x raised to the power y (the same as x^y).", _pow),
+    _fn("floor", "double x", D, "The largest whole number not greater than x (a double).", lambda x: float(math.floor(x))),
+    _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", lambda x: float(math.ceil(x))),
+    _fn("round", "double x", D, "x rounded to the nearest whole number, halves away from zero (a double).", _round),
+    _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod),
+    _fn("min", "double a, double b", D, "The smaller of a and b.", lambda a, b: a if a <= b else b),
+    _fn("max", "double a, double b", D, "The larger of a and b.", lambda a, b: a if a >= b else b),
+    _fn("deg2rad", "double degrees", D, "Converts an angle from degrees to radians.", lambda x: x * _RAD),
+    _fn("rad2deg", "double radians", D, "Converts an angle from radians to degrees.", lambda x: x * _DEG),
+    _fn("zeros", "int rows, int cols", M, "A rows-by-cols matrix of zeros.", _zeros),
+    _fn("ones", "int rows, int cols", M, "A rows-by-cols matrix of ones.", _ones),
+    _fn("eye", "int n", M, "The n-by-n identity matrix.", _eye),
+    _fn("inv", "matrix A", M, "The inverse of the square matrix A (the same as A^-1); an error if A is singular.", inverse),
+    _fn("det", "matrix A", D, "The determinant of the square matrix A.", _det),
+    _fn("transpose", "matrix A", M, "The transpose of A (the same as A').", lambda a: a.T.copy()),
+    _fn("rows", "matrix A", I, "The number of rows of A.", lambda a: int(a.shape[0])),
+    _fn("cols", "matrix A", I, "The number of columns of A.", lambda a: int(a.shape[1])),
+    _fn("norm", "matrix A", D, "The length of a vector A (2-norm); for a matrix its largest singular value.", _norm),
+    _fn("printf", "string format", V,
+        "printf(format, ...) prints text, replacing each conversion in the format by the next value: "
+        "%d or %i an int, %f %e %g a number, %s a string, %c a character code, %% a percent sign; "
+        "flags, width and precision work as in C (\"%8.3f\").", lambda *a: None),
+    _fn("disp", "double value", V,
+        "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", lambda v: None),
+    _fn("assert", "int condition, string message", V,
+        "assert(condition, message) stops the program with the message if the condition is false "
+        "(0); instructors use it in check cells.", lambda c, m: None),
+]
+
+STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
+
+CONSTANTS: dict[str, tuple[Type, float]] = {"pi": (D, math.pi)}
+CONSTANT_DOCS = {"pi": "The constant pi = 3.14159..., the ratio of a circle's circumference to its diameter."}

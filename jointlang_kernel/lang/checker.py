@@ -1,0 +1,639 @@
+"""Static checks: scopes, types, signatures and returns, all before a program runs.
+
+The checker annotates the tree in place (``ty`` on expressions, Python names on variables)
+so the compiler only translates.  It works against an :class:`Environment` that persists
+between cells (globals and functions defined earlier) and reports the first problem as a
+JointLangCompileError.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from typing import Mapping
+
+from jointlang_kernel.errors import JointLangCompileError, Span
+from jointlang_kernel.lang import nodes as N
+from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin
+from jointlang_kernel.lang.keywords import KEYWORDS
+from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
+from jointlang_kernel.lang.types import Type, article
+
+I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
+
+
+@dataclass
+class GlobalVar:
+    name: str
+    type: Type
+    py: str
+    line: int
+
+
+@dataclass
+class FuncSig:
+    name: str
+    returns: Type
+    params: list[tuple[Type, str]]
+    py: str
+    line: int
+
+
+@dataclass
+class Environment:
+    """What earlier sources left behind: global variables and functions, by JointLang name."""
+
+    globals: dict[str, GlobalVar] = field(default_factory=dict)
+    functions: dict[str, FuncSig] = field(default_factory=dict)
+
+    def copy(self) -> "Environment":
+        return Environment(dict(self.globals), dict(self.functions))
+
+
+@dataclass
+class Var:
+    type: Type
+    py: str
+    scope: str        # "local" | "global"
+    line: int
+
+
+@dataclass
+class _Context:
+    """One Python function being produced: a JointLang function, or the top-level statements."""
+
+    func: N.FuncDef | None
+    used: set[str] = field(default_factory=set)
+    assigned_globals: set[str] = field(default_factory=set)
+    scopes: list[dict[str, Var]] = field(default_factory=list)
+    loops: int = 0
+
+
+@dataclass
+class Unit:
+    """A checked source, ready for the compiler."""
+
+    program: N.Program
+    functions: list[N.FuncDef]
+    statements: list[N.Node]               # top-level statements and global declarations, in order
+    new_globals: list[GlobalVar]
+    top_locals_assigned: set[str]
+    has_main: bool
+    main_py: str | None
+
+
+def _numeric(t: Type) -> bool:
+    return t in (I, D)
+
+
+class Checker:
+    def __init__(self, env: Environment, builtins: Mapping[str, Builtin], source: str, filename: str,
+                 *, cell: bool) -> None:
+        self.env = env
+        self.builtins = builtins
+        self.source = source
+        self.filename = filename
+        self.cell = cell
+        self.ctx: _Context = _Context(None)
+        self.top = self.ctx
+        self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
+
+    # ---- errors ----------------------------------------------------------------------------
+    def error(self, message: str, span: Span, hint: str | None = None) -> JointLangCompileError:
+        return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
+
+    # ---- entry -----------------------------------------------------------------------------
+    def check(self, program: N.Program) -> Unit:
+        funcs = [it for it in program.items if isinstance(it, N.FuncDef)]
+        self._collect_signatures(funcs)
+        for it in program.items:
+            if isinstance(it, N.VarDecl):
+                for d in it.items:
+                    self.source_globals.setdefault(d.name, d.span.line)
+        statements: list[N.Node] = []
+        new_globals: list[GlobalVar] = []
+        self.declared_here: set[str] = set()
+        for it in program.items:
+            if isinstance(it, N.FuncDef):
+                self._function(it)
+            elif isinstance(it, N.VarDecl):
+                new_globals.extend(self._global_decl(it))
+                statements.append(it)
+            else:
+                self._stmt(it)
+                statements.append(it)
+        if program.final is not None:
+            self._expr(program.final, allow_void=True)
+        main = self.env.functions.get("main")
+        has_main = any(f.name == "main" for f in funcs)
+        return Unit(program, funcs, statements, new_globals, self.top.assigned_globals, has_main,
+                    main.py if has_main and main else None)
+
+    # ---- declarations ----------------------------------------------------------------------
+    def _check_new_name(self, name: str, span: Span, what: str) -> None:
+        if name in self.builtins or name in SPECIAL_FORMS:
+            raise self.error(f"'{name}' is a built-in function and cannot be used as a {what} name", span,
+                             hint=f"choose another name, e.g. 'my_{name}'")
+        if name in KEYWORDS:
+            raise self.error(f"'{name}' is a reserved word", span)
+
+    def _collect_signatures(self, funcs: list[N.FuncDef]) -> None:
+        seen: dict[str, N.FuncDef] = {}
+        for f in funcs:
+            self._check_new_name(f.name, f.name_span, "function")
+            if f.name in seen:
+                raise self.error(f"function '{f.name}' is already defined at line {seen[f.name].name_span.line}",
+                                 f.name_span, hint="give one of them another name")
+            seen[f.name] = f
+            if f.name in self.env.functions and not self.cell:
+                raise self.error(f"function '{f.name}' is already defined", f.name_span,
+                                 hint="give it another name")
+            if f.name in self.env.globals:
+                if not self.cell:
+                    raise self.error(f"'{f.name}' is already a variable", f.name_span, hint="give the function another name")
+                del self.env.globals[f.name]
+            names = set()
+            for p in f.params:
+                if p.type is V:
+                    raise self.error(f"parameter '{p.name}' cannot be void", p.span, hint="use int, double, string or matrix")
+                if p.name in names:
+                    raise self.error(f"parameter '{p.name}' appears twice in '{f.name}'", p.span)
+                names.add(p.name)
+            if f.name == "main" and f.params:
+                raise self.error("main() must not take parameters", f.params[0].span,
+                                 hint="write 'void main() { ... }'")
+            self.env.functions[f.name] = FuncSig(f.name, f.returns, [(p.type, p.name) for p in f.params],
+                                                 "jf_" + f.name, f.name_span.line)
+
+    def _global_decl(self, decl: N.VarDecl) -> list[GlobalVar]:
+        if decl.type is V:
+            raise self.error("a variable cannot be void", decl.type_span, hint="use int, double, string or matrix")
+        out = []
+        for d in decl.items:
+            self._check_new_name(d.name, d.span, "variable")
+            if d.name in self.declared_here:
+                raise self.error(f"'{d.name}' is already declared at line {self.env.globals[d.name].line}", d.span,
+                                 hint="declare each variable once; to change it, assign to it")
+            if d.name in self.env.functions and d.name not in self.env.globals:
+                raise self.error(f"'{d.name}' is already a function", d.span, hint="give the variable another name")
+            if d.name in self.env.globals and not self.cell:
+                raise self.error(f"'{d.name}' is already declared", d.span,
+                                 hint="declare each variable once; to change it, assign to it")
+            if d.init is not None:
+                self._expr(d.init)
+                self._assignable(decl.type, d.init, f"'{d.name}'")
+            g = GlobalVar(d.name, decl.type, "jg_" + d.name, d.span.line)
+            self.env.globals[d.name] = g
+            self.declared_here.add(d.name)
+            d.py, d.scope = g.py, "global"
+            self.top.assigned_globals.add(g.py)
+            out.append(g)
+        return out
+
+    def _local_decl(self, decl: N.VarDecl) -> None:
+        if decl.type is V:
+            raise self.error("a variable cannot be void", decl.type_span, hint="use int, double, string or matrix")
+        scope = self.ctx.scopes[-1]
+        for d in decl.items:
+            self._check_new_name(d.name, d.span, "variable")
+            if d.name in scope:
+                raise self.error(f"'{d.name}' is already declared in this block at line {scope[d.name].line}", d.span,
+                                 hint="declare each variable once; to change it, assign to it")
+            if d.init is not None:
+                self._expr(d.init)
+                self._assignable(decl.type, d.init, f"'{d.name}'")
+            py = "jv_" + d.name
+            k = 1
+            while py in self.ctx.used:
+                k += 1
+                py = f"jv_{d.name}_{k}"
+            self.ctx.used.add(py)
+            scope[d.name] = Var(decl.type, py, "local", d.span.line)
+            d.py, d.scope = py, "local"
+
+    # ---- functions -------------------------------------------------------------------------
+    def _function(self, f: N.FuncDef) -> None:
+        outer = self.ctx
+        self.ctx = _Context(f)
+        params = {}
+        for p in f.params:
+            self._check_new_name(p.name, p.span, "parameter")
+            p.py = "jv_" + p.name
+            self.ctx.used.add(p.py)
+            params[p.name] = Var(p.type, p.py, "local", p.span.line)
+        self.ctx.scopes.append(params)
+        self._block(f.body)
+        if f.returns is not V and not self._returns(f.body):
+            end = f.body.span
+            raise self.error(f"function '{f.name}' can reach its end without returning {article(f.returns)}",
+                             Span(end.end_line, end.end_col - 1, end.end_line, end.end_col),
+                             hint=f"add 'return ...;' so that every path through '{f.name}' returns {article(f.returns)}")
+        f.locals = sorted(self.ctx.used)
+        f.globals_assigned = set(self.ctx.assigned_globals)
+        self.ctx = outer
+
+    def _returns(self, s: N.Node | None) -> bool:
+        """Does every path through s end in a return (C's 'control reaches end' check)?"""
+        if isinstance(s, N.Return):
+            return True
+        if isinstance(s, N.Block):
+            return any(self._returns(x) for x in s.body)
+        if isinstance(s, N.If):
+            return s.orelse is not None and self._returns(s.then) and self._returns(s.orelse)
+        if isinstance(s, (N.While, N.For)):
+            cond = s.cond
+            forever = cond is None or (isinstance(cond, N.Num) and cond.value != 0)
+            return forever and not self._breaks(s.body)
+        return False
+
+    def _breaks(self, s: N.Node | None) -> bool:
+        if isinstance(s, N.Break):
+            return True
+        if isinstance(s, N.Block):
+            return any(self._breaks(x) for x in s.body)
+        if isinstance(s, N.If):
+            return self._breaks(s.then) or self._breaks(s.orelse)
+        return False
+
+    # ---- statements ------------------------------------------------------------------------
+    def _block(self, b: N.Block) -> None:
+        self.ctx.scopes.append({})
+        for s in b.body:
+            if isinstance(s, N.VarDecl):
+                self._local_decl(s)
+            else:
+                self._stmt(s)
+        self.ctx.scopes.pop()
+
+    def _stmt(self, s: N.Node) -> None:
+        if isinstance(s, N.ExprStmt):
+            self._expr(s.expr, allow_void=True)
+        elif isinstance(s, N.Block):
+            self._block(s)
+        elif isinstance(s, N.If):
+            self._cond(s.cond, "if")
+            self._sub(s.then)
+            if s.orelse is not None:
+                self._sub(s.orelse)
+        elif isinstance(s, N.While):
+            self._cond(s.cond, "while")
+            self.ctx.loops += 1
+            self._sub(s.body)
+            self.ctx.loops -= 1
+        elif isinstance(s, N.For):
+            self.ctx.scopes.append({})
+            if isinstance(s.init, N.VarDecl):
+                self._local_decl(s.init)
+            elif s.init is not None:
+                self._expr(s.init.expr, allow_void=True)
+            if s.cond is not None:
+                self._cond(s.cond, "for")
+            if s.step is not None:
+                self._expr(s.step, allow_void=True)
+            self.ctx.loops += 1
+            self._sub(s.body)
+            self.ctx.loops -= 1
+            self.ctx.scopes.pop()
+        elif isinstance(s, N.Break) or isinstance(s, N.Continue):
+            if self.ctx.loops == 0:
+                word = "break" if isinstance(s, N.Break) else "continue"
+                raise self.error(f"'{word}' can only be used inside a loop", s.span)
+        elif isinstance(s, N.Return):
+            self._return(s)
+        elif isinstance(s, N.Empty):
+            pass
+        elif isinstance(s, N.VarDecl):
+            self._local_decl(s)
+        else:  # pragma: no cover - the parser builds nothing else
+            raise self.error("this statement is not supported", s.span)
+
+    def _sub(self, s: N.Node) -> None:
+        """A statement that is the body of an if/while/for: a declaration gets its own scope."""
+        if isinstance(s, N.VarDecl):
+            self.ctx.scopes.append({})
+            self._local_decl(s)
+            self.ctx.scopes.pop()
+        else:
+            self._stmt(s)
+
+    def _cond(self, e: N.Expr, word: str) -> None:
+        t = self._expr(e)
+        if not _numeric(t):
+            hint = ("to test every element, compare them one by one, e.g. A[1,1] > 0; "
+                    "to test a size, use rows(A) or cols(A)") if t is M else None
+            raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span, hint=hint)
+
+    def _return(self, s: N.Return) -> None:
+        f = self.ctx.func
+        if f is None:
+            raise self.error("'return' can only be used inside a function", s.span)
+        if f.returns is V:
+            if s.value is not None:
+                self._expr(s.value, allow_void=True)
+                raise self.error(f"void function '{f.name}' cannot return a value", s.value.span,
+                                 hint=f"remove the value, or declare '{f.name}' with the type it returns")
+            return
+        if s.value is None:
+            raise self.error(f"function '{f.name}' must return {article(f.returns)}", s.span,
+                             hint=f"write 'return value;' with {article(f.returns)} value")
+        self._expr(s.value)
+        t = s.value.ty
+        if not (t is f.returns or (_numeric(t) and _numeric(f.returns))):
+            raise self.error(f"function '{f.name}' must return {article(f.returns)}, but this is {article(t)}",
+                             s.value.span)
+
+    # ---- expressions -----------------------------------------------------------------------
+    def _assignable(self, target: Type, value: N.Expr, what: str) -> None:
+        t = value.ty
+        if t is target or (_numeric(t) and _numeric(target)):
+            return
+        hint = None
+        if target is M and _numeric(t):
+            hint = "write [x] for a 1x1 matrix"
+        elif _numeric(target) and t is M:
+            hint = "pick one element, e.g. A[1,1]"
+        raise self.error(f"cannot store {article(t)} in {what}, which is {article(target)}", value.span, hint=hint)
+
+    def _lookup(self, name: str) -> Var | None:
+        for scope in reversed(self.ctx.scopes):
+            if name in scope:
+                return scope[name]
+        g = self.env.globals.get(name)
+        if g is not None:
+            if name in self.source_globals and name not in self.declared_here:
+                return None
+            return Var(g.type, g.py, "global", g.line)
+        return None
+
+    def _all_names(self) -> list[str]:
+        names = set(self.env.globals) | set(self.env.functions) | set(self.builtins) | set(CONSTANTS) | SPECIAL_FORMS
+        for scope in self.ctx.scopes:
+            names |= set(scope)
+        return sorted(names)
+
+    def _undeclared(self, name: str, span: Span, as_type: Type | None = None) -> JointLangCompileError:
+        close = difflib.get_close_matches(name, self._all_names(), n=1, cutoff=0.6)
+        if name in self.source_globals and name not in self.declared_here:
+            return self.error(f"'{name}' is used before its declaration at line {self.source_globals[name]}", span,
+                              hint="move the declaration above its first use")
+        if close:
+            hint = f"did you mean '{close[0]}'?"
+        else:
+            hint = f"declare it first, e.g. '{as_type or 'double'} {name};'"
+        return self.error(f"'{name}' is not declared", span, hint=hint)
+
+    def _var(self, e: N.Name, as_type: Type | None = None) -> Var:
+        v = self._lookup(e.name)
+        if v is None:
+            if e.name in CONSTANTS:
+                raise self.error(f"'{e.name}' is a constant and cannot be changed", e.span)
+            if e.name in self.env.functions or e.name in self.builtins or e.name in SPECIAL_FORMS:
+                raise self.error(f"'{e.name}' is a function, not a variable", e.span)
+            raise self._undeclared(e.name, e.span, as_type)
+        e.py, e.scope, e.ty = v.py, v.scope, v.type
+        return v
+
+    def _note_assigned(self, v: Var) -> None:
+        if v.scope == "global":
+            self.ctx.assigned_globals.add(v.py)
+
+    def _expr(self, e: N.Expr, allow_void: bool = False) -> Type:
+        t = self._expr_inner(e)
+        e.ty = t
+        if t is V and not allow_void:
+            name = e.name if isinstance(e, N.Call) else "this"
+            raise self.error(f"'{name}' returns nothing (void), so its result cannot be used", e.span)
+        return t
+
+    def _expr_inner(self, e: N.Expr) -> Type:
+        if isinstance(e, N.Num):
+            return I if isinstance(e.value, int) else D
+        if isinstance(e, N.Str):
+            return S
+        if isinstance(e, N.Name):
+            v = self._lookup(e.name)
+            if v is not None:
+                e.py, e.scope = v.py, v.scope
+                return v.type
+            if e.name in CONSTANTS:
+                e.scope = "const"
+                return CONSTANTS[e.name][0]
+            if e.name in self.env.functions or e.name in self.builtins or e.name in SPECIAL_FORMS:
+                raise self.error(f"'{e.name}' is a function; call it with parentheses, e.g. {e.name}(...)", e.span)
+            raise self._undeclared(e.name, e.span)
+        if isinstance(e, N.MatrixLit):
+            for r in e.rows:
+                for x in r:
+                    t = self._expr(x)
+                    if t is S:
+                        raise self.error("a matrix holds numbers; a string cannot be an element", x.span)
+            return M
+        if isinstance(e, N.Unary):
+            t = self._expr(e.operand)
+            if e.op == "!":
+                if not _numeric(t):
+                    raise self.error(f"'!' needs a number, not {article(t)}", e.span,
+                                     hint="a matrix is not true or false; test its elements or its size" if t is M else None)
+                return I
+            if t is S:
+                raise self.error(f"unary '{e.op}' cannot be used with a string", e.span)
+            return t
+        if isinstance(e, N.Binary):
+            return self._binary(e)
+        if isinstance(e, N.Transpose):
+            t = self._expr(e.operand)
+            if t is S:
+                raise self.error("a string cannot be transposed", e.span, hint="the ' operator transposes a matrix; strings use double quotes")
+            return t
+        if isinstance(e, N.Index):
+            return self._index(e)
+        if isinstance(e, N.Call):
+            return self._call(e)
+        if isinstance(e, N.Assign):
+            return self._assign(e)
+        if isinstance(e, N.IncDec):
+            t = self._target(e.target)
+            if not _numeric(t):
+                raise self.error(f"'{e.op}' needs an int or a double, not {article(t)}", e.span)
+            return t
+        raise self.error("this expression is not supported", e.span)  # pragma: no cover
+
+    def _target(self, target: N.Expr, as_type: Type | None = None) -> Type:
+        """An assignable place: a variable or an element of a matrix variable."""
+        if isinstance(target, N.Name):
+            v = self._var(target, as_type)
+            self._note_assigned(v)
+            return v.type
+        if isinstance(target, N.Index) and isinstance(target.target, N.Name):
+            v = self._var(target.target)
+            self._note_assigned(v)
+            self._index(target)
+            return D
+        raise self.error("only a variable or a matrix element A[i,j] can be assigned to", target.span)
+
+    def _assign(self, e: N.Assign) -> Type:
+        vt = self._expr(e.value)
+        t = self._target(e.target, vt)
+        what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
+        if e.op == "=":
+            if isinstance(e.target, N.Index) and not _numeric(vt):
+                raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span,
+                                 hint="to place a block of values, build the matrix with [ ... ] instead" if vt is M else None)
+            self._assignable(t, e.value, what)
+            return t
+        op = e.op[0]
+        fake = N.Binary(e.span, op, e.target, e.value, e.span)
+        rt = self._binary_types(fake, t, vt)
+        if not (rt is t or (_numeric(rt) and _numeric(t))):
+            raise self.error(f"'{e.op}' would make {what} {article(rt)}, but it is {article(t)}", e.span)
+        return t
+
+    def _index(self, e: N.Index) -> Type:
+        t = self._expr(e.target)
+        if t is not M:
+            raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
+        if len(e.args) not in (1, 2):
+            raise self.error(f"a matrix takes one index v[k] or two A[i,j], not {len(e.args)}", e.span)
+        for a in e.args:
+            at = self._expr(a)
+            if not _numeric(at):
+                raise self.error(f"an index must be a number, not {article(at)}", a.span)
+        return D
+
+    _ARITH = {"+", "-", "*", "/", "%", "^"}
+
+    def _binary(self, e: N.Binary) -> Type:
+        lt = self._expr(e.left)
+        rt = self._expr(e.right)
+        return self._binary_types(e, lt, rt)
+
+    def _binary_types(self, e: N.Binary, lt: Type, rt: Type) -> Type:
+        op = e.op
+        where = e.op_span or e.span
+        if op in ("&&", "||"):
+            for side, t in ((e.left, lt), (e.right, rt)):
+                if not _numeric(t):
+                    raise self.error(f"'{op}' needs numbers on both sides, not {article(t)}", side.span)
+            return I
+        if op in ("<", "<=", ">", ">=", "==", "!="):
+            if _numeric(lt) and _numeric(rt):
+                return I
+            if lt is S and rt is S and op in ("==", "!="):
+                return I
+            if M in (lt, rt):
+                raise self.error(f"matrices cannot be compared with '{op}'", where,
+                                 hint="compare elements, e.g. A[1,1] " + op + " B[1,1], or sizes with rows(A) and cols(A); "
+                                      "to test equality use norm(A - B) < 1e-9")
+            raise self.error(f"cannot compare {article(lt)} with {article(rt)} using '{op}'", where)
+        if S in (lt, rt):
+            raise self.error(f"'{op}' cannot be used with a string", where,
+                             hint="to print text and numbers together, use printf(\"%s %d\", s, n)")
+        if lt is V or rt is V:
+            raise self.error(f"'{op}' needs values on both sides", where)
+        if op in ("+", "-", "*"):
+            if M in (lt, rt):
+                return M
+            return I if lt is I and rt is I else D
+        if op == "/":
+            if rt is M:
+                raise self.error("'/' cannot divide by a matrix", where,
+                                 hint="to solve A x = b write A^-1 * b; to divide a matrix by a number write A / s")
+            if lt is M:
+                return M
+            return I if lt is I and rt is I else D
+        if op == "%":
+            if M in (lt, rt):
+                raise self.error("'%' cannot be used with matrices", where)
+            if lt is not I or rt is not I:
+                raise self.error("'%' needs two ints", where, hint="for doubles use fmod(x, y)")
+            return I
+        if op == "^":
+            if rt is M:
+                raise self.error("the exponent of '^' must be a number, not a matrix", e.right.span)
+            if lt is M:
+                return M
+            return D
+        raise self.error(f"unknown operator '{op}'", where)  # pragma: no cover
+
+    def _call(self, e: N.Call) -> Type:
+        name = e.name
+        v = self._lookup(name)
+        if v is not None:
+            raise self.error(f"'{name}' is a variable ({article(v.type)}), not a function", e.name_span)
+        if name == "printf":
+            return self._printf(e)
+        if name == "disp":
+            e.kind = "disp"
+            if len(e.args) != 1:
+                raise self.error(f"disp takes one value, not {len(e.args)}", e.span, hint="disp(x); to print several values use printf")
+            self._expr(e.args[0])
+            return V
+        if name == "assert":
+            e.kind = "assert"
+            if len(e.args) not in (1, 2):
+                raise self.error(f"assert takes a condition and a message, not {len(e.args)} values", e.span,
+                                 hint='assert(x > 0, "x must be positive");')
+            self._cond(e.args[0], "assert")
+            if len(e.args) == 2 and self._expr(e.args[1]) is not S:
+                raise self.error("the message of assert must be a string", e.args[1].span)
+            return V
+        if name in self.env.functions:
+            sig = self.env.functions[name]
+            e.kind = "function"
+            params = sig.params
+            lo = hi = len(params)
+            returns = sig.returns
+        elif name in self.builtins:
+            b = self.builtins[name]
+            e.kind = "builtin"
+            params = [(p.type, p.name) for p in b.params]
+            lo, hi = b.min_args, len(params)
+            returns = b.returns
+        else:
+            close = difflib.get_close_matches(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS),
+                                              n=1, cutoff=0.6)
+            hint = f"did you mean '{close[0]}'?" if close else "define the function in your program, or check its spelling"
+            raise self.error(f"'{name}' is not a function or built-in", e.name_span, hint=hint)
+        if not lo <= len(e.args) <= hi:
+            want = f"{lo}" if lo == hi else f"{lo} to {hi}"
+            arguments = "argument" if hi == 1 else "arguments"
+            raise self.error(f"'{name}' takes {want} {arguments}, but {len(e.args)} were given", e.span,
+                             hint=f"'{name}' is {self._signature(name, params, returns, lo)}")
+        for k, (a, (pt, pn)) in enumerate(zip(e.args, params), 1):
+            at = self._expr(a)
+            if not (at is pt or (_numeric(at) and _numeric(pt))):
+                raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
+                                 a.span, hint=f"'{name}' is {self._signature(name, params, returns, lo)}")
+        return returns
+
+    @staticmethod
+    def _signature(name, params, returns, lo) -> str:
+        ps = [f"{t} {n}" if k < lo else f"[{t} {n}]" for k, (t, n) in enumerate(params)]
+        return f"{returns} {name}({', '.join(ps)})"
+
+    def _printf(self, e: N.Call) -> Type:
+        e.kind = "printf"
+        if not e.args:
+            raise self.error("printf needs a format string", e.span, hint='printf("x = %f\\n", x);')
+        types = [self._expr(a) for a in e.args]
+        if types[0] is not S:
+            raise self.error(f"the first argument of printf must be a format string, not {article(types[0])}",
+                             e.args[0].span, hint='printf("%f\\n", x);')
+        for a, t in zip(e.args[1:], types[1:]):
+            if t is M:
+                raise self.error("printf cannot print a matrix", a.span, hint="use disp(A), or print elements A[i,j]")
+        fmt = e.args[0]
+        if isinstance(fmt, N.Str):
+            try:
+                f = parse_format(fmt.value)
+            except FormatError as exc:
+                raise self.error(str(exc), fmt.span) from None
+            convs = f.conversions
+            if len(convs) != len(e.args) - 1:
+                span = e.args[len(convs) + 1].span if len(e.args) - 1 > len(convs) else e.span
+                raise self.error(count_message(len(convs), len(e.args) - 1), span)
+            for k, (conv, a, t) in enumerate(zip(convs, e.args[1:], types[1:]), 1):
+                problem = type_problem(conv, t, k)
+                if problem:
+                    raise self.error(problem, a.span)
+        return V

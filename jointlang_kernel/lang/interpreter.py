@@ -1,0 +1,227 @@
+"""The JointLang interpreter: parse, check, compile and run sources against a persistent
+environment (one per notebook kernel or CLI run)."""
+
+from __future__ import annotations
+
+import itertools
+import sys
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+import numpy as np
+
+from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span
+from jointlang_kernel.lang import runtime as rt
+from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin, Param, signature
+from jointlang_kernel.lang.checker import Checker, Environment
+from jointlang_kernel.lang.compiler import TOP, compile_unit
+from jointlang_kernel.lang.display import format_value
+from jointlang_kernel.lang.limits import CURRENT, Limits
+from jointlang_kernel.lang.parser import parse
+from jointlang_kernel.lang.printf import sprintf
+from jointlang_kernel.lang.types import Type
+
+__all__ = ["ExecResult", "FunctionInfo", "Interpreter", "Limits", "Variable"]
+
+
+@dataclass(frozen=True)
+class ExecResult:
+    """value/type of a cell's last bare expression (None when there is none)."""
+
+    value: object = None
+    type: Type | None = None
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    type: Type
+    value: object
+
+
+@dataclass(frozen=True)
+class FunctionInfo:
+    name: str
+    params: tuple[Param, ...]
+    returns: Type
+    signature: str
+
+
+_ZERO = {Type.INT: lambda: 0, Type.DOUBLE: lambda: 0.0, Type.STRING: lambda: "",
+         Type.MATRIX: lambda: np.zeros((0, 0))}
+_CODE_PREFIX = "<jointlang-unit-"
+_counter = itertools.count(1)
+
+
+def _assert(cond, message: str = "assertion failed") -> None:
+    if not cond:
+        raise JointLangRuntimeError(message)
+
+
+def _position(code, lasti: int) -> Span | None:
+    """The JointLang span the compiler attached to the instruction at byte offset lasti."""
+    for k, pos in enumerate(code.co_positions()):
+        if k == lasti // 2:
+            line, end_line, col, end_col = pos
+            if line is None or col is None:
+                return None
+            return Span(line, col + 1, end_line or line, (end_col if end_col is not None else col + 1) + 1)
+    return None
+
+
+class Interpreter:
+    """Runs JointLang sources; globals and functions persist between execute() calls."""
+
+    def __init__(self, builtins: Mapping[str, Builtin] = {}, *, write: Callable[[str], None] | None = None,
+                 limits: Limits = Limits()) -> None:
+        self.builtins: dict[str, Builtin] = {**STANDARD_BUILTINS, **builtins}
+        self._write = write
+        self.limits = limits
+        self.reset()
+
+    # ---- state -----------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Forget every variable and function."""
+        self._env = Environment()
+        self._units: dict[str, tuple[str, str]] = {}
+        g: dict[str, object] = {"__builtins__": {}}
+        helpers = {
+            "madd": rt.madd, "msub": rt.msub, "mmul": rt.mmul, "mdiv": rt.mdiv, "mpow": rt.mpow,
+            "mneg": rt.mneg, "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose, "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod,
+            "to_int": rt.to_int, "float": float, "range": range, "row": rt.row, "matrix": rt.matrix,
+            "concat": rt.concat, "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2,
+            "empty": lambda: np.zeros((0, 0)), "as_matrix": rt.as_matrix, "sprintf": sprintf,
+            "write": self._emit, "disp": self._disp, "assert": _assert,
+        }
+        g.update({"_rt_" + k: v for k, v in helpers.items()})
+        g.update({"jb_" + name: b.func for name, b in self.builtins.items()})
+        self._globals = g
+
+    def _emit(self, text: str) -> None:
+        (self._write or sys.stdout.write)(text)
+
+    def _disp(self, value, type_name: str) -> None:
+        self._emit(format_value(value, Type(type_name)) + "\n")
+
+    def variables(self) -> list[Variable]:
+        out = []
+        for name, g in sorted(self._env.globals.items()):
+            value = self._globals.get(g.py)
+            if isinstance(value, np.ndarray):
+                value = value.copy()
+            out.append(Variable(name, g.type, value))
+        return out
+
+    def functions(self) -> list[FunctionInfo]:
+        out = []
+        for name, sig in sorted(self._env.functions.items()):
+            params = tuple(Param(n, t) for t, n in sig.params)
+            text = f"{sig.returns} {name}({', '.join(f'{t} {n}' for t, n in sig.params)})"
+            out.append(FunctionInfo(name, params, sig.returns, text))
+        return out
+
+    def builtin_signature(self, name: str) -> str | None:
+        b = self.builtins.get(name)
+        return signature(b) if b else None
+
+    # ---- compile and run -------------------------------------------------------------------
+    def _compile(self, source: str, filename: str, cell: bool):
+        try:
+            program = parse(source, filename, cell=cell)
+            env = self._env.copy()
+            unit = Checker(env, self.builtins, source, filename, cell=cell).check(program)
+            code_name = f"{_CODE_PREFIX}{next(_counter)}>"
+            code = compile_unit(unit, env.functions, self.builtins, source, filename, code_name)
+        except JointLangError:
+            raise
+        except RecursionError:
+            raise JointLangCompileError("the program is nested too deeply to compile",
+                                        hint="split deeply nested expressions or blocks into smaller parts",
+                                        source=source, filename=filename) from None
+        except Exception:
+            raise JointLangCompileError("the compiler failed on this program",
+                                        hint="this is a problem in JointLang itself; please report the program",
+                                        source=source, filename=filename) from None
+        return program, env, unit, code, code_name
+
+    def check(self, source: str, filename: str = "<cell>") -> None:
+        """Parse, check and compile without running or changing the environment."""
+        self._compile(source, filename, False)
+
+    def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
+        program, env, unit, code, code_name = self._compile(source, filename, cell)
+        self._env = env
+        self._units[code_name] = (source, filename)
+        g = self._globals
+        for var in unit.new_globals:
+            g[var.py] = _ZERO[var.type]()
+        token = CURRENT.set(self.limits)
+        old_limit = sys.getrecursionlimit()
+        depth = _stack_depth()
+        sys.setrecursionlimit(max(old_limit, depth + self.limits.max_depth + 60))
+        try:
+            exec(code, g)
+            value = g[TOP]()
+            if unit.has_main:
+                g["jf_main"]()
+        except JointLangError as exc:
+            self._locate(exc, exc.__traceback__)
+            raise exc.with_traceback(None) from None
+        except RecursionError as exc:
+            err = JointLangRuntimeError(
+                f"too many nested function calls (the limit is {self.limits.max_depth})",
+                hint="check that every recursive call moves toward a base case that returns without recursing")
+            self._locate(err, exc.__traceback__)
+            raise err from None
+        except Exception as exc:  # a Python-level failure must still reach the student as a JointLang error
+            err = _translate(exc)
+            self._locate(err, exc.__traceback__)
+            raise err from None
+        finally:
+            sys.setrecursionlimit(old_limit)
+            CURRENT.reset(token)
+        if program.final is None:
+            return ExecResult()
+        t = program.final.ty
+        if t is Type.VOID:
+            return ExecResult()
+        if isinstance(value, np.ndarray):
+            value = value.copy()
+        elif t is Type.INT and isinstance(value, bool):
+            value = int(value)
+        return ExecResult(value, t)
+
+    def _locate(self, err: JointLangError, tb) -> None:
+        """Attach the position of the innermost JointLang construct on the traceback."""
+        found = None
+        while tb is not None:
+            code = tb.tb_frame.f_code
+            if code.co_filename in self._units:
+                span = _position(code, tb.tb_lasti)
+                if span is not None:
+                    found = (span, *self._units[code.co_filename])
+            tb = tb.tb_next
+        if found:
+            err.located(*found)
+
+
+def _stack_depth() -> int:
+    f = sys._getframe()
+    n = 0
+    while f is not None:
+        n += 1
+        f = f.f_back
+    return n
+
+
+def _translate(exc: BaseException) -> JointLangRuntimeError:
+    """A Python exception from compiled code -> the student-facing error (no Python names)."""
+    if isinstance(exc, ZeroDivisionError):
+        return JointLangRuntimeError("division by zero")
+    if isinstance(exc, OverflowError):
+        return JointLangRuntimeError("a number became too large for a double")
+    if isinstance(exc, MemoryError):
+        return JointLangRuntimeError("the program ran out of memory",
+                                     hint="a matrix is probably far larger than intended")
+    return JointLangRuntimeError("the operation failed on these values",
+                                 hint="this is a problem in JointLang itself; please report the program that caused it")

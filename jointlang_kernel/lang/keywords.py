@@ -1,0 +1,17 @@
+"""Reserved words of JointLang (the kernel's completer and lexer use them too)."""
+
+TYPE_KEYWORDS = frozenset({"int", "double", "string", "matrix", "void"})
+CONTROL_KEYWORDS = frozenset({"if", "else", "while", "for", "break", "continue", "return"})
+KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS
+
+# C words a student may reach for; they are not part of JointLang, and messages say what to use.
+C_ONLY_WORDS = {
+    "float": "use 'double' for real numbers",
+    "char": "use 'string' for text",
+    "bool": "use 'int' (0 is false, anything else is true)",
+    "long": "use 'int'",
+    "short": "use 'int'",
+    "unsigned": "use 'int'",
+    "switch": "use 'if' / 'else if' / 'else'",
+    "do": "use a 'while' loop",
+}

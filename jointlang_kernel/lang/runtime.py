@@ -1,0 +1,303 @@
+"""Run-time helpers the compiled code calls: matrix operations, C integer arithmetic, indexing.
+
+Matrices are 2-D float64 numpy arrays.  Every helper that builds a matrix returns a new array,
+so a value is never shared between two variables.  Errors are JointLangRuntimeError without a
+span; the interpreter adds the position of the construct that failed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang.limits import check_elements
+
+
+def size(a: np.ndarray) -> str:
+    return f"{a.shape[0]}x{a.shape[1]}"
+
+
+def is_matrix(x) -> bool:
+    return isinstance(x, np.ndarray)
+
+
+def as_matrix(x) -> np.ndarray:
+    """A fresh 2-D float64 array (a scalar becomes 1x1, a 1-D sequence a column)."""
+    a = np.array(x, dtype=np.float64)
+    if a.ndim == 0:
+        a = a.reshape(1, 1)
+    elif a.ndim == 1:
+        a = a.reshape(-1, 1)
+    elif a.ndim > 2:
+        raise JointLangRuntimeError("a matrix must have two dimensions")
+    return a
+
+
+# ---- C integer semantics -----------------------------------------------------------------
+
+def idiv(a: int, b: int) -> int:
+    """C's int / int: truncates toward zero."""
+    if b == 0:
+        raise JointLangRuntimeError("integer division by zero")
+    q = a // b
+    if q < 0 and q * b != a:
+        q += 1
+    return q
+
+
+def imod(a: int, b: int) -> int:
+    """C's %: the result has the sign of the dividend."""
+    if b == 0:
+        raise JointLangRuntimeError("integer remainder by zero ('%' with 0 on the right)")
+    return a - idiv(a, b) * b
+
+
+def fdiv(a, b) -> float:
+    if b == 0:
+        raise JointLangRuntimeError("division by zero")
+    return a / b
+
+
+def to_int(x) -> int:
+    """Assigning a double to an int truncates toward zero, as C does."""
+    try:
+        return int(x)
+    except (OverflowError, ValueError):
+        raise JointLangRuntimeError(f"cannot store {x} in an int",
+                                    hint="an int can only hold a finite whole number") from None
+
+
+def spow(a, b) -> float:
+    """Scalar '^' (always a double, like C's pow)."""
+    try:
+        return math.pow(a, b)
+    except ValueError:
+        if a == 0:
+            raise JointLangRuntimeError(f"0 raised to the negative power {b} is undefined") from None
+        raise JointLangRuntimeError(f"{a}^{b} has no real result (a negative number raised to a fractional power)") from None
+    except OverflowError:
+        raise JointLangRuntimeError(f"{a}^{b} is too large for a double") from None
+
+
+# ---- matrix arithmetic -------------------------------------------------------------------
+
+def madd(a, b) -> np.ndarray:
+    if is_matrix(a) and is_matrix(b) and a.shape != b.shape:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '+': {size(a)} and {size(b)}",
+                                    hint="'+' and '-' need two matrices of the same size, or a matrix and a scalar")
+    return np.add(a, b, dtype=np.float64)
+
+
+def msub(a, b) -> np.ndarray:
+    if is_matrix(a) and is_matrix(b) and a.shape != b.shape:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '-': {size(a)} and {size(b)}",
+                                    hint="'+' and '-' need two matrices of the same size, or a matrix and a scalar")
+    return np.subtract(a, b, dtype=np.float64)
+
+
+_ND = np.ndarray
+
+
+def _product_mismatch(a: np.ndarray, b: np.ndarray) -> JointLangRuntimeError:
+    return JointLangRuntimeError(
+        f"matrix sizes do not match for '*': {size(a)} times {size(b)}",
+        hint=f"A * B needs as many columns in A as rows in B (here {a.shape[1]} and {b.shape[0]})")
+
+
+def mmul(a, b) -> np.ndarray:
+    if a.__class__ is _ND and b.__class__ is _ND:
+        if a.shape[1] != b.shape[0]:
+            raise _product_mismatch(a, b)
+        return a @ b
+    return np.multiply(a, b, dtype=np.float64)
+
+
+def mdiv(a: np.ndarray, s) -> np.ndarray:
+    if s == 0:
+        raise JointLangRuntimeError("division of a matrix by zero")
+    return np.divide(a, s, dtype=np.float64)
+
+
+def mneg(a: np.ndarray) -> np.ndarray:
+    return np.negative(a)
+
+
+def mtranspose(a: np.ndarray) -> np.ndarray:
+    return a.T.copy()
+
+
+def _square(a: np.ndarray, what: str) -> None:
+    if a.shape[0] != a.shape[1]:
+        raise JointLangRuntimeError(f"only a square matrix has an inverse; this one is {size(a)}",
+                                    hint=f"{what} needs as many rows as columns")
+
+
+def _singular(a: np.ndarray) -> JointLangRuntimeError:
+    return JointLangRuntimeError(f"the {size(a)} matrix is singular, so it has no inverse",
+                                 hint="a row (or column) is a combination of the others; check the matrix")
+
+
+def inverse(a: np.ndarray) -> np.ndarray:
+    """A^-1; a matrix that is singular in floating point (LAPACK finds a zero pivot) is an error."""
+    _square(a, "A^-1")
+    if a.size == 0:
+        return a.copy()
+    try:
+        return np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        raise _singular(a) from None
+
+
+def solve(a: np.ndarray, b) -> np.ndarray:
+    """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate."""
+    if b.__class__ is not _ND:
+        return mmul(inverse(a), b)
+    n, m = a.shape
+    if n == m == b.shape[0] and n:
+        try:
+            return np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            raise _singular(a) from None
+    _square(a, "A^-1")
+    if m != b.shape[0]:
+        raise _product_mismatch(a, b)
+    return np.zeros((0, b.shape[1]))
+
+
+def mpow(a: np.ndarray, n) -> np.ndarray:
+    """A^n for a square matrix and a whole number n; A^-1 is the inverse."""
+    if a.shape[0] != a.shape[1]:
+        raise JointLangRuntimeError(f"'^' needs a square matrix; this one is {size(a)}",
+                                    hint="A^n multiplies A by itself, so A must have as many rows as columns")
+    if n != int(n):
+        raise JointLangRuntimeError(f"a matrix can only be raised to a whole-number power, not {n}")
+    n = int(n)
+    if n == -1:
+        return inverse(a)
+    if n < 0:
+        return np.linalg.matrix_power(inverse(a), -n)
+    return np.linalg.matrix_power(a, n).astype(np.float64)
+
+
+# ---- literals and concatenation ----------------------------------------------------------
+
+def concat(rows: list[list]) -> np.ndarray:
+    """``[a b; c d]``: elements are scalars or matrices; sizes must fit (MATLAB rules)."""
+    blocks = []
+    for r, row in enumerate(rows, 1):
+        parts = [as_matrix(x) if not is_matrix(x) else x for x in row]
+        parts = [p for p in parts if p.size]
+        if not parts:
+            continue
+        h = parts[0].shape[0]
+        for p in parts[1:]:
+            if p.shape[0] != h:
+                raise JointLangRuntimeError(
+                    f"cannot put a {size(p)} matrix beside a {size(parts[0])} one in row {r} of the matrix literal",
+                    hint="elements side by side ([A b]) need the same number of rows")
+        check_elements(h, sum(p.shape[1] for p in parts))
+        blocks.append(np.hstack(parts) if len(parts) > 1 else parts[0].copy())
+    if not blocks:
+        return np.zeros((0, 0))
+    w = blocks[0].shape[1]
+    for b in blocks[1:]:
+        if b.shape[1] != w:
+            raise JointLangRuntimeError(
+                f"cannot stack a {size(b)} row below a {size(blocks[0])} row in the matrix literal",
+                hint="rows stacked with ';' ([A; r]) need the same number of columns")
+    check_elements(sum(b.shape[0] for b in blocks), w)
+    return np.vstack(blocks) if len(blocks) > 1 else blocks[0]
+
+
+def row(values: list) -> np.ndarray:
+    """Fast path for a literal row of scalars."""
+    check_elements(1, len(values))
+    return np.array([values], dtype=np.float64)
+
+
+def matrix(values: list[list]) -> np.ndarray:
+    """Fast path for a literal of scalar rows of equal length."""
+    w = len(values[0])
+    for i, r in enumerate(values[1:], 2):
+        if len(r) != w:
+            raise JointLangRuntimeError(f"row {i} of the matrix literal has {len(r)} elements, row 1 has {w}",
+                                        hint="every row of a matrix needs the same number of elements")
+    check_elements(len(values), w)
+    return np.array(values, dtype=np.float64)
+
+
+# ---- indexing ----------------------------------------------------------------------------
+
+def _whole(i, what: str) -> int:
+    if isinstance(i, float):
+        if not i.is_integer():
+            raise JointLangRuntimeError(f"{what} must be a whole number, not {i}")
+        i = int(i)
+    return i
+
+
+def get1(a: np.ndarray, k) -> float:
+    """v[k]: 1-based, column-major linear index."""
+    k = _whole(k, "an index")
+    n = a.size
+    if not 1 <= k <= n:
+        raise JointLangRuntimeError(f"index {k} is out of range for a {size(a)} matrix (valid: 1 to {n})",
+                                    hint="indices start at 1" if k == 0 else None)
+    k -= 1
+    rows = a.shape[0]
+    return float(a[k % rows, k // rows])
+
+
+def get2(a: np.ndarray, i, j) -> float:
+    i = _whole(i, "a row index")
+    j = _whole(j, "a column index")
+    r, c = a.shape
+    if not (1 <= i <= r and 1 <= j <= c):
+        raise JointLangRuntimeError(f"index [{i},{j}] is out of range for a {size(a)} matrix",
+                                    hint="indices start at 1" if i == 0 or j == 0 else f"rows go from 1 to {r}, columns from 1 to {c}")
+    return float(a[i - 1, j - 1])
+
+
+def _grow(a: np.ndarray, r: int, c: int) -> np.ndarray:
+    check_elements(r, c)
+    g = np.zeros((r, c))
+    g[: a.shape[0], : a.shape[1]] = a
+    return g
+
+
+def set1(a: np.ndarray, k, value) -> np.ndarray:
+    """v[k] = x; a vector (or an empty matrix) grows as in MATLAB; returns the matrix to keep."""
+    k = _whole(k, "an index")
+    if k < 1:
+        raise JointLangRuntimeError(f"index {k} is out of range: indices start at 1")
+    r, c = a.shape
+    if k > a.size:
+        if r <= 1 or c == 0:
+            a = _grow(a, 1, k)
+        elif c == 1:
+            a = _grow(a, k, 1)
+        else:
+            raise JointLangRuntimeError(f"index {k} is out of range for a {size(a)} matrix (valid: 1 to {a.size})",
+                                        hint="only a row or column vector grows through a single index; use A[i,j]")
+        r = a.shape[0]
+    k -= 1
+    a[k % r, k // r] = value
+    return a
+
+
+def set2(a: np.ndarray, i, j, value) -> np.ndarray:
+    i = _whole(i, "a row index")
+    j = _whole(j, "a column index")
+    if i < 1 or j < 1:
+        raise JointLangRuntimeError(f"index [{i},{j}] is out of range: indices start at 1")
+    r, c = a.shape
+    if i > r or j > c:
+        a = _grow(a, max(i, r), max(j, c))
+    a[i - 1, j - 1] = value
+    return a
+
+
+def need_index_count(n: int) -> None:
+    raise JointLangRuntimeError(f"a matrix takes one index v[k] or two A[i,j], not {n}")

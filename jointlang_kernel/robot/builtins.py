@@ -1,0 +1,119 @@
+"""The program interface functions (the paper's Section 2.2.4, plus Wait and the getters),
+as language built-ins bound to one Robot and one Session.
+
+Joints are numbered from 1.  Angles are in degrees (revolute joints) or the arm's
+length unit (prismatic joints); velocities per second.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang.builtins import Builtin, Param
+from jointlang_kernel.lang.types import Type
+
+if TYPE_CHECKING:  # pragma: no cover
+    from jointlang_kernel.robot.robot import Robot
+    from jointlang_kernel.session import Session
+
+I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
+
+DOCS = {
+    "PushJointPoly": (
+        "Append the velocity polynomial v(tau) = c0 + c1*tau + c2*tau^2 + ... (c is a row or column "
+        "vector, lowest order first, tau the seconds since the polynomial started) to the queue of joint "
+        "`joint` (numbered from 1), valid for `duration` > 0 seconds. The first polynomial pushed before "
+        "StartTimer() starts at t = 0, each next one where the previous one ended; one pushed during a run "
+        "starts at the later of that end and now. Between polynomials the motor is asked for velocity 0."
+    ),
+    "StartTimer": (
+        "Start the run: the clock starts at t = 0 and the simulator moves every joint 10 times per "
+        "second (every dt of the arm) towards its polynomial's velocity, limited by the joint's maximum "
+        "acceleration. The recording starts with the current pose. When the program ends the run goes on "
+        "until every queue is used up and the arm is at rest, or until the StopTimerAt() time."
+    ),
+    "StopTimerAt": (
+        "End the run at simulated time t seconds (the first tick at or after t), whether or not the "
+        "polynomials are used up. May be called before or after StartTimer(); the last call wins."
+    ),
+    "Wait": (
+        "Pause the program while the arm moves for s seconds of simulated time, rounded up to whole ticks "
+        "(0.25 s is 3 ticks of 0.1 s). Needs a running timer. If StopTimerAt() ends the run during the "
+        "wait, the wait ends there; a limit-switch trip during the wait stops the program with its message."
+    ),
+    "GetTime": "The run clock in seconds: 0 before StartTimer(), the time of the last tick during a run, "
+                "and the time the last run ended after it.",
+    "GetJointAngle": "The position of joint j now: degrees for a revolute joint, the arm's length unit for a "
+                     "prismatic one.",
+    "GetJointVelocity": "The velocity of joint j now, in degrees (or length units) per second.",
+    "GetHandPosition": "The hand position now, the origin of the last joint frame, as a 3x1 matrix [x; y; z] "
+                       "in the base frame and the arm's length unit.",
+    "NumJoints": "The number of joints of the loaded arm.",
+    "SetJointAngle": (
+        "Move joint j instantly to q (degrees, or length units for a prismatic joint), like the "
+        "joint sliders. Only while no run is in progress, and only inside the joint's range; this is how "
+        "a joint is moved back after a limit-switch trip."
+    ),
+    "Trace": (
+        "Trace(1) turns the hand trace on: every tick from now on leaves a dot at the hand, so the dot "
+        "spacing shows the hand speed (with the pen arm, the pen leaves ink where it touches the paper). "
+        "Trace(0) turns it off."
+    ),
+    "Plot": (
+        "Show the plots of the run: for every joint its position (red), velocity (blue) and acceleration "
+        "(green) against time, and the trace of the hand. Called during a run (or before it starts), the "
+        "plots are made when the run ends."
+    ),
+    "ExportM": (
+        "Write the run as a MATLAB/Octave script at `path` (inside the working directory): the data t, "
+        "pos, vel, acc and hand, then the same plots in MATLAB code. Called during a run (or before it "
+        "starts), the file is written when the run ends."
+    ),
+}
+
+
+def _int_arg(value, what: str) -> int:
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        return int(value)
+    raise JointLangRuntimeError(f"{what} must be a whole number, got {value!r}")
+
+
+def robot_builtins(robot: "Robot", session: "Session") -> dict[str, Builtin]:
+    """The interface built-ins bound to ``robot`` and ``session`` (for Plot/ExportM)."""
+
+    def push(joint, c, duration):
+        robot.push(_int_arg(joint, "the joint number"), c, duration)
+
+    def set_joint(j, q):
+        robot.set_joint(_int_arg(j, "the joint number"), q)
+
+    def angle(j):
+        return float(robot.q[robot.joint_index(_int_arg(j, "the joint number"))])
+
+    def velocity(j):
+        return float(robot.v[robot.joint_index(_int_arg(j, "the joint number"))])
+
+    def hand():
+        return robot.hand().reshape(3, 1).astype(float)
+
+    def table():
+        yield "PushJointPoly", (Param("joint", I), Param("c", M), Param("duration", D)), V, push
+        yield "StartTimer", (), V, robot.start
+        yield "StopTimerAt", (Param("t", D),), V, robot.stop_at
+        yield "Wait", (Param("s", D),), V, robot.wait
+        yield "GetTime", (), D, lambda: float(robot.time)
+        yield "GetJointAngle", (Param("j", I),), D, angle
+        yield "GetJointVelocity", (Param("j", I),), D, velocity
+        yield "GetHandPosition", (), M, hand
+        yield "NumJoints", (), I, lambda: robot.arm.n
+        yield "SetJointAngle", (Param("j", I), Param("q", D)), V, set_joint
+        yield "Trace", (Param("on", I),), V, lambda on: robot.set_trace(bool(on))
+        yield "Plot", (), V, session.request_plot
+        yield "ExportM", (Param("path", S),), V, session.request_export
+
+    return {name: Builtin(name, params, ret, DOCS[name], func) for name, params, ret, func in table()}

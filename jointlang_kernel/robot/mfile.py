@@ -1,0 +1,127 @@
+"""The MATLAB/Octave ``.m`` export of a recording.
+
+The script defines ``t`` (N x 1), ``pos``, ``vel``, ``acc`` (N x J, column j is
+joint j) and ``hand`` (N x 3) with every number written exactly (17
+significant digits), then plots them as the tool does.  The plotting is
+skipped where there is no graphics toolkit (``octave-cli`` on a server), so the
+data always loads.  The file is written atomically (temp file + rename).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.robot.recording import Recording
+
+
+def _matrix(name: str, data: np.ndarray) -> str:
+    data = np.atleast_2d(np.asarray(data, dtype=float))
+    rows = "\n".join(" ".join(format(x, ".17g") for x in row) for row in data)
+    return f"{name} = [\n{rows}\n];\n"
+
+
+def _q(text: str) -> str:
+    """Text safe inside a single-quoted MATLAB string (and on one comment line)."""
+    return text.replace("'", "''").replace("\n", " ")
+
+
+def _cell(strings) -> str:
+    return "{" + ", ".join("'" + _q(s) + "'" for s in strings) + "}"
+
+
+def m_script(rec: Recording) -> str:
+    """The text of the .m file for ``rec``."""
+    names = [f"Joint {j + 1} ({n})" for j, n in enumerate(rec.joint_names)]
+    head = [
+        f"% JointLang recording of arm '{rec.arm_name}': {len(rec)} samples, dt = {rec.dt:g} s.",
+        "% t: time (s); pos, vel, acc: one column per joint (degrees for revolute joints,",
+        f"% {rec.length_unit} for prismatic ones; per s and per s^2); hand: x y z ({rec.length_unit}).",
+        "% Runs in MATLAB and GNU Octave; the plots are skipped when no graphics toolkit is available.",
+        "",
+    ]
+    body = [
+        _matrix("t", rec.t.reshape(-1, 1)),
+        _matrix("pos", rec.pos),
+        _matrix("vel", rec.vel),
+        _matrix("acc", rec.acc),
+        _matrix("hand", rec.hand),
+        f"joint_names = {_cell(names)};",
+        f"joint_units = {_cell(rec.joint_units)};",
+        "",
+        "jl_can_plot = usejava('awt') || ~isempty(getenv('DISPLAY'));",
+        "if exist('OCTAVE_VERSION', 'builtin')",
+        "  jl_can_plot = ~isempty(available_graphics_toolkits()) && ~isempty(getenv('DISPLAY'));",
+        "end",
+        "if jl_can_plot",
+        "  try",
+        "    for j = 1:size(pos, 2)",
+        "      figure;",
+        "      plot(t, pos(:, j), 'r', t, vel(:, j), 'b', t, acc(:, j), 'g');",
+        "      title(joint_names{j}, 'Interpreter', 'none');",
+        "      xlabel('time (s)');",
+        "      u = joint_units{j};",
+        "      ylabel([u ', ' u '/s, ' u '/s^2']);",
+        "      legend('position', 'velocity', 'acceleration');",
+        "      grid on;",
+        "    end",
+        "    figure;",
+        "    plot(hand(:, 1), hand(:, 2), '.-');",
+        "    axis equal;",
+        f"    title('Hand trace of {_q(rec.arm_name)}', 'Interpreter', 'none');",
+        f"    xlabel('x ({_q(rec.length_unit)})');",
+        f"    ylabel('y ({_q(rec.length_unit)})');",
+        "  catch jl_err",
+        "    disp(['plots skipped: ' jl_err.message]);",
+        "  end",
+        "end",
+        "clear jl_can_plot jl_err j u;",
+    ]
+    return "\n".join(head) + "\n".join(body) + "\n"
+
+
+def write_m(rec: Recording, path: str | Path) -> Path:
+    """Write the .m file atomically; a failure is a JointLangRuntimeError naming the path."""
+    path = Path(path)
+    text = m_script(rec)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".jointlang-", suffix=".m.tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+    except OSError as exc:
+        raise JointLangRuntimeError(
+            f"cannot write '{path}': {exc.strerror or exc}",
+            hint="check that the folder exists and is writable",
+        ) from None
+    return path
+
+
+def resolve_export_path(path: str, workdir: str | Path) -> Path:
+    """An export path from student code, resolved under ``workdir``; outside it is an error."""
+    if not isinstance(path, str) or not path.strip():
+        raise JointLangRuntimeError("ExportM() needs a file name, e.g. ExportM(\"run.m\")")
+    try:
+        root = Path(workdir).resolve()
+        target = (root / path).resolve()
+    except (OSError, ValueError, RuntimeError):
+        raise JointLangRuntimeError(f"ExportM() cannot use the file name {path!r}") from None
+    if target != root and root not in target.parents:
+        raise JointLangRuntimeError(
+            f"ExportM() may only write inside the working directory, and '{path}' is outside it",
+            hint="use a relative path such as \"results/run.m\"",
+        )
+    if not target.name.endswith(".m"):
+        raise JointLangRuntimeError(f"ExportM() writes a MATLAB script, so '{path}' must end in .m")
+    if target.is_dir():
+        raise JointLangRuntimeError(f"ExportM() cannot write '{path}': it is a folder")
+    return target

@@ -1,0 +1,254 @@
+"""Arm model files (``arms/*.toml``): loading, validation, listing and writing.
+
+A file holds ``name``, ``length_unit``, optional ``dt`` (seconds, default 0.1)
+and ``description``, one ``[[joints]]`` table per joint and an optional
+``[paper]`` table.  Per joint the four standard DH numbers ``theta``, ``d``,
+``a``, ``alpha`` are required (angles in degrees, lengths in ``length_unit``);
+the rest have defaults, as in the paper's model window:
+
+========== =================================== ===================================
+field      revolute default                    prismatic default
+========== =================================== ===================================
+type       ``"revolute"``
+name       ``"joint<i>"``                      ``"joint<i>"``
+range      ``[-180, 180]`` degrees             ``[0, 100]`` length units
+max_accel  ``180`` deg/s^2                     ``100`` units/s^2
+home       ``0`` (clipped into the range)      the lower end of the range
+========== =================================== ===================================
+
+``[paper]`` has ``origin`` (a corner, 3 numbers), ``normal`` (3), ``u`` (3, the
+first in-plane edge, perpendicular to ``normal``), ``extent`` ([width, height]
+along ``u`` and ``normal x u``) and ``tolerance`` (pen contact distance).
+Every problem is an :class:`ArmModelError` naming the file, the joint and the field.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from jointlang_kernel.errors import ArmModelError
+from jointlang_kernel.resources import arms_dir
+from jointlang_kernel.robot.arm import PRISMATIC, REVOLUTE, Arm, Joint, Paper
+
+DEFAULT_DT = 0.1
+DEFAULTS = {
+    REVOLUTE: {"range": (-180.0, 180.0), "max_accel": 180.0},
+    PRISMATIC: {"range": (0.0, 100.0), "max_accel": 100.0},
+}
+TOP_KEYS = {"name", "length_unit", "dt", "description", "joints", "paper"}
+JOINT_KEYS = {"name", "type", "theta", "d", "a", "alpha", "range", "max_accel", "home"}
+PAPER_KEYS = {"origin", "normal", "u", "extent", "tolerance"}
+
+
+def available_arms() -> list[str]:
+    """Names of the shipped arm models, sorted."""
+    return sorted(p.stem for p in arms_dir().glob("*.toml"))
+
+
+def load_arm(name_or_path: str | Path) -> Arm:
+    """Load a shipped arm by name (``two_link_planar``) or an arm file by path."""
+    text = str(name_or_path)
+    path = Path(text)
+    if not (text.endswith(".toml") or path.exists() or "/" in text or "\\" in text):
+        path = arms_dir() / f"{text}.toml"
+        if not path.is_file():
+            raise ArmModelError(
+                f"there is no arm called '{text}'", filename=text,
+                hint="the shipped arms are: " + ", ".join(available_arms()),
+            )
+    if not path.is_file():
+        raise ArmModelError(f"arm file '{text}' does not exist", hint="give a shipped arm name or a path to a .toml file")
+    try:
+        source = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ArmModelError(f"cannot read the arm file: {exc}", filename=text) from None
+    return parse_arm(source, filename=str(path))
+
+
+def parse_arm(source: str, filename: str = "<arm>") -> Arm:
+    """Parse and validate the text of an arm file."""
+    try:
+        data = tomllib.loads(source)
+    except tomllib.TOMLDecodeError as exc:
+        raise ArmModelError(f"not valid TOML: {exc}", filename=filename) from None
+    return arm_from_dict(data, filename=filename)
+
+
+def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
+    """Validate an already-parsed arm table (the DH editor edits these)."""
+    where = filename
+
+    def fail(message: str, hint: str | None = None) -> ArmModelError:
+        return ArmModelError(message, hint=hint, filename=where)
+
+    unknown = sorted(set(data) - TOP_KEYS)
+    if unknown:
+        raise fail(f"unknown key '{unknown[0]}'", hint="allowed keys: " + ", ".join(sorted(TOP_KEYS)))
+    for key in ("name", "length_unit"):
+        if key not in data:
+            raise fail(f"missing field '{key}'")
+        if not isinstance(data[key], str) or not data[key].strip():
+            raise fail(f"field '{key}' must be a non-empty string")
+    dt = _number(data.get("dt", DEFAULT_DT), lambda m: fail(f"field 'dt' {m}"))
+    if not dt > 0:
+        raise fail(f"field 'dt' must be positive, got {dt:g}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise fail("field 'description' must be a string")
+    tables = data.get("joints")
+    if not isinstance(tables, list) or not tables:
+        raise fail("missing field 'joints'", hint="add one [[joints]] table per joint")
+    joints = tuple(_joint(t, i + 1, where) for i, t in enumerate(tables))
+    paper = _paper(data["paper"], where) if "paper" in data else None
+    return Arm(
+        name=data["name"],
+        length_unit=data["length_unit"],
+        dt=dt,
+        joints=joints,
+        paper=paper,
+        source=filename,
+        description=description,
+    )
+
+
+def _number(value, fail) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise fail(f"must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise fail(f"must be finite, got {value!r}")
+    return float(value)
+
+
+def _joint(table, index: int, where: str) -> Joint:
+    label = f"joint {index}"
+    if isinstance(table, dict) and isinstance(table.get("name"), str):
+        label += f" ('{table['name']}')"
+
+    def fail(message: str, hint: str | None = None) -> ArmModelError:
+        return ArmModelError(f"{label}: {message}", hint=hint, filename=where)
+
+    if not isinstance(table, dict):
+        raise fail("must be a table")
+    unknown = sorted(set(table) - JOINT_KEYS)
+    if unknown:
+        raise fail(f"unknown field '{unknown[0]}'", hint="allowed fields: " + ", ".join(sorted(JOINT_KEYS)))
+    kind = table.get("type", REVOLUTE)
+    if kind not in (REVOLUTE, PRISMATIC):
+        raise fail(f"field 'type' must be \"revolute\" or \"prismatic\", got {kind!r}")
+    name = table.get("name", f"joint{index}")
+    if not isinstance(name, str) or not name.strip():
+        raise fail("field 'name' must be a non-empty string")
+    dh = {}
+    for key in ("theta", "d", "a", "alpha"):
+        if key not in table:
+            raise fail(f"missing field '{key}'", hint="every joint needs the four DH numbers theta, d, a, alpha")
+        dh[key] = _number(table[key], lambda m, k=key: fail(f"field '{k}' {m}"))
+    lo, hi = DEFAULTS[kind]["range"]
+    if "range" in table:
+        rng = table["range"]
+        if not isinstance(rng, list) or len(rng) != 2:
+            raise fail(f"field 'range' must be [min, max], got {rng!r}")
+        lo = _number(rng[0], lambda m: fail(f"field 'range' min {m}"))
+        hi = _number(rng[1], lambda m: fail(f"field 'range' max {m}"))
+        if lo > hi:
+            raise fail(f"field 'range' has min > max ({lo:g} > {hi:g})")
+    accel = DEFAULTS[kind]["max_accel"]
+    if "max_accel" in table:
+        accel = _number(table["max_accel"], lambda m: fail(f"field 'max_accel' {m}"))
+        if not accel > 0:
+            raise fail(f"field 'max_accel' must be positive, got {accel:g}")
+    if "home" in table:
+        home = _number(table["home"], lambda m: fail(f"field 'home' {m}"))
+        if not lo <= home <= hi:
+            raise fail(f"field 'home' ({home:g}) is outside the range [{lo:g}, {hi:g}]")
+    else:
+        home = min(max(0.0, lo), hi) if kind == REVOLUTE else lo
+    return Joint(name=name, type=kind, range=(lo, hi), max_accel=accel, home=home, **dh)
+
+
+def _vector(value, size: int, fail) -> np.ndarray:
+    if not isinstance(value, list) or len(value) != size:
+        raise fail(f"must be a list of {size} numbers, got {value!r}")
+    return np.array([_number(x, fail) for x in value], dtype=float)
+
+
+def _paper(table, where: str) -> Paper:
+    def fail(message: str, hint: str | None = None) -> ArmModelError:
+        return ArmModelError(f"paper: {message}", hint=hint, filename=where)
+
+    if not isinstance(table, dict):
+        raise fail("must be a table")
+    unknown = sorted(set(table) - PAPER_KEYS)
+    if unknown:
+        raise fail(f"unknown field '{unknown[0]}'", hint="allowed fields: " + ", ".join(sorted(PAPER_KEYS)))
+    for key in sorted(PAPER_KEYS):
+        if key not in table:
+            raise fail(f"missing field '{key}'")
+    origin = _vector(table["origin"], 3, lambda m: fail(f"field 'origin' {m}"))
+    normal = _vector(table["normal"], 3, lambda m: fail(f"field 'normal' {m}"))
+    u = _vector(table["u"], 3, lambda m: fail(f"field 'u' {m}"))
+    extent = _vector(table["extent"], 2, lambda m: fail(f"field 'extent' {m}"))
+    tolerance = _number(table["tolerance"], lambda m: fail(f"field 'tolerance' {m}"))
+    if np.linalg.norm(normal) == 0:
+        raise fail("field 'normal' must not be the zero vector")
+    if np.linalg.norm(u) == 0:
+        raise fail("field 'u' must not be the zero vector")
+    normal = normal / np.linalg.norm(normal)
+    u = u / np.linalg.norm(u)
+    if abs(float(normal @ u)) > 1e-9:
+        raise fail("field 'u' must be perpendicular to 'normal'")
+    if not (extent > 0).all():
+        raise fail("field 'extent' must be two positive numbers")
+    if not tolerance >= 0:
+        raise fail("field 'tolerance' must not be negative")
+    return Paper(
+        origin=origin, normal=normal, u=u, v=np.cross(normal, u),
+        extent=(float(extent[0]), float(extent[1])), tolerance=tolerance,
+    )
+
+
+def _fmt(x: float) -> str:
+    """A TOML float that reads back to exactly the same value."""
+    return repr(float(x))
+
+
+def arm_to_toml(arm: Arm) -> str:
+    """The TOML text of ``arm``; ``parse_arm(arm_to_toml(arm))`` equals ``arm`` (except ``source``)."""
+    lines = [f"name = {_quote(arm.name)}", f"length_unit = {_quote(arm.length_unit)}", f"dt = {_fmt(arm.dt)}"]
+    if arm.description:
+        lines.append(f"description = {_quote(arm.description)}")
+    for j in arm.joints:
+        lines += [
+            "",
+            "[[joints]]",
+            f"name = {_quote(j.name)}",
+            f"type = {_quote(j.type)}",
+            f"theta = {_fmt(j.theta)}",
+            f"d = {_fmt(j.d)}",
+            f"a = {_fmt(j.a)}",
+            f"alpha = {_fmt(j.alpha)}",
+            f"range = [{_fmt(j.range[0])}, {_fmt(j.range[1])}]",
+            f"max_accel = {_fmt(j.max_accel)}",
+            f"home = {_fmt(j.home)}",
+        ]
+    if arm.paper is not None:
+        p = arm.paper
+        vec = lambda v: "[" + ", ".join(_fmt(x) for x in v) + "]"  # noqa: E731
+        lines += [
+            "",
+            "[paper]",
+            f"origin = {vec(p.origin)}",
+            f"normal = {vec(p.normal)}",
+            f"u = {vec(p.u)}",
+            f"extent = {vec(p.extent)}",
+            f"tolerance = {_fmt(p.tolerance)}",
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def _quote(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'

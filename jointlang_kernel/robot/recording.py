@@ -1,0 +1,129 @@
+"""The recording of a run: one sample at t = 0 and one per tick.
+
+Each sample holds every joint's position, velocity and the acceleration
+applied in that tick (0 for the t = 0 sample), the hand position, whether the
+trace was on, and -- for an arm with a sheet of paper -- whether the pen left ink.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from jointlang_kernel.robot.arm import Arm, Paper
+
+
+@dataclass
+class Recording:
+    """The samples of one run, stored in growing arrays (views are returned, never copies)."""
+
+    arm_name: str
+    joint_names: tuple[str, ...]
+    joint_units: tuple[str, ...]
+    length_unit: str
+    dt: float
+    paper: Paper | None = None
+    end_reason: str | None = None  # "done", "stopped", "limit", "estop", "cap"; None while running
+    message: str = ""
+    _n: int = field(default=0, repr=False)
+    _t: np.ndarray = field(default=None, repr=False)
+    _pos: np.ndarray = field(default=None, repr=False)
+    _vel: np.ndarray = field(default=None, repr=False)
+    _acc: np.ndarray = field(default=None, repr=False)
+    _hand: np.ndarray = field(default=None, repr=False)
+    _traced: np.ndarray = field(default=None, repr=False)
+
+    @classmethod
+    def for_arm(cls, arm: Arm) -> "Recording":
+        return cls(
+            arm_name=arm.name,
+            joint_names=tuple(j.name for j in arm.joints),
+            joint_units=tuple(j.unit(arm.length_unit) for j in arm.joints),
+            length_unit=arm.length_unit,
+            dt=arm.dt,
+            paper=arm.paper,
+        )
+
+    def __post_init__(self) -> None:
+        if self._t is None:
+            self._allocate(64)
+
+    def _allocate(self, capacity: int) -> None:
+        j = len(self.joint_names)
+        old = self._n
+        grown = {
+            "_t": np.empty(capacity),
+            "_pos": np.empty((capacity, j)),
+            "_vel": np.empty((capacity, j)),
+            "_acc": np.empty((capacity, j)),
+            "_hand": np.empty((capacity, 3)),
+            "_traced": np.empty(capacity, dtype=bool),
+        }
+        for name, arr in grown.items():
+            prev = getattr(self, name)
+            if prev is not None and old:
+                arr[:old] = prev[:old]
+            setattr(self, name, arr)
+
+    def append(self, t, pos, vel, acc, hand, traced) -> None:
+        """Add a block of samples (arrays with one row per sample)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        m = t.shape[0]
+        need = self._n + m
+        if need > self._t.shape[0]:
+            self._allocate(max(need, 2 * self._t.shape[0]))
+        sl = slice(self._n, need)
+        self._t[sl] = t
+        self._pos[sl] = pos
+        self._vel[sl] = vel
+        self._acc[sl] = acc
+        self._hand[sl] = hand
+        self._traced[sl] = traced
+        self._n = need
+
+    def truncate(self, n: int) -> None:
+        """Keep only the first ``n`` samples (an emergency stop in the middle of a block)."""
+        self._n = max(0, min(self._n, int(n)))
+
+    def __len__(self) -> int:
+        return self._n
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.joint_names)
+
+    @property
+    def t(self) -> np.ndarray:
+        return self._t[: self._n]
+
+    @property
+    def pos(self) -> np.ndarray:
+        return self._pos[: self._n]
+
+    @property
+    def vel(self) -> np.ndarray:
+        return self._vel[: self._n]
+
+    @property
+    def acc(self) -> np.ndarray:
+        return self._acc[: self._n]
+
+    @property
+    def hand(self) -> np.ndarray:
+        return self._hand[: self._n]
+
+    @property
+    def traced(self) -> np.ndarray:
+        return self._traced[: self._n]
+
+    @property
+    def ink(self) -> np.ndarray:
+        """Samples where the pen touched the paper while the trace was on (all False without paper)."""
+        if self.paper is None or self._n == 0:
+            return np.zeros(self._n, dtype=bool)
+        return self.traced & self.paper.contact(self.hand)
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1]) if self._n else 0.0

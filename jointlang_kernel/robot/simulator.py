@@ -1,0 +1,128 @@
+"""The simulation engine: the paper's Steps 2-6 at ticks t_k = k·dt.
+
+At tick k, for every joint at once (numpy over joints):
+
+    dv = the controller's desired velocity at t_k
+    a  = (dv - v) / dt, clamped to [-max_accel, +max_accel]
+    pv = v;  v = v + a·dt;  p = p + (v + pv)/2·dt
+
+then the limit switches: a joint with p < min or p > max trips the run at that tick.
+A block of ticks is simulated at once: desired velocities come from the
+controller for the whole block, the velocity recurrence runs tick by tick, the
+positions are the running (sequential) sum of the trapezoids, and the first
+tick that trips a switch or meets an end rule cuts the block there.
+Tick times are always ``k * dt`` from the integer k, never a running sum.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from jointlang_kernel.robot.arm import Arm
+from jointlang_kernel.robot.controller import EPS, Controller
+
+#: A run stops with an error once it reaches this much simulated time without ending.
+MAX_RUN_SECONDS = 7200.0
+
+
+def first_tick_at_or_after(time: float, dt: float) -> int:
+    """The smallest k >= 0 with k·dt >= time - 1e-9 (exactly as the end rules compare)."""
+    target = time - EPS
+    k = max(0, math.ceil(target / dt))
+    while k > 0 and (k - 1) * dt >= target:
+        k -= 1
+    while k * dt < target:
+        k += 1
+    return k
+
+
+def ticks_for(seconds: float, dt: float) -> int:
+    """Whole ticks in a wait of ``seconds``: ceil(seconds/dt) with a 1e-9 tolerance (0.3 s -> 3 at dt 0.1)."""
+    return first_tick_at_or_after(seconds, dt)
+
+
+@dataclass
+class Block:
+    """Ticks k0+1 .. k0+m of a run: times, states, and why it ended early (if it did)."""
+
+    k: np.ndarray          # (m,) tick numbers
+    t: np.ndarray          # (m,) k·dt
+    pos: np.ndarray        # (m, n)
+    vel: np.ndarray        # (m, n)
+    acc: np.ndarray        # (m, n)
+    reason: str | None     # None, "limit", "stopped" (StopTimerAt), "done" (queues used up, at rest)
+    tripped: int | None = None   # 0-based joint index that tripped, for "limit"
+
+
+class Simulator:
+    """The physics of an arm: acceleration-limited velocity following and limit switches."""
+
+    def __init__(self, arm: Arm) -> None:
+        self.dt = float(arm.dt)
+        self.lower = arm.lower()
+        self.upper = arm.upper()
+        self.max_accel = arm.max_accel()
+        self.max_ticks = first_tick_at_or_after(MAX_RUN_SECONDS, self.dt)
+
+    def advance(
+        self,
+        p: np.ndarray,
+        v: np.ndarray,
+        k0: int,
+        controller: Controller,
+        count: int,
+        *,
+        stop_k: int | None = None,
+        done_k: int | None = None,
+    ) -> Block:
+        """Simulate up to ``count`` ticks after tick ``k0``.
+
+        The block ends early at a limit trip, at tick ``stop_k`` (StopTimerAt), or at the
+        first tick >= ``done_k`` where every |v| <= 1e-9 (queues used up); ``None`` disables a rule.
+        """
+        with np.errstate(all="ignore"):  # a runaway polynomial trips a switch instead of warning
+            return self._advance(p, v, k0, controller, count, stop_k, done_k)
+
+    def _advance(self, p, v, k0, controller, count, stop_k, done_k) -> Block:
+        dt = self.dt
+        n = p.shape[0]
+        k = np.arange(k0 + 1, k0 + count + 1)
+        t = k * dt
+        dv = controller.desired(t)
+        acc = np.empty((count, n))
+        vel = np.empty((count, n))
+        amax, amin = self.max_accel, -self.max_accel
+        vcur = np.array(v, dtype=float)
+        a = np.empty(n)
+        for i in range(count):
+            np.subtract(dv[i], vcur, out=a)
+            np.divide(a, dt, out=a)
+            np.minimum(a, amax, out=a)
+            np.maximum(a, amin, out=a)
+            acc[i] = a
+            row = vel[i]
+            np.multiply(a, dt, out=row)
+            np.add(vcur, row, out=row)
+            vcur = row
+        prev = np.vstack([np.asarray(v, dtype=float)[None, :], vel[:-1]])
+        steps = (vel + prev) / 2 * dt
+        pos = np.cumsum(np.vstack([np.asarray(p, dtype=float)[None, :], steps]), axis=0)[1:]
+
+        end, reason, tripped = count, None, None
+        outside = (pos < self.lower) | (pos > self.upper) | ~np.isfinite(pos)
+        rows = np.flatnonzero(outside.any(axis=1))
+        if rows.size:
+            end, reason = int(rows[0]) + 1, "limit"
+            tripped = int(np.flatnonzero(outside[rows[0]])[0])
+        if stop_k is not None and k0 < stop_k <= k0 + end and (reason is None or stop_k - k0 < end):
+            end, reason, tripped = stop_k - k0, "stopped", None
+        if done_k is not None:
+            at_rest = np.abs(vel[:end]).max(axis=1) <= EPS
+            at_rest &= k[:end] >= done_k
+            hits = np.flatnonzero(at_rest)
+            if hits.size and (reason is None or hits[0] + 1 < end):
+                end, reason, tripped = int(hits[0]) + 1, "done", None
+        return Block(k[:end], t[:end], pos[:end], vel[:end], acc[:end], reason, tripped)

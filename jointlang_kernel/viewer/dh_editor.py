@@ -1,0 +1,261 @@
+"""``%dh``: the table of DH parameters, ranges and accelerations (the paper's Figure 3).
+
+Every cell is editable.  Apply validates the table, marks the cells that are
+wrong (red, with the reason beside the table) and, when all is well, loads the
+edited arm into the session -- the robot's observers, the live views among
+them, rebuild the arm.  Save writes the arm as TOML into the working
+directory.  Mistakes are marked in the table; they never raise a traceback.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import ipywidgets as W
+
+from ..errors import JointLangError
+from ..robot.models import arm_from_dict, arm_to_toml
+
+COLUMNS = [
+    ("name", "name", "110px"),
+    ("type", "type", "100px"),
+    ("theta", "\u03b8 (deg)", "64px"),
+    ("d", "d", "64px"),
+    ("a", "a", "64px"),
+    ("alpha", "\u03b1 (deg)", "64px"),
+    ("min", "min", "64px"),
+    ("max", "max", "64px"),
+    ("max_accel", "max accel", "70px"),
+    ("home", "home", "64px"),
+]
+NUMERIC = ("theta", "d", "a", "alpha", "min", "max", "max_accel", "home")
+BAD_CLASS = "jointlang-bad-cell"
+STYLE = f"""<style>
+.{BAD_CLASS} input, .{BAD_CLASS} select {{ background: #ffe3e3 !important; border-color: #d32f2f !important; }}
+.jointlang-dh-head {{ font-weight: 600; font-size: 12px; color: #333; }}
+</style>"""
+
+
+def _text(x: float) -> str:
+    return repr(float(x)) if not float(x).is_integer() else f"{float(x):.1f}"
+
+
+@dataclass
+class TableCheck:
+    """The outcome of reading the table: the arm data, or the bad cells and why."""
+
+    data: dict | None
+    bad: dict[tuple[int, str], str] = field(default_factory=dict)
+
+
+def read_table(rows: list[dict[str, str]], base: dict) -> TableCheck:
+    """Turn the table's text cells into an arm table for ``arm_from_dict``, marking bad cells."""
+    bad: dict[tuple[int, str], str] = {}
+    joints = []
+    for i, row in enumerate(rows):
+        values: dict[str, float] = {}
+        for key in NUMERIC:
+            text = row[key].strip()
+            try:
+                value = float(text)
+            except ValueError:
+                bad[(i, key)] = f"joint {i + 1}: '{text}' is not a number"
+                continue
+            if not math.isfinite(value):
+                bad[(i, key)] = f"joint {i + 1}: {key} must be finite"
+                continue
+            values[key] = value
+        if not row["name"].strip():
+            bad[(i, "name")] = f"joint {i + 1}: the name is empty"
+        if "min" in values and "max" in values and values["min"] > values["max"]:
+            bad[(i, "min")] = bad[(i, "max")] = f"joint {i + 1}: min is greater than max"
+        if "max_accel" in values and not values["max_accel"] > 0:
+            bad[(i, "max_accel")] = f"joint {i + 1}: max accel must be positive"
+        if {"min", "max", "home"} <= values.keys() and not values["min"] <= values["home"] <= values["max"]:
+            bad[(i, "home")] = f"joint {i + 1}: home is outside [min, max]"
+        if bad:
+            continue
+        joints.append({
+            "name": row["name"].strip(), "type": row["type"],
+            "theta": values["theta"], "d": values["d"], "a": values["a"], "alpha": values["alpha"],
+            "range": [values["min"], values["max"]], "max_accel": values["max_accel"], "home": values["home"],
+        })
+    if bad:
+        return TableCheck(None, bad)
+    data = dict(base)
+    data["joints"] = joints
+    return TableCheck(data)
+
+
+_JOINT_RE = re.compile(r"joint (\d+)")
+_FIELD_RE = re.compile(r"field '(\w+)'(?: (min|max))?")
+
+
+def cells_of_error(message: str) -> list[tuple[int, str]]:
+    """The table cells an ``ArmModelError`` message is about (``joint 2 ...: field 'range' max``)."""
+    joint = _JOINT_RE.search(message)
+    if not joint:
+        return []
+    i = int(joint.group(1)) - 1
+    found = _FIELD_RE.search(message)
+    if not found:
+        return [(i, "name")]
+    name, part = found.group(1), found.group(2)
+    if name == "range":
+        return [(i, part)] if part else [(i, "min"), (i, "max")]
+    return [(i, name)] if name in {c[0] for c in COLUMNS} else [(i, "name")]
+
+
+class DHEditor:
+    """The widgets of one ``%dh`` table."""
+
+    def __init__(self, session) -> None:
+        self.session = session
+        self.status = W.HTML("")
+        self.apply_button = W.Button(description="Apply", icon="check", button_style="primary",
+                                     tooltip="rebuild the arm (and its views) from the table")
+        self.save_button = W.Button(description="Save", icon="save", tooltip="write the arm as TOML into the working directory")
+        self.revert_button = W.Button(description="Revert", icon="undo", tooltip="show the current arm again")
+        self.file_name = W.Text(description="file", layout=W.Layout(width="260px"))
+        self.arm_name = W.Text(description="arm name", layout=W.Layout(width="260px"))
+        self.grid = W.GridBox(layout=W.Layout(grid_template_columns=" ".join(c[2] for c in COLUMNS), grid_gap="2px 4px"))
+        self.cells: list[dict[str, W.Widget]] = []
+        self.apply_button.on_click(lambda _b: self._safely(self.apply))
+        self.save_button.on_click(lambda _b: self._safely(self.save))
+        self.revert_button.on_click(lambda _b: self._safely(self.load_from_arm))
+        self.root = W.VBox([
+            W.HTML(STYLE),
+            W.HBox([self.arm_name, self.file_name]),
+            self.grid,
+            W.HBox([self.apply_button, self.save_button, self.revert_button]),
+            self.status,
+        ])
+        self.root.add_class("jointlang-dh-editor")
+        self.load_from_arm()
+
+    # -- table <-> arm ----------------------------------------------------------------
+    def load_from_arm(self) -> None:
+        arm = self.session.robot.arm
+        self.arm_name.value = arm.name
+        self.file_name.value = f"{arm.name}.toml"
+        header = [W.HTML(f"<span class='jointlang-dh-head'>{html.escape(label)}</span>") for _k, label, _w in COLUMNS]
+        self.cells = []
+        for j in arm.joints:
+            row: dict[str, W.Widget] = {
+                "name": W.Text(j.name),
+                "type": W.Dropdown(options=["revolute", "prismatic"], value=j.type),
+                "theta": W.Text(_text(j.theta)), "d": W.Text(_text(j.d)), "a": W.Text(_text(j.a)),
+                "alpha": W.Text(_text(j.alpha)), "min": W.Text(_text(j.range[0])), "max": W.Text(_text(j.range[1])),
+                "max_accel": W.Text(_text(j.max_accel)), "home": W.Text(_text(j.home)),
+            }
+            for widget in row.values():
+                widget.layout = W.Layout(width="auto")
+            self.cells.append(row)
+        self.grid.children = tuple(header + [row[key] for row in self.cells for key, _l, _w in COLUMNS])
+        self.mark({})
+
+    def rows(self) -> list[dict[str, str]]:
+        return [{key: str(widget.value) for key, widget in row.items()} for row in self.cells]
+
+    def base(self) -> dict:
+        """The arm's fields that the table does not show (unit, dt, description, paper)."""
+        arm = self.session.robot.arm
+        data = {"name": self.arm_name.value.strip() or arm.name, "length_unit": arm.length_unit, "dt": arm.dt}
+        if arm.description:
+            data["description"] = arm.description
+        if arm.paper is not None:
+            p = arm.paper
+            data["paper"] = {
+                "origin": [float(x) for x in p.origin], "normal": [float(x) for x in p.normal],
+                "u": [float(x) for x in p.u], "extent": [float(x) for x in p.extent], "tolerance": float(p.tolerance),
+            }
+        return data
+
+    def mark(self, bad: dict[tuple[int, str], str]) -> None:
+        """Colour the bad cells and list the reasons under the table."""
+        for i, row in enumerate(self.cells):
+            for key, widget in row.items():
+                if (i, key) in bad:
+                    widget.add_class(BAD_CLASS)
+                    widget.tooltip = bad[(i, key)]
+                else:
+                    widget.remove_class(BAD_CLASS)
+                    widget.tooltip = None
+        if bad:
+            reasons = sorted(set(bad.values()))
+            self.status.value = "<div style='color:#b00020'>" + "<br>".join(html.escape(r) for r in reasons) + "</div>"
+        else:
+            self.status.value = ""
+
+    def edited_arm(self):
+        """The arm the table describes, or None after marking what is wrong."""
+        check = read_table(self.rows(), self.base())
+        if check.data is None:
+            self.mark(check.bad)
+            return None
+        try:
+            arm = arm_from_dict(check.data, filename="%dh")
+        except JointLangError as err:
+            cells = cells_of_error(err.message)
+            self.mark({cell: err.message for cell in cells} if cells else {})
+            if not cells:
+                self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}</div>"
+            return None
+        self.mark({})
+        return arm
+
+    # -- buttons ----------------------------------------------------------------------
+    def apply(self) -> None:
+        arm = self.edited_arm()
+        if arm is None:
+            return
+        set_arm(self.session, arm)
+        self.status.value = f"<div style='color:#1b5e20'>applied: '{html.escape(arm.name)}' rebuilt</div>"
+
+    def save(self) -> Path | None:
+        arm = self.edited_arm()
+        if arm is None:
+            return None
+        name = self.file_name.value.strip() or f"{arm.name}.toml"
+        if "/" in name or "\\" in name or name in (".", ".."):
+            self.status.value = "<div style='color:#b00020'>give a plain file name like 'my_arm.toml'</div>"
+            return None
+        if not name.endswith(".toml"):
+            name += ".toml"
+        workdir = Path(getattr(self.session, "workdir", None) or Path.cwd())
+        target = workdir / name
+        try:
+            target.write_text(arm_to_toml(arm), encoding="utf-8")
+        except OSError as err:
+            self.status.value = f"<div style='color:#b00020'>could not write '{html.escape(str(target))}': {html.escape(err.strerror or str(err))}</div>"
+            return None
+        self.status.value = (f"<div style='color:#1b5e20'>saved {html.escape(name)}; load it with "
+                             f"<code>%arm {html.escape(name)}</code></div>")
+        return target
+
+    def _safely(self, action) -> None:
+        try:
+            action()
+        except JointLangError as err:
+            hint = f"<br><i>hint: {html.escape(err.hint)}</i>" if err.hint else ""
+            self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}{hint}</div>"
+        except Exception as exc:  # a bug in the package; still no traceback for the student
+            self.status.value = (f"<div style='color:#b00020'>internal error: {html.escape(type(exc).__name__)}: "
+                                 f"{html.escape(str(exc))} (a bug in JointLang, not in your arm)</div>")
+
+
+def set_arm(session, arm) -> None:
+    """Load an edited ``Arm`` object into the session (its observers rebuild)."""
+    load = getattr(session, "load_arm", None) or session.robot.load_arm
+    load(arm)
+
+
+def dh_editor(session) -> W.Box:
+    """The ``%dh`` editor for ``session``."""
+    editor = DHEditor(session)
+    editor.root.editor = editor
+    return editor.root

@@ -1,0 +1,200 @@
+"""``%export html FILE``: one self-contained HTML page that replays the last run offline.
+
+The page inlines meshcat's viewer bundle, the scene (the same packed commands
+the live view receives), the run as a meshcat animation of the frame transforms
+(trace dots appear as the hand passes them) and a small player with play/pause
+and a scrubber.  Nothing is fetched when it is opened: no kernel, no server, no
+CDN -- an instructor can publish it as a lecture demo.  The file depends only
+on the arm and the recording (uuids are derived from object paths), so
+exporting the same run twice writes the same bytes.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+import numpy as np
+import umsgpack
+from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_quaternion
+
+from ..errors import JointLangError
+from ..resources import widgets_dir
+from .scene import ArmScene, SceneOptions, frame_path
+from .trace import TraceLayer, dot_mask
+from .widget import meshcat_bundle
+from .window import MeshcatWindow
+
+MAX_KEYFRAMES = 4000
+MAX_TRACE_CHUNKS = 300  # each dot appears on its own up to this many samples, then in groups
+
+
+class _Animation:
+    """A ``set_animation`` command built from clips keyed by absolute path."""
+
+    def __init__(self, clips: dict[str, AnimationClip]) -> None:
+        self.clips = clips
+
+    def lower(self) -> dict:
+        return {
+            "type": "set_animation",
+            "animations": [{"path": p, "clip": c.lower()} for p, c in self.clips.items()],
+            "options": {"play": False, "repetitions": 1},
+            "path": "",
+        }
+
+
+def _samples(recording) -> np.ndarray:
+    """Indices of the samples that become keyframes (all of them, thinned for very long runs)."""
+    n = len(recording)
+    if n <= MAX_KEYFRAMES:
+        return np.arange(n)
+    return np.unique(np.linspace(0, n - 1, MAX_KEYFRAMES).round().astype(int))
+
+
+def scene_commands(arm, recording, *, axes: bool = False) -> tuple[list[bytes], bytes | None, float, float]:
+    """(packed scene commands, packed animation or None, duration, dt) for the page."""
+    scene = ArmScene(arm, SceneOptions(axes=axes))
+    window = MeshcatWindow()
+    packed: list[bytes] = []
+    window.sink = packed.extend
+    for command in scene.commands():
+        window.send(command)
+    if recording is None or len(recording) == 0:
+        for command in scene.pose_commands(arm.home()):
+            window.send(command)
+        return packed, None, 0.0, arm.dt
+    for command in scene.pose_commands(recording.pos[0]):
+        window.send(command)
+
+    dt = float(recording.dt)
+    fps = 1.0 / dt
+    t0 = float(recording.t[0])
+    keys = _samples(recording)
+    frames = arm.frames_batch(recording.pos[keys])
+    clips: dict[str, AnimationClip] = {}
+    for i in range(1, arm.n + 1):
+        clip = AnimationClip(fps=fps)
+        position = AnimationTrack("position", "vector3")
+        quaternion = AnimationTrack("quaternion", "quaternion")
+        for k, m in zip(keys, frames[:, i]):
+            frame = (float(recording.t[k]) - t0) * fps
+            position.frames.append(frame)
+            position.values.append([float(x) for x in js_position(m)])
+            quaternion.frames.append(frame)
+            quaternion.values.append([float(x) for x in js_quaternion(m)])
+        clip.tracks = {"position": position, "quaternion": quaternion}
+        clips[frame_path(i)] = clip
+
+    end = (float(recording.t[-1]) - t0) * fps
+    trace = TraceLayer(scene)
+    chunk = max(1, -(-len(recording) // MAX_TRACE_CHUNKS))
+    for start in range(0, len(recording), chunk):
+        stop = min(start + chunk, len(recording))
+        mask = dot_mask(recording, start, stop)
+        if not mask.any():
+            continue
+        commands = trace.chunk_commands(recording.hand[start:stop][mask])
+        for command in commands:
+            window.send(command)
+            first = start + int(np.flatnonzero(mask)[0])
+            appear = (float(recording.t[first]) - t0) * fps
+            clip = AnimationClip(fps=fps)
+            visible = AnimationTrack("visible", "boolean")
+            # every clip spans the whole run, so all of them end (and clamp) together
+            if appear > 0:
+                visible.frames, visible.values = [0.0, appear, max(end, appear)], [False, True, True]
+            else:
+                visible.frames, visible.values = [0.0, max(end, 1e-9)], [True, True]
+            clip.tracks = {"visible": visible}
+            clips[command.path] = clip
+
+    animation = umsgpack.packb(_Animation(clips).lower())
+    return packed, animation, float(recording.t[-1]) - t0, dt
+
+
+def page(arm, recording, *, axes: bool = False) -> str:
+    """The HTML text of the replay page."""
+    commands, animation, duration, dt = scene_commands(arm, recording, axes=axes)
+    data = {
+        "arm": arm.name,
+        "dt": dt,
+        "duration": duration,
+        "commands": [base64.b64encode(c).decode("ascii") for c in commands],
+        "animation": base64.b64encode(animation).decode("ascii") if animation else None,
+    }
+    payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    bundle = meshcat_bundle().decode("utf-8")
+    player = (widgets_dir() / "player.js").read_text(encoding="utf-8")
+    title = f"JointLang replay: {arm.name}"
+    if recording is not None and len(recording):
+        caption = f"{arm.name}: {duration:.2f} s, {len(recording)} samples"
+    else:
+        caption = f"{arm.name}: no run recorded yet (the arm at home)"
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="generator" content="JointLang">
+<title>{html.escape(title)}</title>
+<style>
+  html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; background: #10142a; color: #eee; }}
+  #jointlang-bar {{ display: flex; gap: 12px; align-items: center; padding: 8px 12px; background: #1d2340; }}
+  #jointlang-bar button {{ min-width: 5em; }}
+  #jointlang-scrub {{ flex: 1; }}
+  #jointlang-box {{ position: relative; height: calc(100% - 44px); }}
+  #jointlang-pane {{ width: 100%; height: 100%; overflow: hidden; }}
+</style>
+</head>
+<body>
+<div id="jointlang-bar">
+  <button id="jointlang-play" type="button">Play</button>
+  <input id="jointlang-scrub" type="range" min="0" max="0" step="0.01" value="0" aria-label="time">
+  <span id="jointlang-time">t = 0.00 s</span>
+  <span id="jointlang-caption">{html.escape(caption)}</span>
+</div>
+<div id="jointlang-box"><div id="jointlang-pane"></div></div>
+<script>
+{bundle}
+</script>
+<script type="application/json" id="jointlang-data">{payload}</script>
+<script>
+{player}
+</script>
+</body>
+</html>
+"""
+
+
+def export_html(session, path) -> Path:
+    """Write the replay page of the session's last run to ``path`` (relative to its working directory)."""
+    target = Path(path).expanduser()
+    if not target.is_absolute():
+        workdir = getattr(session, "workdir", None)
+        target = Path(workdir or Path.cwd()) / target
+    if target.suffix.lower() not in (".html", ".htm"):
+        raise JointLangError(
+            f"'{path}' does not end in .html",
+            hint="name the page like 'demo.html'",
+        )
+    robot = session.robot
+    recording = getattr(robot, "recording", None)
+    if recording is not None and len(recording) and (
+        recording.arm_name != robot.arm.name or recording.n_joints != robot.arm.n
+    ):
+        raise JointLangError(
+            f"the last run was recorded with the arm '{recording.arm_name}', not '{robot.arm.name}'",
+            hint="run the program again on this arm, then export",
+        )
+    text = page(robot.arm, recording, axes=False)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise JointLangError(
+            f"could not write '{target}': {err.strerror or err}",
+            hint="check that the folder exists and is writable",
+        ) from None
+    return target

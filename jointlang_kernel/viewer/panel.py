@@ -1,0 +1,279 @@
+"""``%view``: the 3D arm beside its controls (the paper's Figure 4).
+
+One slider per joint bounded by its range (disabled during a run, moving the
+arm when dragged), Home and Reset, trace on/off, frame axes, the %speed factor,
+a readout of the joint values and the hand position, and -- after a run -- a
+replay slider with a play button to scrub through the recorded motion.
+Everything a student can do wrong here ends as a one-line message in the
+panel, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import weakref
+from typing import Callable
+
+import ipywidgets as W
+import numpy as np
+
+from ..errors import JointLangError
+from .view import WidgetView
+from .widget import ArmViewWidget
+
+SPEEDS: list[tuple[str, float | None]] = [
+    ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
+]
+LIVE_PANELS_PER_SESSION = 3
+
+_panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.2f}".rstrip("0").rstrip(".") if abs(x) < 1e6 else f"{x:.4g}"
+
+
+def guarded(status: W.HTML):
+    """Wrap a widget callback so a student's mistake shows in ``status`` instead of a traceback."""
+
+    def wrap(func: Callable) -> Callable:
+        def run(*args, **kwargs):
+            try:
+                status.value = ""
+                return func(*args, **kwargs)
+            except JointLangError as err:
+                status.value = _message_html(err.message, err.hint)
+            except Exception as exc:  # a bug in the package; still no traceback for the student
+                status.value = _message_html(f"internal error: {type(exc).__name__}: {exc}",
+                                             "this is a bug in JointLang, not in your code")
+        return run
+
+    return wrap
+
+
+def _message_html(message: str, hint: str | None) -> str:
+    import html
+
+    text = f"<b>{html.escape(message)}</b>"
+    if hint:
+        text += f"<br><i>hint: {html.escape(hint)}</i>"
+    return f"<div class='jointlang-panel-error' style='color:#b00020'>{text}</div>"
+
+
+class ViewPanel:
+    """The widgets of one ``%view`` and the robot observer that keeps them in step."""
+
+    def __init__(self, session, *, speed: float | None = 1.0,
+                 on_speed: Callable[[float | None], None] | None = None, height: int = 440) -> None:
+        self.session = session
+        self.robot = session.robot
+        self.on_speed = on_speed
+        self.widget = ArmViewWidget(height=height)
+        self.view = WidgetView(self.robot, self.widget)
+        self.status = W.HTML("")
+        self._guard = guarded(self.status)
+        self._syncing = False
+        self.sliders: list[W.FloatSlider] = []
+        self.joint_box = W.VBox()
+        self.title = W.HTML()
+        self.readout = W.HTML()
+        self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
+        self.reset_button = W.Button(description="Reset", icon="refresh",
+                                     tooltip="home, clear the trace and the limit message")
+        self.trace_box = W.Checkbox(value=bool(getattr(self.robot, "trace", False)), description="trace",
+                                    indent=False)
+        self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
+        labels = [label for label, _ in SPEEDS]
+        current = next((label for label, value in SPEEDS if value == speed), "1x (real time)")
+        self.speed = W.Dropdown(options=labels, value=current, description="speed",
+                                layout=W.Layout(width="220px"))
+        self.replay = W.IntSlider(value=0, min=0, max=0, description="replay", disabled=True,
+                                  continuous_update=True, readout=False, layout=W.Layout(width="95%"))
+        self.replay_play = W.Play(value=0, min=0, max=0, interval=100, disabled=True, show_repeat=False)
+        W.jslink((self.replay_play, "value"), (self.replay, "value"))
+        self.replay_label = W.HTML("<i>replay: run a program first</i>")
+
+        self.home_button.on_click(self._guard(lambda _b: self._home()))
+        self.reset_button.on_click(self._guard(lambda _b: self._reset()))
+        self.trace_box.observe(self._guard(self._trace_toggled), names="value")
+        self.axes_box.observe(self._guard(lambda ch: self.view.set_axes(ch["new"])), names="value")
+        self.speed.observe(self._guard(self._speed_changed), names="value")
+        self.replay.observe(self._guard(self._replay_moved), names="value")
+
+        controls = W.VBox(
+            [
+                self.title,
+                self.joint_box,
+                W.HBox([self.home_button, self.reset_button]),
+                W.HBox([self.trace_box, self.axes_box]),
+                self.speed,
+                self.readout,
+                self.replay_label,
+                W.HBox([self.replay_play, self.replay], layout=W.Layout(width="100%")),
+                self.status,
+            ],
+            layout=W.Layout(width="36%", min_width="280px", padding="0 0 0 10px"),
+        )
+        self.widget.layout = W.Layout(width="64%")
+        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start"))
+        self.root.add_class("jointlang-view-panel")
+        self._build_sliders()
+        self._update_readout(self.robot.q)
+        self._update_replay()
+        add = getattr(session, "add_view", None)
+        for observer in (self.view, self):
+            if add is not None:
+                add(observer)
+            else:
+                self.robot.observers.append(observer)
+
+    # -- building ---------------------------------------------------------------------
+    def _build_sliders(self) -> None:
+        arm = self.robot.arm
+        self.title.value = f"<b>{arm.name}</b> &nbsp; <span style='color:#666'>{len(arm.joints)} joints</span>"
+        sliders = []
+        for i, (joint, value) in enumerate(zip(arm.joints, self.robot.q)):
+            lo, hi = float(joint.range[0]), float(joint.range[1])
+            unit = joint.unit(arm.length_unit) if hasattr(joint, "unit") else ("deg" if joint.type == "revolute" else arm.length_unit)
+            step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
+            slider = W.FloatSlider(
+                value=float(min(max(value, lo), hi)), min=lo, max=hi, step=step,
+                description=f"{i + 1} {joint.name}", readout_format=".1f",
+                continuous_update=True, style={"description_width": "90px"}, layout=W.Layout(width="100%"),
+                tooltip=f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]",
+            )
+            slider.add_class("jointlang-joint-slider")
+            slider.observe(self._guard(self._slider_moved), names="value")
+            sliders.append(slider)
+        self.sliders = sliders
+        self.joint_box.children = tuple(sliders)
+
+    def _update_readout(self, q) -> None:
+        arm = self.robot.arm
+        hand = arm.hand(q)
+        rows = "".join(
+            f"<tr><td>{i + 1}</td><td>{j.name}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
+            f"<td>{'deg' if j.type == 'revolute' else arm.length_unit}</td></tr>"
+            for i, (j, v) in enumerate(zip(arm.joints, q))
+        )
+        self.readout.value = (
+            "<table class='jointlang-readout' style='font-family:monospace;font-size:12px'>"
+            f"{rows}</table>"
+            f"<div style='font-family:monospace;font-size:12px'>hand = ({', '.join(_fmt(float(c)) for c in hand)})"
+            f" {arm.length_unit}</div>"
+        )
+
+    def _update_replay(self) -> None:
+        rec = getattr(self.robot, "recording", None)
+        n = len(rec) if rec is not None else 0
+        usable = n > 1 and getattr(rec, "n_joints", len(self.robot.arm.joints)) == len(self.robot.arm.joints)
+        with self._hold():
+            self.replay.max = max(n - 1, 0)
+            self.replay_play.max = max(n - 1, 0)
+            self.replay.value = max(n - 1, 0)
+            self.replay_play.value = max(n - 1, 0)
+        self.replay.disabled = not usable
+        self.replay_play.disabled = not usable
+        if usable:
+            self.replay_play.interval = max(10, int(round(1000 * float(rec.dt))))
+            self.replay_label.value = f"replay: last run, {rec.duration:.2f} s"
+        else:
+            self.replay_label.value = "<i>replay: run a program first</i>"
+
+    def _hold(self):
+        panel = self
+
+        class Hold:
+            def __enter__(self):
+                panel._syncing = True
+
+            def __exit__(self, *exc):
+                panel._syncing = False
+
+        return Hold()
+
+    def _set_sliders(self, q) -> None:
+        with self._hold():
+            for slider, value in zip(self.sliders, q):
+                slider.value = float(min(max(value, slider.min), slider.max))
+
+    # -- widget callbacks -------------------------------------------------------------
+    def _slider_moved(self, change) -> None:
+        if self._syncing:
+            return
+        q = [float(s.value) for s in self.sliders]
+        self.robot.set_pose(q)
+
+    def _home(self) -> None:
+        self.robot.set_pose(list(self.robot.arm.home()))
+
+    def _reset(self) -> None:
+        self.robot.set_pose(list(self.robot.arm.home()))
+        self.view.clear_trace()
+        self.view.set_overlay("")
+
+    def _trace_toggled(self, change) -> None:
+        if self._syncing:
+            return
+        self.robot.set_trace(bool(change["new"]))
+
+    def _speed_changed(self, change) -> None:
+        value = dict(SPEEDS)[change["new"]]
+        if self.on_speed is not None:
+            self.on_speed(value)
+        else:
+            self.robot.pace = None if value is None else 1.0 / value
+
+    def _replay_moved(self, change) -> None:
+        if self._syncing or self.view.running:
+            return
+        self.view.show_sample(int(change["new"]))
+
+    # -- robot observer ---------------------------------------------------------------
+    def arm_changed(self, robot) -> None:
+        self._build_sliders()
+        self._update_readout(robot.q)
+        self._update_replay()
+
+    def pose_changed(self, robot) -> None:
+        self._set_sliders(robot.q)
+        self._update_readout(robot.q)
+
+    def trace_changed(self, robot) -> None:
+        with self._hold():
+            self.trace_box.value = bool(getattr(robot, "trace", self.trace_box.value))
+
+    def run_started(self, robot) -> None:
+        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play):
+            widget.disabled = True
+
+    def run_ended(self, robot) -> None:
+        for widget in (*self.sliders, self.home_button, self.reset_button):
+            widget.disabled = False
+        self._set_sliders(robot.q)
+        self._update_readout(robot.q)
+        self._update_replay()
+
+    def detach(self) -> None:
+        """Stop following the robot (a newer panel took over)."""
+        views = getattr(self.session, "views", None)
+        for observer in (self.view, self):
+            if observer in self.robot.observers:
+                self.robot.observers.remove(observer)
+            if isinstance(views, list) and observer in views:
+                views.remove(observer)
+        self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
+        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
+                       self.trace_box, self.axes_box, self.speed):
+            widget.disabled = True
+
+
+def view_panel(session, *, speed: float | None = 1.0,
+               on_speed: Callable[[float | None], None] | None = None) -> W.Box:
+    """The ``%view`` panel for ``session``; ``on_speed(factor|None)`` receives the speed control's changes."""
+    panel = ViewPanel(session, speed=speed, on_speed=on_speed)
+    live = _panels.setdefault(session.robot, [])
+    live.append(panel)
+    while len(live) > LIVE_PANELS_PER_SESSION:
+        live.pop(0).detach()
+    panel.root.panel = panel  # reachable from the returned widget (tests, the kernel)
+    return panel.root

@@ -1,0 +1,279 @@
+"""The 3D scene of an arm, built from its DH model with meshcat's ordinary API.
+
+Layout (every path under :data:`ROOT`, whose transform scales the arm's length
+unit so the whole arm fits in about one meshcat unit):
+
+* ``frame{i}`` -- one node per DH frame (``frame0`` is the base frame); its
+  transform is exactly ``arm.frames(q)[i]``, so a pose update is ``n`` transforms
+  and nothing else.
+* ``base`` -- a pedestal under the base frame; ``floor`` hints where the arm stands.
+* ``frame{i-1}/joint{i}`` -- joint *i* on its axis (the z axis of frame i-1): a
+  cylinder for a revolute joint, a sleeve box for a prismatic one.
+* ``frame{i}/link{i}/a`` and ``.../d`` -- the link solid from frame i-1 to frame i
+  along the DH common normal (``a``) and the previous z axis (``d``).  Both are
+  rigid in frame i, so they move only through ``frame{i}``'s transform.
+* ``frame{i}/ram{i}`` -- the sliding box of a prismatic joint, also rigid in frame i.
+* ``frame{n}/hand`` -- the hand marker; ``frame{i}/axes`` -- optional frame axes.
+* ``paper`` -- the sheet of the pen arm, in the base frame.
+* ``trace`` -- trace dots (see :mod:`.trace`).
+"""
+
+from __future__ import annotations
+
+import uuid
+from dataclasses import dataclass
+
+import numpy as np
+import umsgpack
+from meshcat import geometry as g
+
+ROOT = "/meshcat/jointlang"
+
+_NAMESPACE = uuid.UUID("5b1c1f0e-6f3a-4d1e-9c53-2f6a8d4f7a10")
+
+LINK_COLORS = (0xF28C28, 0xE0662A, 0xF2B134, 0xD9542B, 0xF0A04B, 0xC9482A)
+JOINT_COLOR = 0x3A3F4B
+SLEEVE_COLOR = 0x7A8290
+BASE_COLOR = 0x5C6370
+HAND_COLOR = 0xD7263D
+PAPER_COLOR = 0xFAFAF5
+
+
+def path_of(*parts: str) -> str:
+    """The meshcat path of a scene node (``path_of("frame1", "link1")``)."""
+    return "/".join((ROOT, *parts))
+
+
+def frame_path(i: int) -> str:
+    return path_of(f"frame{i}")
+
+
+class PackedTransform:
+    """A ``set_transform`` command whose matrix travels as float32 (half of meshcat's float64 list).
+
+    The viewer's msgpack decoder turns extension type 0x17 into a ``Float32Array``,
+    which ``Matrix4.fromArray`` reads like a list (column-major, as meshcat sends).
+    """
+
+    __slots__ = ("path", "matrix")
+
+    def __init__(self, path: str, matrix: np.ndarray) -> None:
+        self.path = path
+        self.matrix = matrix
+
+    def lower(self) -> dict:
+        data = np.asarray(self.matrix, dtype=np.float32).T.tobytes()
+        return {"type": "set_transform", "path": self.path, "matrix": umsgpack.Ext(0x17, data)}
+
+
+class SetProperty:
+    """A ``set_property`` command on an absolute path."""
+
+    __slots__ = ("path", "key", "value")
+
+    def __init__(self, path: str, key: str, value) -> None:
+        self.path, self.key, self.value = path, key, value
+
+    def lower(self) -> dict:
+        return {"type": "set_property", "path": self.path, "property": self.key, "value": self.value}
+
+
+class SetObject:
+    """A ``set_object`` command on an absolute path (objects get uuids derived from the path)."""
+
+    __slots__ = ("path", "object")
+
+    def __init__(self, path: str, obj: g.Object) -> None:
+        self.path, self.object = path, obj
+        obj.uuid = str(uuid.uuid5(_NAMESPACE, path + "#object"))
+        obj.geometry.uuid = str(uuid.uuid5(_NAMESPACE, path + "#geometry"))
+        obj.material.uuid = str(uuid.uuid5(_NAMESPACE, path + "#material"))
+
+    def lower(self) -> dict:
+        return {"type": "set_object", "path": self.path, "object": self.object.lower()}
+
+
+class Delete:
+    __slots__ = ("path",)
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+
+    def lower(self) -> dict:
+        return {"type": "delete", "path": self.path}
+
+
+def translation(p) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = p
+    return m
+
+
+def rot_x(deg: float) -> np.ndarray:
+    r = np.radians(deg)
+    c, s = np.cos(r), np.sin(r)
+    m = np.eye(4)
+    m[1:3, 1:3] = [[c, -s], [s, c]]
+    return m
+
+
+def segment_transform(start, end) -> np.ndarray:
+    """A transform putting a box centred on the origin with its z extent along start->end."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    z = axis / length
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2] = x, y, z
+    m[:3, 3] = (start + end) / 2
+    return m
+
+
+def arm_size(arm) -> float:
+    """A length that the arm's reach does not exceed (the scene's unit of size)."""
+    size = 0.0
+    for j in arm.joints:
+        size += abs(j.a) + abs(j.d)
+        if j.type == "prismatic":
+            size += max(abs(j.range[0]), abs(j.range[1]))
+    if arm.paper is not None:
+        w, h = arm.paper.extent
+        far = np.linalg.norm(np.asarray(arm.paper.origin)) + w + h
+        size = max(size, 0.5 * far)
+    return size if size > 1e-9 else 1.0
+
+
+@dataclass(frozen=True)
+class SceneOptions:
+    """What to draw besides the arm itself."""
+
+    axes: bool = False
+
+
+class ArmScene:
+    """The objects and per-pose transforms of one arm (see the module docstring for the layout)."""
+
+    def __init__(self, arm, options: SceneOptions = SceneOptions()) -> None:
+        self.arm = arm
+        self.options = options
+        self.size = arm_size(arm)
+        self.scale = 1.0 / self.size
+        self.thickness = 0.05 * self.size
+
+    # -- the whole scene -------------------------------------------------------------
+    def commands(self) -> list:
+        """Every command that builds the scene in a fresh viewer (before any pose)."""
+        arm, w = self.arm, self.thickness
+        out: list = [Delete(ROOT)]
+        out.append(PackedTransform(ROOT, np.diag([self.scale] * 3 + [1.0])))
+        out += self._camera()
+        home_frames = arm.frames(arm.home())
+        out.append(PackedTransform(frame_path(0), home_frames[0]))
+        # the pedestal under the base frame
+        base_h = 0.12 * self.size
+        out.append(SetObject(path_of("frame0", "base"), g.Mesh(
+            g.Cylinder(base_h, radius=2.2 * w), g.MeshLambertMaterial(color=BASE_COLOR))))
+        out.append(PackedTransform(path_of("frame0", "base"), translation([0, 0, -base_h / 2 - 1.3 * w]) @ rot_x(90)))
+        for i, joint in enumerate(arm.joints, start=1):
+            out += self._joint(i, joint)
+            out += self._link(i, joint)
+        n = arm.n
+        out.append(SetObject(path_of(f"frame{n}", "hand"), g.Mesh(
+            g.Sphere(0.75 * w), g.MeshLambertMaterial(color=HAND_COLOR))))
+        for i in range(n + 1):
+            out.append(SetObject(path_of(f"frame{i}", "axes"), g.triad(0.22 * self.size)))
+            out.append(SetProperty(path_of(f"frame{i}", "axes"), "visible", bool(self.options.axes)))
+        if arm.paper is not None:
+            out += self._paper(arm.paper)
+        return out
+
+    def _camera(self) -> list:
+        """Look at the arm from the front, above and a little to the side (meshcat's default is far away)."""
+        home = self.arm.frames(self.arm.home())[:, :3, 3] * self.scale
+        target = np.array([0.0, 0.0, float(np.clip(home[:, 2].mean(), -0.5, 0.8))])
+        # meshcat's camera sits under /Cameras/default/rotated, a frame turned so that
+        # its y axis is the world's z: world (x, y, z) is rotated (x, z, -y).
+        eye = np.array([0.25, -0.9, 1.0])
+        eye *= 1.4 / np.linalg.norm(eye)
+        return [
+            PackedTransform("/Cameras/default", translation(target)),
+            SetProperty("/Cameras/default/rotated/<object>", "position", [float(eye[0]), float(eye[2]), float(-eye[1])]),
+            SetProperty("/Axes", "visible", False),
+            PackedTransform("/Grid", translation([0, 0, self._floor()])),
+        ]
+
+    def _floor(self) -> float:
+        lowest = -0.12 * self.size - 1.3 * self.thickness
+        if self.arm.paper is not None:
+            lowest = min(lowest, float(np.asarray(self.arm.paper.origin)[2]) - 0.02 * self.size)
+        return lowest * self.scale
+
+    def _joint(self, i: int, joint) -> list:
+        w = self.thickness
+        node = path_of(f"frame{i-1}", f"joint{i}")
+        if joint.type == "prismatic":
+            lo, hi = joint.d + joint.range[0], joint.d + joint.range[1]
+            length = max(hi - lo, 1e-6 * self.size)
+            m = g.Mesh(g.Box([1.7 * w, 1.7 * w, length]),
+                       g.MeshLambertMaterial(color=SLEEVE_COLOR, opacity=0.45, transparent=True))
+            return [SetObject(node, m), PackedTransform(node, rot_z_deg(joint.theta) @ translation([0, 0, (lo + hi) / 2]))]
+        m = g.Mesh(g.Cylinder(2.6 * w, radius=1.05 * w), g.MeshLambertMaterial(color=JOINT_COLOR))
+        return [SetObject(node, m), PackedTransform(node, rot_x(90))]
+
+    def _link(self, i: int, joint) -> list:
+        """The solid from frame i-1 to frame i, rigid in frame i (see the module docstring)."""
+        w, out = self.thickness, []
+        color = LINK_COLORS[(i - 1) % len(LINK_COLORS)]
+        # in frame i: the end of the common normal is the origin, its start q_pt = (-a, 0, 0),
+        # and frame i-1's origin lies a distance d back along frame i-1's z axis from q_pt.
+        q_pt = np.array([-joint.a, 0.0, 0.0])
+        z_prev = rot_x(-joint.alpha)[:3, 2]
+        if abs(joint.a) > 1e-9:
+            node = path_of(f"frame{i}", f"link{i}", "a")
+            out.append(SetObject(node, g.Mesh(g.Box([w, w, abs(joint.a)]), g.MeshLambertMaterial(color=color))))
+            out.append(PackedTransform(node, segment_transform(q_pt, [0.0, 0.0, 0.0])))
+        if joint.type == "prismatic":
+            lo, hi = joint.range
+            stroke = max(abs(joint.d + hi), abs(joint.d + lo), 1e-6 * self.size)
+            node = path_of(f"frame{i}", f"ram{i}")
+            out.append(SetObject(node, g.Mesh(g.Box([w, w, stroke]), g.MeshLambertMaterial(color=color))))
+            out.append(PackedTransform(node, segment_transform(q_pt, q_pt - stroke * z_prev)))
+        elif abs(joint.d) > 1e-9:
+            node = path_of(f"frame{i}", f"link{i}", "d")
+            out.append(SetObject(node, g.Mesh(g.Box([w, w, abs(joint.d)]), g.MeshLambertMaterial(color=color))))
+            out.append(PackedTransform(node, segment_transform(q_pt - joint.d * z_prev, q_pt)))
+        return out
+
+    def _paper(self, paper) -> list:
+        w, h = paper.extent
+        thick = 0.004 * self.size
+        m = np.eye(4)
+        m[:3, 0], m[:3, 1], m[:3, 2] = paper.u, paper.v, paper.normal
+        centre = np.asarray(paper.origin) + 0.5 * w * np.asarray(paper.u) + 0.5 * h * np.asarray(paper.v)
+        m[:3, 3] = centre - 0.5 * thick * np.asarray(paper.normal)
+        node = path_of("frame0", "paper")
+        return [
+            SetObject(node, g.Mesh(g.Box([w, h, thick]), g.MeshLambertMaterial(color=PAPER_COLOR))),
+            PackedTransform(node, m),
+        ]
+
+    # -- poses ------------------------------------------------------------------------
+    def pose_commands(self, q) -> list[PackedTransform]:
+        """The transforms that put the arm in pose ``q`` (frames 1..n; frame 0 never moves)."""
+        frames = self.arm.frames(q)
+        return [PackedTransform(frame_path(i), frames[i]) for i in range(1, len(frames))]
+
+    def axes_commands(self, visible: bool) -> list[SetProperty]:
+        return [SetProperty(path_of(f"frame{i}", "axes"), "visible", bool(visible)) for i in range(self.arm.n + 1)]
+
+
+def rot_z_deg(deg: float) -> np.ndarray:
+    r = np.radians(deg)
+    c, s = np.cos(r), np.sin(r)
+    m = np.eye(4)
+    m[:2, :2] = [[c, -s], [s, c]]
+    return m

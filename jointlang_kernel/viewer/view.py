@@ -1,0 +1,225 @@
+"""A view of the arm: a robot observer that turns what the robot does into meshcat commands.
+
+The same :class:`ArmView` drives the notebook widget and the headless stand-in
+used in tests; only the window's sink and the overlay differ.  It builds the
+scene when the arm changes, sends transforms only when the pose changes, streams
+live runs frame by frame (see :mod:`.stream`), draws the trace, and shows the
+limit-switch message over the arm until the arm is moved back into its range.
+"""
+
+from __future__ import annotations
+
+import meshcat
+import numpy as np
+import umsgpack
+
+from .scene import ArmScene, SceneOptions
+from .stream import FrameClock, StreamStats
+from .trace import TraceLayer, dot_mask
+from .window import MeshcatWindow
+
+# Trace dots travel at most this often (simulated seconds): a chunk object costs ~700 bytes
+# of meshcat metadata however few dots it holds, so sending one with every frame would
+# quadruple the bytes of a traced run.
+TRACE_FLUSH_INTERVAL = 0.25
+
+
+def decode(packed: bytes) -> dict:
+    """A packed meshcat command as a dict; float32 matrices (ext 0x17) become numpy arrays."""
+
+    def ext(code: int, data: bytes):
+        if code == 0x17:
+            return np.frombuffer(data, dtype=np.float32)
+        if code == 0x16:
+            return np.frombuffer(data, dtype=np.uint32)
+        return umsgpack.Ext(code, data)
+
+    return umsgpack.unpackb(packed, ext_handlers={c: (lambda e, c=c: ext(c, e.data)) for c in (0x16, 0x17)})
+
+
+def in_range(arm, q) -> bool:
+    q = np.asarray(q, dtype=float)
+    return bool(np.all(q >= arm.lower()) and np.all(q <= arm.upper()))
+
+
+class ArmView:
+    """A robot observer drawing the robot's arm through a :class:`MeshcatWindow`."""
+
+    def __init__(self, robot, window: MeshcatWindow, *, axes: bool = False) -> None:
+        self.robot = robot
+        self.window = window
+        self.visualizer = meshcat.Visualizer(window=window)  # for scene additions with meshcat's API
+        self.options = SceneOptions(axes=axes)
+        self.scene = ArmScene(robot.arm, self.options)
+        self.trace = TraceLayer(self.scene)
+        self.overlay_text = ""
+        self.stats = StreamStats()
+        self.last_stats: StreamStats | None = None
+        self._clock: FrameClock | None = None
+        self._dots_sent = 0
+        self._dots_time = 0.0
+        self._running = False
+        self.rebuild()
+
+    # -- drawing ---------------------------------------------------------------------
+    def rebuild(self) -> None:
+        """Build the scene for the robot's current arm and show its current pose."""
+        self.scene = ArmScene(self.robot.arm, self.options)
+        self.trace = TraceLayer(self.scene)
+        self._dots_sent = 0
+        self.window.clear()
+        with self.window.batch():
+            for command in self.scene.commands():
+                self.window.send(command)
+            self._send_pose(self.robot.q)
+
+    def show_pose(self, q) -> None:
+        """Put the drawn arm in pose ``q`` (transforms only)."""
+        with self.window.batch():
+            self._send_pose(q)
+
+    def show_sample(self, k: int) -> None:
+        """Show sample ``k`` of the last recording (replay and scrubbing), not moving the robot."""
+        rec = self.robot.recording
+        if rec is None or len(rec) == 0:
+            return
+        k = int(min(max(k, 0), len(rec) - 1))
+        self.show_pose(rec.pos[k])
+
+    def set_axes(self, visible: bool) -> None:
+        self.options = SceneOptions(axes=bool(visible))
+        self.scene.options = self.options
+        with self.window.batch():
+            for command in self.scene.axes_commands(visible):
+                self.window.send(command)
+
+    def clear_trace(self) -> None:
+        with self.window.batch():
+            for command in self.trace.clear_commands():
+                self.window.send(command)
+
+    def set_overlay(self, text: str) -> None:
+        """Show ``text`` over the arm ('' hides it)."""
+        self.overlay_text = text
+
+    def _send_pose(self, q) -> None:
+        for command in self.scene.pose_commands(q):
+            self.window.send(command)
+
+    def _send_dots(self, rec, stop: int) -> None:
+        start = self._dots_sent
+        if stop <= start:
+            return
+        mask = dot_mask(rec, start, stop)
+        self._dots_sent = stop
+        if mask.any():
+            for command in self.trace.chunk_commands(rec.hand[start:stop][mask]):
+                self.window.send(command)
+
+    # -- robot observer --------------------------------------------------------------
+    def arm_changed(self, robot) -> None:
+        self.set_overlay("")
+        self.rebuild()
+
+    def pose_changed(self, robot) -> None:
+        self.show_pose(robot.q)
+        if self.overlay_text and in_range(robot.arm, robot.q):
+            self.set_overlay("")
+
+    def trace_changed(self, robot) -> None:
+        if getattr(robot, "trace", False):
+            self.clear_trace()
+
+    def run_started(self, robot) -> None:
+        self._running = True
+        self.set_overlay("")
+        self._clock = FrameClock(robot.arm.dt, getattr(robot, "pace", None))
+        self._dots_sent = 0
+        self.stats = StreamStats()
+        self._sent_before = (self.window.messages_sent, self.window.bytes_sent)
+        rec = robot.recording
+        self._dots_time = 0.0
+        if rec is not None and len(rec):
+            self._clock.start(float(rec.t[0]))
+            self._dots_time = float(rec.t[0])
+
+    def ticked(self, robot, k: int) -> None:
+        rec = robot.recording
+        if self._clock is None or rec is None or len(rec) == 0:
+            return
+        k = min(int(k), len(rec) - 1)
+        t = float(rec.t[k])
+        if self._clock.due(t):
+            with self.window.batch():
+                self._send_pose(rec.pos[k])
+                if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
+                    self._dots_time = t
+                    self._send_dots(rec, k + 1)
+
+    def run_ended(self, robot) -> None:
+        rec = robot.recording
+        with self.window.batch():
+            self._send_pose(robot.q)
+            if rec is not None:
+                self._send_dots(rec, len(rec))
+        if self._running:
+            before_m, before_b = self._sent_before
+            self.stats = StreamStats(
+                messages=self.window.messages_sent - before_m,
+                bytes=self.window.bytes_sent - before_b,
+                simulated=rec.duration if rec is not None else 0.0,
+            )
+            self.last_stats = self.stats
+        self._running = False
+        self._clock = None
+        if rec is not None and getattr(rec, "end_reason", None) == "limit":
+            self.set_overlay(limit_message(robot))
+
+    @property
+    def running(self) -> bool:
+        return self._running
+
+
+def limit_message(robot) -> str:
+    """The sentence shown over the arm after a limit-switch trip."""
+    rec = robot.recording
+    text = getattr(rec, "message", "") if rec is not None else ""
+    if not text:
+        trip = getattr(robot, "trip", None)
+        text = getattr(trip, "message", None) or (str(trip) if trip is not None else "a joint hit its limit switch")
+    return text + " \u2014 move the arm back into its range to go on"
+
+
+class HeadlessView(ArmView):
+    """The view without a browser: records every message it was told to send (tests, the CLI)."""
+
+    def __init__(self, robot, *, axes: bool = False) -> None:
+        self.messages: list[list[bytes]] = []
+        self.overlays: list[str] = []
+        super().__init__(robot, MeshcatWindow(sink=self.messages.append), axes=axes)
+
+    def set_overlay(self, text: str) -> None:
+        if text != self.overlay_text:
+            self.overlays.append(text)
+        super().set_overlay(text)
+
+    @property
+    def commands(self) -> list[dict]:
+        """Every command sent so far, decoded, in order."""
+        return [decode(p) for message in self.messages for p in message]
+
+    def replayed(self) -> list[dict]:
+        """What a view opened now would be sent, decoded."""
+        return [decode(p) for p in self.window.replay()]
+
+
+class WidgetView(ArmView):
+    """The view in a notebook: an :class:`ArmViewWidget` carries the commands over the comm."""
+
+    def __init__(self, robot, widget, *, axes: bool = False) -> None:
+        self.widget = widget
+        super().__init__(robot, widget.window, axes=axes)
+
+    def set_overlay(self, text: str) -> None:
+        super().set_overlay(text)
+        self.widget.overlay = text

@@ -1,0 +1,131 @@
+"""Plots and the MATLAB/Octave export of a recording."""
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.robot import plots
+from jointlang_kernel.robot.mfile import m_script, resolve_export_path, write_m
+from jointlang_kernel.robot.robot import Robot
+
+
+@pytest.fixture
+def recording():
+    robot = Robot("two_link_planar")
+    robot.set_trace(True)
+    robot.push(1, [0.0, 60.0, -20.0], 3.0)
+    robot.push(2, [0.0, -120.0, 40.0], 3.0)
+    robot.start()
+    robot.finish()
+    return robot.recording
+
+
+def test_joint_figure_draws_position_red_velocity_blue_acceleration_green(recording):
+    fig = plots.joint_figure(recording, 1)
+    assert isinstance(fig, Figure)
+    ax = fig.axes[0]
+    colors = [line.get_color() for line in ax.get_lines()]
+    assert colors == ["red", "blue", "green"]
+    np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), recording.pos[:, 1])
+    assert "Joint 2 (elbow)" in ax.get_title()
+    assert ax.get_xlabel() == "time (s)" and "deg/s" in ax.get_ylabel()
+
+
+def test_plot_makes_one_figure_per_joint_and_the_trace(recording):
+    figs = plots.run_figures(recording)
+    assert len(figs) == 3
+    assert "trace" in figs[-1].axes[0].get_title().lower()
+
+
+def test_trace_has_a_dot_at_every_traced_tick(recording):
+    ax = plots.trace_figure(recording).axes[0]
+    dots = [ln for ln in ax.get_lines() if ln.get_marker() == "." and ln.get_linestyle() == "None"]
+    assert len(dots) == 1 and len(dots[0].get_xdata()) == len(recording) == 31
+
+
+def test_pen_arm_trace_draws_ink_only_in_contact():
+    robot = Robot("pen_arm")
+    robot.set_pose([45, 90, 10.0])        # pen down on the sheet at (0, 49.5)
+    robot.set_trace(True)
+    robot.push(1, [-10.0], 1.0)          # sweep the shoulder: the tip slides along the sheet
+    robot.start()
+    robot.finish()
+    rec = robot.recording
+    ink = rec.ink
+    assert ink[0] and ink.sum() > 5
+    fig = plots.trace_figure(rec)
+    assert any(ln.get_label() == "ink" for ln in fig.axes[0].get_lines())
+
+
+def test_figures_render_to_png(tmp_path, recording):
+    out = tmp_path / "joints.png"
+    plots.joints_figure(recording).savefig(out)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_m_script_writes_every_number_exactly(recording):
+    text = m_script(recording)
+    assert "t = [" in text and "pos = [" in text and "hand = [" in text
+    line = text.split("pos = [\n", 1)[1].split("\n", 2)[1]  # second sample
+    assert [float(x) for x in line.split()] == recording.pos[1].tolist()
+
+
+def test_export_is_atomic_and_leaves_no_temp_files(tmp_path, recording):
+    target = tmp_path / "run.m"
+    target.write_text("old")
+    write_m(recording, target)
+    assert target.read_text().startswith("% JointLang recording")
+    assert [p.name for p in tmp_path.iterdir()] == ["run.m"]
+
+
+def test_export_into_a_missing_folder_is_a_clear_error(tmp_path, recording):
+    with pytest.raises(JointLangRuntimeError, match="cannot write"):
+        write_m(recording, tmp_path / "nowhere" / "run.m")
+
+
+def test_export_paths_must_stay_under_the_working_directory(tmp_path):
+    assert resolve_export_path("out/run.m", tmp_path) == (tmp_path / "out" / "run.m").resolve()
+    for bad in ("../run.m", "/tmp/run.m", "a/../../run.m"):
+        with pytest.raises(JointLangRuntimeError, match="inside the working directory"):
+            resolve_export_path(bad, tmp_path)
+    with pytest.raises(JointLangRuntimeError, match="end in .m"):
+        resolve_export_path("run.txt", tmp_path)
+
+
+@pytest.mark.skipif(shutil.which("octave-cli") is None, reason="GNU Octave is not installed")
+def test_octave_loads_the_export_and_gets_the_same_numbers(tmp_path, recording):
+    write_m(recording, tmp_path / "run.m")
+    script = (
+        "source('run.m'); "
+        "fid = fopen('check.txt', 'w'); "
+        "fprintf(fid, '%d %d %d %d\\n', size(t, 1), size(pos, 2), size(vel, 1), size(hand, 2)); "
+        "fprintf(fid, '%.17g\\n', [t(:); pos(:); vel(:); acc(:); hand(:)]); fclose(fid);"
+    )
+    proc = subprocess.run(["octave-cli", "--no-gui", "--norc", "--eval", script], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)})
+    assert proc.returncode == 0, proc.stderr
+    lines = (tmp_path / "check.txt").read_text().split("\n")
+    assert lines[0].split() == ["31", "2", "31", "3"]
+    values = np.array([float(x) for x in lines[1:] if x])
+    expected = np.concatenate([recording.t, recording.pos.ravel(order="F"), recording.vel.ravel(order="F"),
+                               recording.acc.ravel(order="F"), recording.hand.ravel(order="F")])
+    np.testing.assert_array_equal(values, expected)
+
+
+@pytest.mark.skipif(shutil.which("octave-cli") is None or shutil.which("gnuplot") is None,
+                    reason="GNU Octave with gnuplot is not installed")
+def test_the_plotting_code_of_the_export_runs_in_octave(tmp_path, recording):
+    """Forced on (figures invisible), the plotting part makes one figure per joint plus the trace."""
+    text = m_script(recording).replace("if jl_can_plot\n", "set(0, 'defaultfigurevisible', 'off');\nif true\n")
+    (tmp_path / "forced.m").write_text(text)
+    script = ("graphics_toolkit('gnuplot'); source('forced.m'); "
+              "fid = fopen('n.txt', 'w'); fprintf(fid, '%d', numel(get(0, 'children'))); fclose(fid);")
+    proc = subprocess.run(["octave-cli", "--no-gui", "--norc", "--eval", script], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)})
+    assert proc.returncode == 0, proc.stderr
+    assert "plots skipped" not in proc.stdout
+    assert (tmp_path / "n.txt").read_text() == "3"

@@ -1,0 +1,195 @@
+"""The interface built-ins inside programs, run through a Session."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from jointlang_kernel.errors import JointLangError, LimitSwitchError
+from jointlang_kernel.lang.builtins import signature
+from jointlang_kernel.session import Session
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+NAMES = ["PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle", "GetJointVelocity",
+         "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM"]
+
+
+class Sink:
+    def __init__(self):
+        self.out, self.figures, self.warnings = [], [], []
+
+
+@pytest.fixture
+def sink():
+    return Sink()
+
+
+@pytest.fixture
+def session(tmp_path, sink):
+    return Session("two_link_planar", write=sink.out.append, display=sink.figures.append,
+                   workdir=tmp_path, warn=sink.warnings.append)
+
+
+def test_every_interface_builtin_is_known_with_its_signature_and_doc(session):
+    builtins = session.interpreter.builtins
+    for name in NAMES:
+        assert builtins[name].doc.strip()
+    assert signature(builtins["PushJointPoly"]) == "void PushJointPoly(int joint, matrix c, double duration)"
+    assert signature(builtins["GetHandPosition"]) == "matrix GetHandPosition()"
+
+
+def test_assignment_1_reaches_its_end_pose(session, sink):
+    session.execute((EXAMPLES / "assignment1.jc").read_text(), "assignment1.jc")
+    rec = session.robot.recording
+    assert len(rec) == 31 and rec.end_reason == "done"
+    # the trapezoid rule on the quadratic velocity is 0.1 degree short (h^2/12 * |v''| * tf)
+    np.testing.assert_allclose(rec.pos[-1], [89.9, 0.2], atol=1e-9)
+    assert len(sink.figures) == 3 and all(isinstance(f, Figure) for f in sink.figures)
+    assert sink.warnings == []
+
+
+def test_assignment_2_visits_the_three_points(session):
+    session.execute((EXAMPLES / "assignment2.jc").read_text(), "assignment2.jc")
+    rec = session.robot.recording
+    for t, point in ((3.0, (40, 40)), (6.0, (0, 40)), (9.0, (-40, 40))):
+        k = int(round(t / 0.1))
+        np.testing.assert_allclose(rec.hand[k, :2], point, atol=0.2)
+
+
+def test_program_statements_take_no_time_and_the_run_finishes_after_main(session, sink):
+    session.execute("""
+void main() {
+    PushJointPoly(1, [10], 0.5);
+    printf("%f\\n", GetTime());
+    StartTimer();
+    printf("%f\\n", GetTime());
+}""")
+    assert sink.out == ["0.000000\n", "0.000000\n"]
+    # 10 deg/s until t = 0.5, then one braking tick (a = -100 deg/s^2) to rest at 0.6
+    assert session.robot.recording.duration == pytest.approx(0.6)
+
+
+def test_wait_and_the_getters_inside_a_program(session, sink):
+    session.execute("""
+void main() {
+    SetJointAngle(2, 90);
+    PushJointPoly(1, [10; 0], 1.0);
+    StartTimer();
+    Wait(0.3);
+    printf("%.3f %.3f %.3f %d\\n", GetTime(), GetJointAngle(1), GetJointVelocity(1), NumJoints());
+    matrix h = GetHandPosition();
+    printf("%.6f %.6f %.6f\\n", h[1,1], h[2,1], h[3,1]);
+}""")
+    assert sink.out[0] == "0.300 2.500 10.000 2\n"
+    q1 = np.radians(2.5)
+    x, y = 35 * np.cos(q1) + 35 * np.cos(q1 + np.pi / 2), 35 * np.sin(q1) + 35 * np.sin(q1 + np.pi / 2)
+    assert sink.out[1] == f"{x:.6f} {y:.6f} 0.000000\n"
+
+
+@pytest.mark.parametrize("code, words", [
+    ("PushJointPoly(3, [1], 1);", ["no joint 3", "joints 1 to 2"]),
+    ("PushJointPoly(0, [1], 1);", ["no joint 0"]),
+    ("PushJointPoly(1, [1, 2; 3, 4], 1);", ["row or column vector", "2x2"]),
+    ("PushJointPoly(1, [1], 0);", ["duration", "positive"]),
+    ("StartTimer(); StartTimer();", ["already called"]),
+    ("StartTimer(); SetJointAngle(1, 5);", ["while a run is in progress"]),
+    ("SetJointAngle(1, 500);", ["range is -180 to 180"]),
+    ("Wait(1);", ["StartTimer"]),
+    ("GetJointAngle(7);", ["joints 1 to 2"]),
+    ("StopTimerAt(-1);", ["0 or more"]),
+    ('ExportM("../x.m");', ["inside the working directory"]),
+])
+def test_misuse_is_a_located_jointlang_error(session, code, words):
+    with pytest.raises(JointLangError) as info:
+        session.execute(f"void main() {{\n    {code}\n}}", "prog.jc")
+    text = info.value.render()
+    assert text.startswith("prog.jc:2:")
+    for w in words:
+        assert w in text
+
+
+def test_plot_during_a_run_waits_for_the_run_to_end(session, sink):
+    session.execute("""
+void main() {
+    PushJointPoly(1, [10], 1.0);
+    StartTimer();
+    Plot();
+    ExportM("run.m");
+}""")
+    assert len(sink.figures) == 3
+    lines = sink.figures[0].axes[0].get_lines()
+    assert len(lines[0].get_xdata()) == 12   # t = 0 .. 1.0 moving, 1.1 at rest
+    text = (session.workdir / "run.m").read_text()
+    assert text.count("\n", text.index("t = ["), text.index("];")) == 13  # the opening line + 12 samples
+
+
+def test_plot_in_a_later_cell_shows_the_last_run(session, sink):
+    session.execute("PushJointPoly(1, [10], 0.2); StartTimer();", cell=True)
+    session.execute("Plot();", cell=True)
+    assert len(sink.figures) == 3
+
+
+def test_plot_without_any_run_is_a_warning(session, sink):
+    session.execute("Plot();", cell=True)
+    assert sink.figures == [] and "no run was recorded" in sink.warnings[0]
+
+
+def test_pushing_without_start_timer_warns(session, sink):
+    session.execute("void main() { PushJointPoly(1, [10], 1.0); }")
+    assert len(sink.warnings) == 1 and "StartTimer() was never called" in sink.warnings[0]
+
+
+def test_a_limit_trip_still_exports_and_plots_the_recording(session, sink):
+    with pytest.raises(LimitSwitchError) as info:
+        session.execute("""
+void main() {
+    ExportM("trip.m");
+    Plot();
+    PushJointPoly(1, [100], 5.0);
+    StartTimer();
+}""", "trip.jc")
+    assert "joint 1 (shoulder) tripped its upper limit switch (180 deg)" in info.value.message
+    assert (session.workdir / "trip.m").exists() and len(sink.figures) == 3
+    with pytest.raises(JointLangError, match="cannot start"):
+        session.execute("StartTimer();", cell=True)
+    session.execute("SetJointAngle(1, 0); StartTimer();", cell=True)
+
+
+def test_a_trip_during_wait_points_at_the_wait(session):
+    with pytest.raises(LimitSwitchError) as info:
+        session.execute("void main() {\n    PushJointPoly(1, [100], 5.0);\n    StartTimer();\n    Wait(5);\n}", "w.jc")
+    assert info.value.span.line == 4
+
+
+def test_runtime_error_after_start_timer_lets_the_arm_finish_its_run(session):
+    with pytest.raises(JointLangError, match="no joint 9"):
+        session.execute("void main() {\n    PushJointPoly(1, [10], 0.5);\n    StartTimer();\n    GetJointAngle(9);\n}")
+    assert not session.robot.running and session.robot.recording.duration == pytest.approx(0.6)
+
+
+def test_load_arm_and_reset(session):
+    arm = session.load_arm("puma560")
+    assert session.robot.arm is arm and arm.n == 6
+    session.execute("int n = NumJoints();", cell=True)
+    assert session.interpreter.variables()[0].value == 6
+    session.reset()
+    assert session.interpreter.variables() == [] and session.robot.recording is None
+
+
+def test_keyboard_interrupt_during_the_run_is_an_emergency_stop(session):
+    from jointlang_kernel.errors import EmergencyStop
+
+    class Interrupter:
+        def ticked(self, robot, k):
+            if k == 3:
+                raise KeyboardInterrupt
+
+    session.robot.observers.append(Interrupter())
+    with pytest.raises(EmergencyStop):
+        session.execute("void main() { PushJointPoly(1, [10], 5.0); StartTimer(); Plot(); }")
+    rec = session.robot.recording
+    assert rec.end_reason == "estop" and not session.robot.running
+    assert len(rec) == 4 and session.robot.time == pytest.approx(0.3)
+    assert session.robot.q[0] == rec.pos[-1, 0]

@@ -1,0 +1,176 @@
+"""The ``%view`` controls and the ``%dh`` table, driven as the browser would drive them."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from jointlang_kernel.robot.models import parse_arm
+from jointlang_kernel.viewer import dh_editor, view_panel
+from jointlang_kernel.viewer.dh_editor import BAD_CLASS
+from jointlang_kernel.viewer.scene import frame_path
+
+from jointlang_kernel.robot.robot import Robot
+
+from conftest import move, session_for
+
+
+@pytest.fixture
+def session(tmp_path):
+    return session_for(Robot("two_link_planar"), tmp_path)
+
+
+def _last_transform(panel, i):
+    sent = [c for c in panel.view.window.replay()]
+    from jointlang_kernel.viewer.view import decode
+
+    command = next(decode(p) for p in sent if decode(p)["path"] == frame_path(i) and decode(p)["type"] == "set_transform")
+    return np.asarray(command["matrix"], dtype=float).reshape(4, 4).T
+
+
+def test_one_slider_per_joint_bounded_by_its_range(session):
+    panel = view_panel(session).panel
+    arm = session.robot.arm
+    assert len(panel.sliders) == arm.n
+    for slider, joint, value in zip(panel.sliders, arm.joints, session.robot.q):
+        assert (slider.min, slider.max) == joint.range
+        assert slider.value == value
+
+
+def test_dragging_a_slider_moves_the_arm_and_the_view(session):
+    panel = view_panel(session).panel
+    panel.sliders[0].value = 60.0
+    assert session.robot.q[0] == 60.0
+    np.testing.assert_allclose(_last_transform(panel, 2), session.robot.arm.frames([60.0, 180.0])[2], atol=1e-4)
+    assert "60" in panel.readout.value
+
+
+def test_sliders_are_disabled_during_a_run_and_follow_it_afterwards(session):
+    panel = view_panel(session).panel
+    seen = []
+
+    class Probe:
+        def ticked(self, robot, k):
+            seen.append(all(s.disabled for s in panel.sliders))
+
+    session.robot.observers.append(Probe())
+    move(session.robot, [90.0, 0.0], 3.0)
+    assert seen and all(seen)
+    assert not any(s.disabled for s in panel.sliders)
+    assert [s.value for s in panel.sliders] == pytest.approx(list(session.robot.q))
+    assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
+
+
+def test_home_button_returns_every_joint_home(session):
+    panel = view_panel(session).panel
+    session.robot.set_pose([10.0, 20.0])
+    panel.home_button.click()
+    assert list(session.robot.q) == list(session.robot.arm.home())
+
+
+def test_trace_checkbox_turns_the_robot_trace_on(session):
+    panel = view_panel(session).panel
+    panel.trace_box.value = True
+    assert session.robot.trace is True
+
+
+def test_speed_control_reports_the_factor_or_sets_the_pace(session):
+    chosen = []
+    panel = view_panel(session, on_speed=chosen.append).panel
+    panel.speed.value = "2x"
+    panel.speed.value = "max"
+    assert chosen == [2.0, None]
+    alone = view_panel(session).panel
+    alone.speed.value = "0.5x"
+    assert session.robot.pace == 2.0
+
+
+def test_replay_slider_scrubs_the_last_run_without_moving_the_robot(session):
+    panel = view_panel(session).panel
+    assert panel.replay.disabled
+    move(session.robot, [90.0, 0.0], 2.0)
+    assert not panel.replay.disabled and panel.replay.max == len(session.robot.recording) - 1
+    panel.replay.value = 5
+    expected = session.robot.arm.frames(session.robot.recording.pos[5])[2]
+    np.testing.assert_allclose(_last_transform(panel, 2), expected, atol=1e-4)
+    np.testing.assert_allclose(session.robot.q, session.robot.recording.pos[-1])
+
+
+def test_a_mistake_in_a_control_shows_in_the_panel_not_as_a_traceback(session):
+    from jointlang_kernel.errors import JointLangError
+
+    def refuse(q):
+        raise JointLangError("the arm is running", hint="wait for the run to end")
+
+    session.robot.set_pose = refuse
+    panel = view_panel(session).panel
+    panel.sliders[1].value = 10.0
+    assert "the arm is running" in panel.status.value and "hint" in panel.status.value
+
+
+def test_older_panels_stop_following_the_robot(session):
+    panels = [view_panel(session).panel for _ in range(5)]
+    live = [p for p in panels if p.view in session.robot.observers]
+    assert live == panels[-3:]
+    assert all(s.disabled for s in panels[0].sliders)
+
+
+# ------------------------------------------------------------------------------- %dh
+
+def _cell(editor, row, key):
+    return editor.cells[row][key]
+
+
+def test_dh_table_shows_the_arm(session):
+    editor = dh_editor(session).editor
+    assert len(editor.cells) == 2
+    assert float(_cell(editor, 0, "a").value) == 35.0
+    assert float(_cell(editor, 1, "max").value) == 190.0
+
+
+def test_apply_rebuilds_the_arm_and_its_views(session):
+    panel = view_panel(session).panel
+    editor = dh_editor(session).editor
+    _cell(editor, 1, "a").value = "20"
+    editor.apply_button.click()
+    assert session.robot.arm.joints[1].a == 20.0
+    np.testing.assert_allclose(_last_transform(panel, 2), session.robot.arm.frames(session.robot.q)[2], atol=1e-4)
+    assert "applied" in editor.status.value
+
+
+def test_bad_values_are_marked_in_the_table_and_nothing_changes(session):
+    editor = dh_editor(session).editor
+    before = session.robot.arm
+    _cell(editor, 0, "d").value = "abc"
+    _cell(editor, 1, "min").value = "200"
+    editor.apply_button.click()
+    assert session.robot.arm is before
+    assert BAD_CLASS in _cell(editor, 0, "d")._dom_classes
+    assert BAD_CLASS in _cell(editor, 1, "min")._dom_classes
+    assert BAD_CLASS not in _cell(editor, 0, "a")._dom_classes
+    assert "joint 1: &#x27;abc&#x27; is not a number" in editor.status.value
+    _cell(editor, 0, "d").value = "0"
+    _cell(editor, 1, "min").value = "-190"
+    editor.apply_button.click()
+    assert BAD_CLASS not in _cell(editor, 0, "d")._dom_classes
+
+
+def test_save_writes_a_toml_that_loads_back_to_the_edited_arm(session, tmp_path):
+    editor = dh_editor(session).editor
+    _cell(editor, 0, "max_accel").value = "90"
+    editor.file_name.value = "my_arm.toml"
+    editor.save_button.click()
+    saved = tmp_path / "my_arm.toml"
+    arm = parse_arm(saved.read_text())
+    assert arm.joints[0].max_accel == 90.0 and arm.joints[1].a == 35.0
+    assert "saved my_arm.toml" in editor.status.value
+
+
+def test_save_refuses_a_path_outside_the_working_directory(session, tmp_path):
+    editor = dh_editor(session).editor
+    editor.file_name.value = "../elsewhere.toml"
+    editor.save_button.click()
+    assert not (tmp_path.parent / "elsewhere.toml").exists()
+    assert "plain file name" in editor.status.value
