@@ -56,7 +56,7 @@ def main() -> int:
     print(f"ur5, 1 h simulated (36,000 ticks, 6 joints): {hour:.3f} s  (target < {TARGET_SECONDS} s: {verdict})")
     print()
     ticks_list = [4500, 9000, 18000, 36000]
-    joints_list = [1, 2, 3, 6]
+    joints_list = [1, 2, 3, 6, 12, 24]
     print("wall seconds per run (rows: joints, columns: ticks); us/tick in the last column")
     print("joints " + "".join(f"{t:>10}" for t in ticks_list) + f"{'us/tick':>10}")
     for n in joints_list:

@@ -8,10 +8,12 @@ get subtly wrong by hand: the ``comm.get_comm_manager()`` singleton wired into
 metakernel #284/#365), a display publisher whose ``display_data`` is parented to
 the executing request, ``IPython.display.display`` for ipywidgets and anywidget
 views, the history database, and signal-based interrupts. The IPython shell never
-sees a cell. Start-up stays close to the IPython kernel's because everything
-JointLang-specific (lark, numpy, the interpreter, the robot) is imported after
-start-up: a background thread builds the session shortly after the first ``kernel_info``
-has been answered, and a request that needs it earlier builds it (or waits for it).
+sees a cell. (The alternative, ipykernel's bare ``Kernel`` with the comm manager
+wired by hand, would save nothing at start-up -- both import ipykernel's machinery --
+and would re-implement display and history.) Start-up stays close to the IPython kernel's because everything
+JointLang-specific (lark, numpy, matplotlib, the interpreter, the robot) is imported
+after start-up, on a background thread that builds the session shortly after the
+first ``kernel_info`` has been answered (or at once when a request needs it earlier).
 
 Every error a student can cause reaches the front end as the ``JointLangError``'s
 ``render()`` text; an unexpected exception inside the package is logged and shown
@@ -21,7 +23,6 @@ as one "internal error" line, and the session (variables, arm, recording) is kep
 from __future__ import annotations
 
 import base64
-import copy
 import io
 import os
 import re
@@ -32,10 +33,11 @@ from typing import Any
 from ipykernel.ipkernel import IPythonKernel
 
 from jointlang_kernel import __version__
-from jointlang_kernel.errors import JointLangError, Span
+from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.kernel.cells import code_only, split_cell
 from jointlang_kernel.kernel.magics import parse_speed, run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
+from jointlang_kernel.kernel.tracebacks import colour_traceback, render_clipped
 
 __all__ = ["JointLangKernel", "LANGUAGE_INFO"]
 
@@ -49,8 +51,7 @@ LANGUAGE_INFO = {
     "nbconvert_exporter": "script",
 }
 
-WARM_UP_DELAY = 0.5     # seconds after the first kernel_info reply
-_RED, _BOLD_RED, _CYAN, _RESET = "\x1b[31m", "\x1b[1;31m", "\x1b[36m", "\x1b[0m"
+WARM_UP_DELAY = 0.1     # seconds after the first kernel_info reply
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
 
@@ -65,50 +66,6 @@ def _env_speed() -> tuple[bool, float | None]:
         except JointLangError:
             pass
     return False, 1.0
-
-
-def colour_traceback(text: str) -> list[str]:
-    """The rendered error as traceback lines, headline and caret in red, hint in cyan."""
-    lines = text.split("\n")
-    out = []
-    for i, line in enumerate(lines):
-        if i == 0:
-            out.append(f"{_BOLD_RED}{line}{_RESET}")
-        elif line.startswith("hint:"):
-            out.append(f"{_CYAN}{line}{_RESET}")
-        elif line.lstrip().startswith("|") and "^" in line:
-            gutter, _, caret = line.partition("|")
-            out.append(f"{gutter}|{_RED}{caret}{_RESET}")
-        else:
-            out.append(line)
-    return out
-
-
-def render_clipped(err: JointLangError, width: int = 160) -> str:
-    """``err.render()``, with a very long source line cut to a window around the caret
-    (a pasted 1 MB line must not come back as a 1 MB error)."""
-    span, source = err.span, err.source
-    if span is None or source is None:
-        return err.render()
-    lines = source.splitlines()
-    if not 1 <= span.line <= len(lines) or len(lines[span.line - 1]) <= width:
-        return err.render()
-    line = lines[span.line - 1].expandtabs(4)
-    start = max(0, min(span.col - 1 - width // 2, len(line) - width))
-    window = line[start:start + width]
-    prefix = "..." if start > 0 else ""
-    suffix = "..." if start + width < len(line) else ""
-    shift = start - len(prefix)
-    end_col = span.end_col
-    if span.end_line == span.line and end_col is not None:
-        end_col = min(end_col - shift, len(prefix) + len(window) + 1)
-    clipped = copy.copy(err)
-    clipped.source = prefix + window + suffix
-    clipped.span = Span(1, span.col - shift, 1 if span.end_line == span.line else span.end_line, end_col)
-    _, *rest = clipped.render().split("\n")
-    if rest:    # the excerpt's gutter shows the real line number
-        rest[0] = rest[0].replace(f"{1:>5} | ", f"{span.line:>5} | ", 1)
-    return "\n".join([err.headline(), *rest])
 
 
 def _is_figure(obj: Any) -> bool:
@@ -133,6 +90,8 @@ class JointLangKernel(IPythonKernel):
         self._live_view = False
         self._session = None
         self._session_lock = threading.Lock()
+        self._building: threading.Event | None = None
+        self._build_error: BaseException | None = None
         self._warm_up_started = False
         self.output = ThrottledWriter(self.write, notice_sink=self.warn)
 
@@ -140,35 +99,49 @@ class JointLangKernel(IPythonKernel):
 
     @property
     def jl_session(self):
-        """The one session of this kernel, created on first use (keeps start-up fast)."""
-        if self._session is None:
-            with self._session_lock:
-                if self._session is None:
-                    from jointlang_kernel.session import Session
-
-                    self._session = Session(
-                        write=self.output, display=self.display, workdir=os.getcwd(),
-                        warn=lambda m: self.warn(m + "\n"),
-                    )
-                    self.apply_pacing()
+        """The one session of this kernel. It is built on a background thread (signals reach
+        only the main thread, so an interrupt while the first cell waits cannot leave the
+        interpreter's or matplotlib's modules half imported); the caller waits for it."""
+        while self._session is None:
+            self._start_build().wait()
+            if self._session is None and self._build_error is not None:
+                raise self._build_error
         return self._session
 
-    def _warm_up(self) -> None:
-        """Build the session in the background once the kernel has answered its first
-        kernel_info, so the student's first cell does not wait for the imports."""
+    def _start_build(self) -> threading.Event:
+        """Start building the session unless a build is under way; the event of that build."""
+        with self._session_lock:
+            if self._building is None:
+                self._building = threading.Event()
+                threading.Thread(target=self._build, args=(self._building,), name="jointlang-session",
+                                 daemon=True).start()
+            return self._building
+
+    def _build(self, done: threading.Event) -> None:
         try:
-            self.jl_session
-        except Exception:       # the first cell builds it again and reports the problem
-            self.log.warning("building the JointLang session in the background failed", exc_info=True)
+            from jointlang_kernel.session import Session
+
+            self._session = Session(
+                write=self.output, display=self.display, workdir=os.getcwd(),
+                warn=lambda m: self.warn(m + "\n"),
+            )
+            self._build_error = None
+            self.apply_pacing()
+        except BaseException as exc:    # reported by the request that needs the session
+            self._build_error = exc
+            self.log.warning("building the JointLang session failed", exc_info=True)
+        finally:
+            with self._session_lock:
+                self._building = None
+            done.set()
 
     async def kernel_info_request(self, stream, ident, parent):
         await super().kernel_info_request(stream, ident, parent)
         if not self._warm_up_started:
+            # shortly after the first reply, so the front end's start-up traffic is not slowed
             self._warm_up_started = True
-            # a moment later, so the front end's start-up traffic is not slowed by the imports
-            timer = threading.Timer(WARM_UP_DELAY, self._warm_up)
+            timer = threading.Timer(WARM_UP_DELAY, self._start_build)
             timer.daemon = True
-            timer.name = "jointlang-warm-up"
             timer.start()
 
     # ------------------------------------------------------------- magic host
@@ -283,15 +256,17 @@ class JointLangKernel(IPythonKernel):
             return self._error("Interrupted", err.message, err.render())
         except Exception as exc:  # a bug in the package, not the student's doing
             self.log.error("internal error while running a cell", exc_info=True)
+            detail = str(exc).strip().split("\n")[0][:200]
             text = (
-                f"internal error: {type(exc).__name__}: {exc}\n"
+                f"internal error: {type(exc).__name__}: {detail}\n"
                 "hint: this is a bug in JointLang, not in your code; your variables and the arm are kept"
             )
-            return self._error("InternalError", str(exc), text)
+            return self._error("InternalError", detail, text)
         finally:
             self.output.finish()
 
     def _error(self, ename: str, evalue: str, text: str) -> dict:
+        self.output.finish()        # throttled output's tail comes before the error, not after it
         content = {"ename": ename, "evalue": evalue, "traceback": colour_traceback(text)}
         sys.stdout.flush()
         sys.stderr.flush()
@@ -352,12 +327,21 @@ class JointLangKernel(IPythonKernel):
         reply["history"] = [(current if entry[0] == 0 else entry[0], *entry[1:]) for entry in reply["history"]]
         return reply
 
+    def _session_or_none(self):
+        """The session for completion and inspection; without it they still offer the
+        keywords, magics and standard built-ins (and always answer, even when interrupted)."""
+        try:
+            return self.jl_session
+        except (Exception, KeyboardInterrupt):
+            self.log.warning("no JointLang session for completion or inspection", exc_info=True)
+            return None
+
     async def do_complete(self, code, cursor_pos):
         from jointlang_kernel.kernel.completion import complete_reply
 
         cursor_pos = len(code) if cursor_pos is None else cursor_pos
         try:
-            return complete_reply(code, cursor_pos, self.jl_session)
+            return complete_reply(code, cursor_pos, self._session_or_none())
         except Exception:
             self.log.error("completion failed", exc_info=True)
             return {"status": "ok", "matches": [], "cursor_start": cursor_pos, "cursor_end": cursor_pos, "metadata": {}}
@@ -367,7 +351,7 @@ class JointLangKernel(IPythonKernel):
 
         cursor_pos = len(code) if cursor_pos is None else cursor_pos
         try:
-            return inspect_reply(code, cursor_pos, self.jl_session)
+            return inspect_reply(code, cursor_pos, self._session_or_none())
         except Exception:
             self.log.error("inspection failed", exc_info=True)
             return {"status": "ok", "found": False, "data": {}, "metadata": {}}

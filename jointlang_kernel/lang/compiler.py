@@ -11,7 +11,9 @@ operators are emitted: the scalar fast path calls no helper.
 from __future__ import annotations
 
 import ast
+import dataclasses
 import math
+import re
 from typing import Mapping
 
 from jointlang_kernel.errors import JointLangCompileError, Span
@@ -87,9 +89,8 @@ class Compiler:
         if not top_body:
             top_body.append(_at(ast.Pass(), top_span))
         body.append(self._funcdef(TOP, [], top_body, top_span))
-        mod = ast.Module(body, [])
-        ast.fix_missing_locations(mod)
-        return mod
+        # every node is positioned where it is made (_at), so no ast.fix_missing_locations pass
+        return ast.Module(body, [])
 
     def _funcdef(self, name: str, params: list[str], body: list[ast.stmt], span: Span) -> ast.FunctionDef:
         args = ast.arguments(posonlyargs=[], args=[ast.arg(p) for p in params], vararg=None, kwonlyargs=[],
@@ -440,27 +441,39 @@ def _result_type(op: str, lt: Type, rt: Type) -> Type:
     return I if lt is I and rt is I else D
 
 
+def _child_fields() -> dict[type, tuple[str, ...]]:
+    """For each node class, the fields that can hold nodes (or lists of them), from nodes.py's annotations."""
+    classes = {name: cls for name, cls in vars(N).items() if isinstance(cls, type) and issubclass(cls, N.Node)}
+    return {cls: tuple(f.name for f in dataclasses.fields(cls) if set(re.findall(r"\w+", str(f.type))) & classes.keys())
+            for cls in classes.values()}
+
+
+_CHILD_FIELDS = _child_fields()
+
+
 def _assigned_names(s: N.Node | None) -> set[str]:
     """Python names of the variables a statement may assign to."""
     out: set[str] = set()
-
-    def walk(x):
-        if isinstance(x, (N.Assign, N.IncDec)):
+    todo: list = [s]
+    pop, push, extend = todo.pop, todo.append, todo.extend
+    while todo:
+        x = pop()
+        cls = type(x)
+        if cls is list:
+            extend(x)
+            continue
+        if x is None:
+            continue
+        if cls is N.Assign or cls is N.IncDec:
             t = x.target
             if isinstance(t, N.Name):
                 out.add(t.py)
             elif isinstance(t, N.Index) and isinstance(t.target, N.Name):
                 out.add(t.target.py)
-        if isinstance(x, N.Declarator):
+        elif cls is N.Declarator:
             out.add(x.py)
-        if isinstance(x, N.Node):
-            for v in vars(x).values():
-                walk(v)
-        elif isinstance(x, list):
-            for v in x:
-                walk(v)
-
-    walk(s)
+        for f in _CHILD_FIELDS[cls]:
+            push(getattr(x, f))
     return out
 
 

@@ -13,10 +13,11 @@ from __future__ import annotations
 import bisect
 import functools
 import re
+import threading
 from dataclasses import dataclass, field
 
-from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
+from lark import Lark, Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
@@ -38,11 +39,15 @@ class Positions:
         return line + 1, offset - self.starts[line] + 1
 
     def span(self, start: int, end: int | None = None) -> Span:
-        line, col = self.line_col(start)
+        starts = self.starts
+        line = bisect.bisect_right(starts, start)          # 1-based
+        first = starts[line - 1]
         if end is None or end <= start:
             end = start + 1
-        end_line, end_col = self.line_col(end)
-        return Span(line, col, end_line, end_col)
+        if line == len(starts) or end < starts[line]:     # ends on the same line
+            return Span(line, start - first + 1, line, end - first + 1)
+        end_line = bisect.bisect_right(starts, end)
+        return Span(line, start - first + 1, end_line, end - starts[end_line - 1] + 1)
 
 
 # ---- the pre-pass ------------------------------------------------------------------------
@@ -63,75 +68,72 @@ _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _NUMBER = re.compile(r"(\d+\.\d*|\.\d+|\d+)([eE][+-]?\d+)?")
 
 
+# One step of the pre-pass: the gap before a token (whitespace and closed comments), then the
+# token's first part: a name, a number, or any other single character.
+_STEP = re.compile(r"((?:[ \t\r\n\f\v]+|//[^\n]*|/\*.*?\*/)*)(?:([A-Za-z_][A-Za-z0-9_]*)|((?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)|(.))?",
+                   re.S)
+_STRING_BODY = re.compile(r'(?:[^"\\\n]|\\.)*', re.S)
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.S)
+_NOT_NEWLINE = re.compile(r"[^\n]")
+
+
 def prepare(source: str) -> Prepared:
-    """Blank comments and make MATLAB's bracket whitespace rule explicit (see module doc)."""
-    out = list(source)
+    """Blank comments and make MATLAB's bracket whitespace rule explicit (see module doc).
+
+    Steps from token to token; the gap before a token is its whitespace and comments (all of it
+    is "pending" space for the matrix rule: its last character may become ',' and its first
+    newline ';').
+    """
     n = len(source)
     stack: list[tuple[str, int, str]] = []      # (char, offset, kind) kind: { ( index matrix
     result = Prepared(text="")
     prev = "start"                               # value | open | op | kw | sep | start
-    pending: list[int] = []                      # offsets of whitespace since the last token
+    edits: list[tuple[int, str]] = []            # (offset, ',' or ';') inside matrix literals
+    comments = False
+    step = _STEP.match
     i = 0
     while i < n:
+        m = step(source, i)
+        gap_start, i = i, m.end(1)
+        if not comments and i > gap_start and "/" in source[gap_start:i]:
+            comments = True
+        if i >= n:
+            break
         c = source[i]
-        if c in " \t\r\n\f\v":
-            pending.append(i)
-            i += 1
-            continue
-        if c == "/" and i + 1 < n and source[i + 1] == "/":
-            j = source.find("\n", i)
-            j = n if j < 0 else j
-            for k in range(i, j):
-                out[k] = " "
-                pending.append(k)
-            i = j
-            continue
-        if c == "/" and i + 1 < n and source[i + 1] == "*":
-            j = source.find("*/", i + 2)
-            if j < 0:
-                result.unclosed_comment = i
-                j = n
-            else:
-                j += 2
-            for k in range(i, j):
-                if out[k] != "\n":
-                    out[k] = " "
-                pending.append(k)
-            i = j
-            continue
+        if c == "/" and m.group(4) and source.startswith("/*", i):   # a comment that is never closed
+            result.unclosed_comment = i
+            comments = True
+            break
         # a token starts at i: apply the matrix-literal whitespace rule first
         in_matrix = bool(stack) and stack[-1][2] == "matrix"
-        if in_matrix and pending and prev == "value":
-            newline = next((k for k in pending if source[k] == "\n"), None)
-            if newline is not None and c not in "];,":
-                out[newline] = ";"
+        had_space = i > gap_start
+        if in_matrix and had_space and prev == "value":
+            newline = source.find("\n", gap_start, i)
+            if newline >= 0 and c not in "];,":
+                edits.append((newline, ";"))
                 prev = "sep"
             elif _starts_element(source, i):
-                out[pending[-1]] = ","
+                edits.append((i - 1, ","))
                 prev = "sep"
-        had_space = bool(pending)
-        pending = []
+        word = m.group(2)
+        if word is not None:
+            prev = "kw" if word in KEYWORDS else "value"
+            i = m.end()
+            continue
+        if m.group(3) is not None:
+            prev = "value"
+            i = m.end()
+            continue
         if c == '"':
-            j = i + 1
-            while j < n and source[j] != '"' and source[j] != "\n":
-                j += 2 if source[j] == "\\" else 1
-            if j >= n or source[j] != '"':
+            j = _STRING_BODY.match(source, i + 1).end()
+            if j < n and source[j] == '"':
+                i = j + 1
+            else:
                 if result.unclosed_string is None:
                     result.unclosed_string = i
-                i = min(j, n)
-            else:
-                i = j + 1
+                # stopped at a newline (scanning goes on from there) or at the end
+                i = j if j < n and source[j] == "\n" else n
             prev = "value"
-            continue
-        m = _IDENT.match(source, i)
-        if m:
-            prev = "kw" if m.group() in KEYWORDS else "value"
-            i = m.end()
-            continue
-        m = _NUMBER.match(source, i)
-        if m:
-            prev = "value"
-            i = m.end()
             continue
         if c == "[":
             index = prev == "value" and not (in_matrix and had_space)
@@ -157,9 +159,22 @@ def prepare(source: str) -> Prepared:
         else:
             prev = "op"
         i += 1
-    result.text = "".join(out)
+    result.text = _blank(source, comments, edits)
     result.open = [(ch, off) for ch, off, _ in stack]
     return result
+
+
+def _blank(source: str, comments: bool, edits: list[tuple[int, str]]) -> str:
+    """The source with comments blanked (newlines kept) and the matrix separators written in."""
+    text = source
+    if comments:
+        text = _COMMENT.sub(lambda m: _NOT_NEWLINE.sub(" ", m.group()), _strings_kept(source))
+    if not edits:
+        return text
+    out = list(text)
+    for k, ch in edits:
+        out[k] = ch
+    return "".join(out)
 
 
 def _starts_element(source: str, i: int) -> bool:
@@ -179,225 +194,299 @@ def _starts_element(source: str, i: int) -> bool:
 
 # ---- lark --------------------------------------------------------------------------------
 
-@functools.lru_cache(maxsize=1)
-def _lark() -> Lark:
-    """The LALR parser; lark caches the built tables in the temp dir and survives if it cannot."""
+def _cache_file() -> str | bool:
+    """Where lark keeps the built parser tables: a per-user cache dir (not the shared temp dir,
+    whose files another user could plant), or no cache at all when that is not writable."""
+    import hashlib
+    import os
+    from pathlib import Path
+
+    grammar = Path(__file__).with_name("grammar.lark").read_bytes()
+    digest = hashlib.sha256(grammar).hexdigest()[:16]
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "jointlang"
     try:
-        return Lark.open("grammar.lark", rel_to=__file__, parser="lalr", propagate_positions=True,
-                         maybe_placeholders=False, cache=True)
+        base.mkdir(parents=True, exist_ok=True)
+        if not os.access(base, os.W_OK):
+            return False
     except OSError:
-        return Lark.open("grammar.lark", rel_to=__file__, parser="lalr", propagate_positions=True,
-                         maybe_placeholders=False)
+        return False
+    return str(base / f"grammar-{digest}.lark")
 
 
-_ESCAPES = re.compile(r'\\(x[0-9A-Fa-f]{1,2}|[0-7]{1,3}|.)', re.S)
-_SIMPLE_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", '"': '"', "'": "'", "a": "\a",
-                   "b": "\b", "f": "\f", "v": "\v", "0": "\0", "?": "?"}
+class _Builder:
+    """Builds the nodes while lark parses (its inline transformer), every node with the Span of its text.
 
+    The parser keeps every token (``keep_all_tokens``), so each callback sees its rule's first and
+    last token.  A callback returns ``(node, start, end)``: the node and the character offsets its
+    rule covers, parentheses around it included; a parent's text runs from its first child's start
+    to its last child's end.  A node's own span leaves the parentheses out (``(a + b)`` keeps the
+    span of ``a + b``), and its parent's span takes them in.  Tokens carry ``start_pos``/``end_pos``.
 
-class _Builder(Transformer):
-    """lark tree -> nodes, every node with the Span of its text."""
+    One instance serves the process; ``_parse_prepared`` gives it the Positions of the text being
+    parsed (under a lock).  A reserved word used as a name is remembered, not raised, so that a
+    syntax error anywhere in the source is reported first (the tree is only valid once lark has
+    read all of it).
+    """
 
-    def __init__(self, pos: Positions) -> None:
-        super().__init__()
-        self._positions = pos
+    def __init__(self) -> None:
+        self._positions: Positions | None = None
+        self.keyword_error: JointLangSyntaxError | None = None
 
-    def _span(self, meta) -> Span:
-        return self._positions.span(meta.start_pos, meta.end_pos)
+    def _range(self, start: int, end: int) -> Span:
+        return self._positions.span(start, end)
 
     def _tok(self, tok: Token) -> Span:
         return self._positions.span(tok.start_pos, tok.end_pos)
 
+    def _not_keyword(self, tok: Token) -> None:
+        if self.keyword_error is None and tok in KEYWORDS:
+            self.keyword_error = JointLangSyntaxError(
+                f"'{tok}' is a reserved word and cannot be used as a name", self._tok(tok), hint="choose another name")
+
     # program structure
-    @v_args(meta=True)
-    def start(self, meta, children):
-        final = None
-        if children and isinstance(children[-1], tuple) and children[-1][0] == "final":
-            final = children.pop()[1]
-        span = self._span(meta) if not meta.empty else Span(1, 1, 1, 1)
-        return N.Program(span, children, final)
+    def start(self, children):
+        span = self._range(children[0][1], children[-1][2]) if children else Span(1, 1, 1, 1)
+        final = children.pop()[0].expr if children and type(children[-1][0]) is _Final else None
+        return N.Program(span, [c[0] for c in children], final)
 
     def final_expr(self, children):
-        return ("final", children[0])
+        expr, s, e = children[0]
+        return _Final(expr), s, e
 
-    @v_args(meta=True)
-    def funcdef(self, meta, children):
-        rtype, rspan = children[0]
-        name = children[1]
+    def funcdef(self, children):
+        tok, name = children[0], children[1]
         self._not_keyword(name)
-        params = children[2] if len(children) == 4 else []
-        body = children[-1]
-        return N.FuncDef(self._span(meta), rtype, str(name), self._tok(name), params, body)
+        params = children[3] if len(children) == 6 else []
+        body, _, end = children[-1]
+        return (N.FuncDef(self._range(tok.start_pos, end), TYPE_NAMES[tok], str(name), self._tok(name), params, body),
+                tok.start_pos, end)
 
     def params(self, children):
-        return list(children)
+        return children[::2]
 
-    @v_args(meta=True)
-    def param(self, meta, children):
-        (ptype, _), name = children
+    def param(self, children):
+        tok, name = children
         self._not_keyword(name)
-        return N.Param(self._span(meta), ptype, str(name))
+        return N.Param(self._range(tok.start_pos, name.end_pos), TYPE_NAMES[tok], str(name))
 
     def type_(self, children):
-        tok = children[0]
-        return TYPE_NAMES[str(tok)], self._tok(tok)
-
-    def decl_stmt(self, children):
         return children[0]
 
-    @v_args(meta=True)
-    def decl(self, meta, children):
-        (dtype, tspan), *items = children
-        return N.VarDecl(self._span(meta), dtype, tspan, items)
+    def decl_stmt(self, children):
+        decl, semi = children
+        return decl[0], decl[1], semi.end_pos
 
-    @v_args(meta=True)
-    def declarator(self, meta, children):
+    def decl(self, children):
+        tok = children[0]
+        end = children[-1][2]
+        return (N.VarDecl(self._range(tok.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
+                          [c[0] for c in children[1::2]]), tok.start_pos, end)
+
+    def declarator(self, children):
         name = children[0]
         self._not_keyword(name)
-        init = children[1] if len(children) > 1 else None
-        return N.Declarator(self._tok(name), str(name), init)
+        if len(children) == 1:
+            return N.Declarator(self._tok(name), str(name), None), name.start_pos, name.end_pos
+        init, _, end = children[2]
+        return N.Declarator(self._tok(name), str(name), init), name.start_pos, end
 
-    @v_args(meta=True)
-    def block(self, meta, children):
-        return N.Block(self._span(meta), list(children))
+    def block(self, children):
+        lb, rb = children[0], children[-1]
+        return (N.Block(self._range(lb.start_pos, rb.end_pos), [c[0] for c in children[1:-1]]),
+                lb.start_pos, rb.end_pos)
 
-    @v_args(meta=True)
-    def if_stmt(self, meta, children):
-        orelse = children[2] if len(children) > 2 else None
-        return N.If(self._span(meta), children[0], children[1], orelse)
+    def if_stmt(self, children):
+        tok = children[0]
+        then, _, end = children[4]
+        orelse = None
+        if len(children) > 5:
+            orelse, _, end = children[6]
+        return N.If(self._range(tok.start_pos, end), children[2][0], then, orelse), tok.start_pos, end
 
-    @v_args(meta=True)
-    def while_stmt(self, meta, children):
-        return N.While(self._span(meta), children[0], children[1])
+    def while_stmt(self, children):
+        tok = children[0]
+        body, _, end = children[4]
+        return N.While(self._range(tok.start_pos, end), children[2][0], body), tok.start_pos, end
 
-    @v_args(meta=True)
-    def for_stmt(self, meta, children):
-        init, cond, step, body = children
-        return N.For(self._span(meta), init, cond, step, body)
+    def for_stmt(self, children):
+        tok = children[0]
+        body, _, end = children[8]
+        return (N.For(self._range(tok.start_pos, end), children[2], children[4], children[6], body),
+                tok.start_pos, end)
 
-    @v_args(meta=True)
-    def for_init(self, meta, children):
+    def for_init(self, children):
         if not children:
             return None
-        c = children[0]
-        return c if isinstance(c, N.VarDecl) else N.ExprStmt(c.span, c)
+        c = children[0][0]
+        return c if type(c) is N.VarDecl else N.ExprStmt(c.span, c)
 
     def for_cond(self, children):
-        return children[0] if children else None
+        return children[0][0] if children else None
 
     for_step = for_cond
 
-    @v_args(meta=True)
-    def break_stmt(self, meta, children):
-        return N.Break(self._span(meta))
+    def _first_to_last(self, children):
+        """A statement spanning its tokens: break ; / continue ; / ;"""
+        s, e = children[0].start_pos, children[-1].end_pos
+        return self._range(s, e), s, e
 
-    @v_args(meta=True)
-    def continue_stmt(self, meta, children):
-        return N.Continue(self._span(meta))
+    def break_stmt(self, children):
+        span, s, e = self._first_to_last(children)
+        return N.Break(span), s, e
 
-    @v_args(meta=True)
-    def return_stmt(self, meta, children):
-        return N.Return(self._span(meta), children[0] if children else None)
+    def continue_stmt(self, children):
+        span, s, e = self._first_to_last(children)
+        return N.Continue(span), s, e
 
-    @v_args(meta=True)
-    def expr_stmt(self, meta, children):
-        return N.ExprStmt(self._span(meta), children[0])
+    def empty_stmt(self, children):
+        span, s, e = self._first_to_last(children)
+        return N.Empty(span), s, e
 
-    @v_args(meta=True)
-    def empty_stmt(self, meta, children):
-        return N.Empty(self._span(meta))
+    def return_stmt(self, children):
+        s, e = children[0].start_pos, children[-1].end_pos
+        return N.Return(self._range(s, e), children[1][0] if len(children) == 3 else None), s, e
+
+    def expr_stmt(self, children):
+        (expr, s, _), semi = children
+        return N.ExprStmt(self._range(s, semi.end_pos), expr), s, semi.end_pos
 
     # expressions
-    @v_args(meta=True)
-    def assign(self, meta, children):
-        target, op, value = children
-        return N.Assign(self._span(meta), op, target, value)
+    def assign(self, children):
+        (target, s, _), op, (value, _, e) = children
+        return N.Assign(self._range(s, e), op, target, value), s, e
 
     def assign_op(self, children):
         return str(children[0])
 
     def _op(self, children):
-        return (str(children[0]), self._tok(children[0]))
+        tok = children[0]
+        return str(tok), self._tok(tok)
 
     or_op = and_op = eq_op = rel_op = add_op = mul_op = pow_op = _op
 
-    @v_args(meta=True)
-    def binop(self, meta, children):
-        left, (op, opspan), right = children
-        return N.Binary(self._span(meta), op, left, right, opspan)
+    def binop(self, children):
+        (left, s, _), (op, opspan), (right, _, e) = children
+        return N.Binary(self._range(s, e), op, left, right, opspan), s, e
 
-    @v_args(meta=True)
-    def neg(self, meta, children):
-        return N.Unary(self._span(meta), "-", children[0])
+    def neg(self, children):
+        tok, (operand, _, e) = children
+        return N.Unary(self._range(tok.start_pos, e), "-", operand), tok.start_pos, e
 
-    @v_args(meta=True)
-    def pos(self, meta, children):
-        return N.Unary(self._span(meta), "+", children[0])
+    def pos(self, children):
+        tok, (operand, _, e) = children
+        return N.Unary(self._range(tok.start_pos, e), "+", operand), tok.start_pos, e
 
-    @v_args(meta=True)
-    def not_(self, meta, children):
-        return N.Unary(self._span(meta), "!", children[0])
+    def not_(self, children):
+        tok, (operand, _, e) = children
+        return N.Unary(self._range(tok.start_pos, e), "!", operand), tok.start_pos, e
 
-    @v_args(meta=True)
-    def preinc(self, meta, children):
-        return N.IncDec(self._span(meta), "++", True, children[0])
+    def preinc(self, children):
+        tok, (target, _, e) = children
+        return N.IncDec(self._range(tok.start_pos, e), "++", True, target), tok.start_pos, e
 
-    @v_args(meta=True)
-    def predec(self, meta, children):
-        return N.IncDec(self._span(meta), "--", True, children[0])
+    def predec(self, children):
+        tok, (target, _, e) = children
+        return N.IncDec(self._range(tok.start_pos, e), "--", True, target), tok.start_pos, e
 
-    @v_args(meta=True)
-    def postinc(self, meta, children):
-        return N.IncDec(self._span(meta), "++", False, children[0])
+    def postinc(self, children):
+        (target, s, _), tok = children
+        return N.IncDec(self._range(s, tok.end_pos), "++", False, target), s, tok.end_pos
 
-    @v_args(meta=True)
-    def postdec(self, meta, children):
-        return N.IncDec(self._span(meta), "--", False, children[0])
+    def postdec(self, children):
+        (target, s, _), tok = children
+        return N.IncDec(self._range(s, tok.end_pos), "--", False, target), s, tok.end_pos
 
-    @v_args(meta=True)
-    def index(self, meta, children):
-        return N.Index(self._span(meta), children[0], children[1])
+    def index(self, children):
+        (target, s, _), _, args, close = children
+        return N.Index(self._range(s, close.end_pos), target, args), s, close.end_pos
 
-    @v_args(meta=True)
-    def transpose(self, meta, children):
-        return N.Transpose(self._span(meta), children[0])
+    def transpose(self, children):
+        (operand, s, _), tok = children
+        return N.Transpose(self._range(s, tok.end_pos), operand), s, tok.end_pos
 
-    @v_args(meta=True)
-    def number(self, meta, children):
-        text = str(children[0])
-        value: int | float = float(text) if any(ch in text for ch in ".eE") else int(text)
-        return N.Num(self._tok(children[0]), value)
-
-    @v_args(meta=True)
-    def string(self, meta, children):
+    def number(self, children):
         tok = children[0]
-        return N.Str(self._tok(tok), _unescape(str(tok)[1:-1]))
+        value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
+        return N.Num(self._tok(tok), value), tok.start_pos, tok.end_pos
 
-    def _not_keyword(self, tok: Token) -> None:
-        if str(tok) in KEYWORDS:
-            raise JointLangSyntaxError(f"'{tok}' is a reserved word and cannot be used as a name", self._tok(tok),
-                                       hint="choose another name")
+    def string(self, children):
+        tok = children[0]
+        return N.Str(self._tok(tok), _unescape(tok[1:-1])), tok.start_pos, tok.end_pos
 
-    @v_args(meta=True)
-    def name(self, meta, children):
-        self._not_keyword(children[0])
-        return N.Name(self._tok(children[0]), str(children[0]))
+    def name(self, children):
+        tok = children[0]
+        self._not_keyword(tok)
+        return N.Name(self._tok(tok), str(tok)), tok.start_pos, tok.end_pos
 
-    @v_args(meta=True)
-    def call(self, meta, children):
-        name = children[0]
+    def call(self, children):
+        name, close = children[0], children[-1]
         self._not_keyword(name)
-        args = children[1] if len(children) > 1 else []
-        return N.Call(self._span(meta), str(name), self._tok(name), args)
+        args = children[2] if len(children) == 4 else []
+        return (N.Call(self._range(name.start_pos, close.end_pos), str(name), self._tok(name), args),
+                name.start_pos, close.end_pos)
 
-    @v_args(meta=True)
-    def matrix(self, meta, children):
-        return N.MatrixLit(self._span(meta), [r for r in children])
+    def primary(self, children):
+        """( expr ): the inner node, with the parentheses in its extent."""
+        return children[1][0], children[0].start_pos, children[2].end_pos
+
+    def matrix(self, children):
+        lb, rb = children[0], children[-1]
+        return (N.MatrixLit(self._range(lb.start_pos, rb.end_pos), [r for r in children if type(r) is list]),
+                lb.start_pos, rb.end_pos)
 
     def args(self, children):
-        return list(children)
+        return [c[0] for c in children[::2]]
 
     row = args
+
+
+class _Final:
+    """A cell's last bare expression, on its way to the Program."""
+
+    __slots__ = ("expr",)
+
+    def __init__(self, expr: N.Expr) -> None:
+        self.expr = expr
+
+
+_BUILDER = _Builder()
+_PARSE_LOCK = threading.Lock()
+
+
+@functools.lru_cache(maxsize=1)
+def _lark() -> Lark:
+    """The LALR parser (built once per process; the tables are cached per user when possible).
+
+    It builds the nodes as it parses (``transformer=_BUILDER``): no parse tree is made, and the
+    spans come from the tokens each rule keeps.
+    """
+    options = dict(rel_to=__file__, parser="lalr", propagate_positions=False, maybe_placeholders=False,
+                   keep_all_tokens=True, transformer=_BUILDER)
+    try:
+        return Lark.open("grammar.lark", cache=_cache_file(), **options)
+    except OSError:
+        return Lark.open("grammar.lark", **options)
+
+
+def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSyntaxError | None]:
+    """Parse prepared text into nodes; also the first reserved word used as a name, if any.
+
+    Raises lark's UnexpectedInput for a syntax error.
+    """
+    parser = _lark()
+    with _PARSE_LOCK:
+        _BUILDER._positions = pos
+        _BUILDER.keyword_error = None
+        try:
+            return parser.parse(text), _BUILDER.keyword_error
+        finally:
+            _BUILDER._positions = None
+            _BUILDER.keyword_error = None
+
+
+_ESCAPES = re.compile(r'\\(x[0-9A-Fa-f]{1,2}|[0-7]{1,3}|.)', re.S)
+_SIMPLE_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", '"': '"', "'": "'", "a": "\a",
+                   "b": "\b", "f": "\f", "v": "\v", "0": "\0", "?": "?"}
 
 
 def _unescape(body: str) -> str:
@@ -427,15 +516,11 @@ def parse(source: str, filename: str = "<cell>", *, cell: bool = False) -> N.Pro
                                    hint="add the closing '\"'; to continue a string on the next line write '\\n' inside it",
                                    source=source, filename=filename)
     try:
-        tree = _lark().parse(prep.text)
-        program = _Builder(pos).transform(tree)
+        program, keyword_error = _parse_prepared(prep.text, pos)
     except UnexpectedInput as exc:
         raise _syntax_error(exc, source, prep, pos, filename) from None
-    except VisitError as exc:   # an error raised while building nodes
-        err = exc.orig_exc
-        if isinstance(err, JointLangSyntaxError):
-            raise err.located(None, source, filename) from None
-        raise err from None
+    if keyword_error is not None:
+        raise keyword_error.located(None, source, filename)
     if program.final is not None and not cell:
         end = program.final.span
         raise JointLangSyntaxError("missing ';' at the end of the statement",
@@ -630,7 +715,7 @@ def completeness(source: str) -> tuple[str, str]:
     if prep.open:
         return "incomplete", indent
     try:
-        _lark().parse(prep.text)
+        _, keyword_error = _parse_prepared(prep.text, Positions(source))
     except UnexpectedInput as exc:
         at_end = isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END")
         if at_end:
@@ -638,8 +723,7 @@ def completeness(source: str) -> tuple[str, str]:
             if stripped.endswith((")", "else", "=", ",", "+", "-", "*", "/", "&&", "||", "<", ">", "^", "!")):
                 return "incomplete", indent
         return "invalid", ""
-    try:
-        parse(source, cell=True)
-    except JointLangSyntaxError:
+    # what parse(source, cell=True) would add: a reserved word used as a name
+    if keyword_error is not None:
         return "invalid", ""
     return "complete", ""

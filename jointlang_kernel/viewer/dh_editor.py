@@ -120,6 +120,8 @@ class DHEditor:
                                      tooltip="rebuild the arm (and its views) from the table")
         self.save_button = W.Button(description="Save", icon="save", tooltip="write the arm as TOML into the working directory")
         self.revert_button = W.Button(description="Revert", icon="undo", tooltip="show the current arm again")
+        self.add_button = W.Button(description="Add joint", icon="plus", tooltip="add a joint after the last one")
+        self.remove_button = W.Button(description="Remove joint", icon="minus", tooltip="remove the last joint")
         self.file_name = W.Text(description="file", layout=W.Layout(width="260px"))
         self.arm_name = W.Text(description="arm name", layout=W.Layout(width="260px"))
         self.grid = W.GridBox(layout=W.Layout(grid_template_columns=" ".join(c[2] for c in COLUMNS), grid_gap="2px 4px"))
@@ -127,11 +129,13 @@ class DHEditor:
         self.apply_button.on_click(lambda _b: self._safely(self.apply))
         self.save_button.on_click(lambda _b: self._safely(self.save))
         self.revert_button.on_click(lambda _b: self._safely(self.load_from_arm))
+        self.add_button.on_click(lambda _b: self._safely(self.add_joint))
+        self.remove_button.on_click(lambda _b: self._safely(self.remove_joint))
         self.root = W.VBox([
             W.HTML(STYLE),
             W.HBox([self.arm_name, self.file_name]),
             self.grid,
-            W.HBox([self.apply_button, self.save_button, self.revert_button]),
+            W.HBox([self.apply_button, self.save_button, self.revert_button, self.add_button, self.remove_button]),
             self.status,
         ])
         self.root.add_class("jointlang-dh-editor")
@@ -139,24 +143,41 @@ class DHEditor:
 
     # -- table <-> arm ----------------------------------------------------------------
     def load_from_arm(self) -> None:
+        """Show the session's current arm (discarding edits not applied)."""
         arm = self.session.robot.arm
         self.arm_name.value = arm.name
         self.file_name.value = f"{arm.name}.toml"
-        header = [W.HTML(f"<span class='jointlang-dh-head'>{html.escape(label)}</span>") for _k, label, _w in COLUMNS]
-        self.cells = []
-        for j in arm.joints:
-            row: dict[str, W.Widget] = {
-                "name": W.Text(j.name),
-                "type": W.Dropdown(options=["revolute", "prismatic"], value=j.type),
-                "theta": W.Text(_text(j.theta)), "d": W.Text(_text(j.d)), "a": W.Text(_text(j.a)),
-                "alpha": W.Text(_text(j.alpha)), "min": W.Text(_text(j.range[0])), "max": W.Text(_text(j.range[1])),
-                "max_accel": W.Text(_text(j.max_accel)), "home": W.Text(_text(j.home)),
-            }
-            for widget in row.values():
-                widget.layout = W.Layout(width="auto")
-            self.cells.append(row)
-        self.grid.children = tuple(header + [row[key] for row in self.cells for key, _l, _w in COLUMNS])
+        self.cells = [self._row(j.name, j.type, j.theta, j.d, j.a, j.alpha, j.range[0], j.range[1], j.max_accel, j.home)
+                      for j in arm.joints]
+        self._layout()
         self.mark({})
+
+    def add_joint(self) -> None:
+        """A new revolute joint (a 10-unit link, +-180 deg) after the last one, to be edited."""
+        self.cells.append(self._row(f"joint{len(self.cells) + 1}", "revolute", 0, 0, 10, 0, -180, 180, 180, 0))
+        self._layout()
+
+    def remove_joint(self) -> None:
+        if len(self.cells) <= 1:
+            raise JointLangError("an arm needs at least one joint")
+        self.cells.pop()
+        self._layout()
+
+    def _row(self, name, kind, theta, d, a, alpha, lo, hi, accel, home) -> dict[str, W.Widget]:
+        row: dict[str, W.Widget] = {
+            "name": W.Text(name),
+            "type": W.Dropdown(options=["revolute", "prismatic"], value=kind),
+            "theta": W.Text(_text(theta)), "d": W.Text(_text(d)), "a": W.Text(_text(a)),
+            "alpha": W.Text(_text(alpha)), "min": W.Text(_text(lo)), "max": W.Text(_text(hi)),
+            "max_accel": W.Text(_text(accel)), "home": W.Text(_text(home)),
+        }
+        for widget in row.values():
+            widget.layout = W.Layout(width="auto")
+        return row
+
+    def _layout(self) -> None:
+        header = [W.HTML(f"<span class='jointlang-dh-head'>{html.escape(label)}</span>") for _k, label, _w in COLUMNS]
+        self.grid.children = tuple(header + [row[key] for row in self.cells for key, _l, _w in COLUMNS])
 
     def rows(self) -> list[dict[str, str]]:
         return [{key: str(widget.value) for key, widget in row.items()} for row in self.cells]

@@ -24,7 +24,7 @@ from ..errors import JointLangError
 from ..resources import widgets_dir
 from .scene import ArmScene, SceneOptions, frame_path
 from .trace import TraceLayer, dot_mask
-from .widget import meshcat_bundle
+from .widget import bundle_licenses, meshcat_bundle
 from .window import MeshcatWindow
 
 MAX_KEYFRAMES = 4000
@@ -127,6 +127,7 @@ def page(arm, recording, *, axes: bool = False) -> str:
     }
     payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     bundle = meshcat_bundle().decode("utf-8")
+    licenses = bundle_licenses().replace("</", "<\\/")
     player = (widgets_dir() / "player.js").read_text(encoding="utf-8")
     title = f"JointLang replay: {arm.name}"
     if recording is not None and len(recording):
@@ -158,6 +159,9 @@ def page(arm, recording, *, axes: bool = False) -> str:
 <div id="jointlang-box"><div id="jointlang-pane"></div></div>
 <script>
 {bundle}
+</script>
+<script type="text/plain" id="meshcat-licenses">
+{licenses}
 </script>
 <script type="application/json" id="jointlang-data">{payload}</script>
 <script>

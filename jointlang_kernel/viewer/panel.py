@@ -11,6 +11,7 @@ panel, never as a traceback.
 from __future__ import annotations
 
 import weakref
+from contextlib import contextmanager
 from typing import Callable
 
 import ipywidgets as W
@@ -24,6 +25,7 @@ SPEEDS: list[tuple[str, float | None]] = [
     ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
 ]
 LIVE_PANELS_PER_SESSION = 3
+READOUT_INTERVAL = 0.5  # simulated seconds between readout updates during a run
 
 _panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
 
@@ -82,9 +84,12 @@ class ViewPanel:
         self.trace_box = W.Checkbox(value=bool(getattr(self.robot, "trace", False)), description="trace",
                                     indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
-        labels = [label for label, _ in SPEEDS]
-        current = next((label for label, value in SPEEDS if value == speed), "1x (real time)")
-        self.speed = W.Dropdown(options=labels, value=current, description="speed",
+        self.speeds = dict(SPEEDS)
+        current = next((label for label, value in SPEEDS if value == speed), None)
+        if current is None:  # a %speed factor not in the menu
+            current = f"{speed:g}x"
+            self.speeds = dict(sorted([*SPEEDS, (current, speed)], key=lambda kv: float("inf") if kv[1] is None else kv[1]))
+        self.speed = W.Dropdown(options=list(self.speeds), value=current, description="speed",
                                 layout=W.Layout(width="220px"))
         self.replay = W.IntSlider(value=0, min=0, max=0, description="replay", disabled=True,
                                   continuous_update=True, readout=False, layout=W.Layout(width="95%"))
@@ -116,6 +121,8 @@ class ViewPanel:
         self.widget.layout = W.Layout(width="64%")
         self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start"))
         self.root.add_class("jointlang-view-panel")
+        self._readout_time = -1.0
+        self.view.frame_listeners.append(self._frame_shown)
         self._build_sliders()
         self._update_readout(self.robot.q)
         self._update_replay()
@@ -147,7 +154,7 @@ class ViewPanel:
         self.sliders = sliders
         self.joint_box.children = tuple(sliders)
 
-    def _update_readout(self, q) -> None:
+    def _update_readout(self, q, t: float | None = None) -> None:
         arm = self.robot.arm
         hand = arm.hand(q)
         rows = "".join(
@@ -160,6 +167,7 @@ class ViewPanel:
             f"{rows}</table>"
             f"<div style='font-family:monospace;font-size:12px'>hand = ({', '.join(_fmt(float(c)) for c in hand)})"
             f" {arm.length_unit}</div>"
+            + (f"<div style='font-family:monospace;font-size:12px'>t = {t:.2f} s (running)</div>" if t is not None else "")
         )
 
     def _update_replay(self) -> None:
@@ -179,17 +187,14 @@ class ViewPanel:
         else:
             self.replay_label.value = "<i>replay: run a program first</i>"
 
+    @contextmanager
     def _hold(self):
-        panel = self
-
-        class Hold:
-            def __enter__(self):
-                panel._syncing = True
-
-            def __exit__(self, *exc):
-                panel._syncing = False
-
-        return Hold()
+        """Change widget values from the robot's side without echoing them back to the robot."""
+        self._syncing = True
+        try:
+            yield
+        finally:
+            self._syncing = False
 
     def _set_sliders(self, q) -> None:
         with self._hold():
@@ -217,7 +222,7 @@ class ViewPanel:
         self.robot.set_trace(bool(change["new"]))
 
     def _speed_changed(self, change) -> None:
-        value = dict(SPEEDS)[change["new"]]
+        value = self.speeds[change["new"]]
         if self.on_speed is not None:
             self.on_speed(value)
         else:
@@ -227,6 +232,13 @@ class ViewPanel:
         if self._syncing or self.view.running:
             return
         self.view.show_sample(int(change["new"]))
+
+    def _frame_shown(self, q, t: float) -> None:
+        """Follow a live run in the sliders and the readout (twice per simulated second, to keep messages few)."""
+        if t - self._readout_time >= READOUT_INTERVAL - 1e-9:
+            self._readout_time = t
+            self._set_sliders(q)
+            self._update_readout(q, t)
 
     # -- robot observer ---------------------------------------------------------------
     def arm_changed(self, robot) -> None:
@@ -243,6 +255,7 @@ class ViewPanel:
             self.trace_box.value = bool(getattr(robot, "trace", self.trace_box.value))
 
     def run_started(self, robot) -> None:
+        self._readout_time = -1.0
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
 

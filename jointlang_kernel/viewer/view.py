@@ -11,30 +11,16 @@ from __future__ import annotations
 
 import meshcat
 import numpy as np
-import umsgpack
 
 from .scene import ArmScene, SceneOptions
 from .stream import FrameClock, StreamStats
 from .trace import TraceLayer, dot_mask
-from .window import MeshcatWindow
+from .window import MeshcatWindow, decode
 
 # Trace dots travel at most this often (simulated seconds): a chunk object costs ~700 bytes
 # of meshcat metadata however few dots it holds, so sending one with every frame would
 # quadruple the bytes of a traced run.
 TRACE_FLUSH_INTERVAL = 0.25
-
-
-def decode(packed: bytes) -> dict:
-    """A packed meshcat command as a dict; float32 matrices (ext 0x17) become numpy arrays."""
-
-    def ext(code: int, data: bytes):
-        if code == 0x17:
-            return np.frombuffer(data, dtype=np.float32)
-        if code == 0x16:
-            return np.frombuffer(data, dtype=np.uint32)
-        return umsgpack.Ext(code, data)
-
-    return umsgpack.unpackb(packed, ext_handlers={c: (lambda e, c=c: ext(c, e.data)) for c in (0x16, 0x17)})
 
 
 def in_range(arm, q) -> bool:
@@ -59,6 +45,7 @@ class ArmView:
         self._dots_sent = 0
         self._dots_time = 0.0
         self._running = False
+        self.frame_listeners: list = []  # called with (q, t) for every frame of a live run
         self.rebuild()
 
     # -- drawing ---------------------------------------------------------------------
@@ -155,6 +142,8 @@ class ArmView:
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
                     self._dots_time = t
                     self._send_dots(rec, k + 1)
+            for listener in self.frame_listeners:
+                listener(rec.pos[k], t)
 
     def run_ended(self, robot) -> None:
         rec = robot.recording

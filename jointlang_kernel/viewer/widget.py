@@ -20,9 +20,8 @@ from ..resources import widgets_dir
 from .window import MeshcatWindow
 
 
-@lru_cache(maxsize=1)
-def meshcat_bundle() -> bytes:
-    """The meshcat viewer bundle shipped inside the installed ``meshcat`` package."""
+def _dist() -> Path:
+    """meshcat's built viewer (``meshcat/viewer/dist``) inside the installed package."""
     import importlib.util
 
     spec = importlib.util.find_spec("meshcat")
@@ -33,8 +32,21 @@ def meshcat_bundle() -> bytes:
             "the 3D view needs the 'meshcat' package, which is not installed",
             hint="install it with 'pip install meshcat'",
         )
-    root = Path(list(spec.submodule_search_locations)[0])
-    return (root / "viewer" / "dist" / "main.min.js").read_bytes()
+    return Path(list(spec.submodule_search_locations)[0]) / "viewer" / "dist"
+
+
+@lru_cache(maxsize=1)
+def meshcat_bundle() -> bytes:
+    """The meshcat viewer bundle shipped inside the installed ``meshcat`` package."""
+    return (_dist() / "main.min.js").read_bytes()
+
+
+def bundle_licenses() -> str:
+    """The license notices of the third-party code in the bundle (kept with every copy of it)."""
+    notice = _dist() / "main.min.js.LICENSE.txt"
+    meshcat_license = _dist().parent / "LICENSE"
+    parts = [p.read_text(encoding="utf-8", errors="replace") for p in (meshcat_license, notice) if p.is_file()]
+    return "\n".join(parts)
 
 
 class ArmViewWidget(anywidget.AnyWidget):

@@ -15,6 +15,7 @@ from __future__ import annotations
 from contextlib import contextmanager
 from typing import Callable, Iterator
 
+import numpy as np
 import umsgpack
 
 Sink = Callable[[list[bytes]], None]
@@ -114,3 +115,16 @@ class MeshcatWindow:
         self.bytes_sent += sum(len(p) for p in packed)
         if self._sink is not None:
             self._sink(packed)
+
+
+def decode(packed: bytes) -> dict:
+    """A packed meshcat command as a dict; float32 matrices (ext 0x17) become numpy arrays."""
+
+    def ext(code: int, data: bytes):
+        if code == 0x17:
+            return np.frombuffer(data, dtype=np.float32)
+        if code == 0x16:
+            return np.frombuffer(data, dtype=np.uint32)
+        return umsgpack.Ext(code, data)
+
+    return umsgpack.unpackb(packed, ext_handlers={c: (lambda e, c=c: ext(c, e.data)) for c in (0x16, 0x17)})

@@ -14,7 +14,8 @@ def test_keywords_complete(kernel):
 
 def test_builtins_complete_with_the_cursor_range_of_the_word(kernel):
     reply = complete(kernel, "double a = atan")
-    assert reply["matches"] == ["atan", "atan2", "atan2d", "atand"]
+    assert reply["matches"] == sorted(n for n in kernel.jl_session.interpreter.builtins if n.startswith("atan"))
+    assert "atan2" in reply["matches"]
     assert (reply["cursor_start"], reply["cursor_end"]) == (11, 15)
     kinds = {m["text"]: m["type"] for m in reply["metadata"]["_jupyter_types_experimental"]}
     assert kinds["atan2"] == "function"
@@ -100,3 +101,16 @@ def test_arm_files_in_the_working_folder_complete_after_arm_magic(kernel, tmp_pa
 def test_constants_complete_and_inspect(kernel):
     assert "pi" in matches(kernel, "double t = p")
     assert inspect(kernel, "pi", cursor_pos=1)["data"]["text/plain"].startswith("double pi")
+
+
+def test_completion_still_offers_keywords_and_magics_when_the_session_cannot_be_built(kernel, monkeypatch):
+    import jointlang_kernel.session as session_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no arm")
+
+    monkeypatch.setattr(session_module, "Session", broken)
+    assert matches(kernel, "whi") == ["while"]
+    assert matches(kernel, "%ls") == ["%lsmagic"]
+    assert "sqrt" in matches(kernel, "sq")
+    assert inspect(kernel, "sqrt(", cursor_pos=2)["found"]

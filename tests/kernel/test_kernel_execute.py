@@ -7,7 +7,6 @@ import signal
 import threading
 import time
 
-import pytest
 
 from kernel_harness import LOG, execute
 
@@ -158,3 +157,59 @@ def test_user_expressions_read_variables_without_running_code(kernel):
 def test_magic_lines_and_code_share_one_cell_with_true_line_numbers(kernel):
     result = execute(kernel, "%lsmagic\nint z = 1;\nz = q;")
     assert ":3:5: error: 'q' is not declared" in result.error_text
+
+
+def test_failing_cell_still_shows_the_throttled_tail_and_notice(kernel):
+    kernel.output.max_lines = 50
+    try:
+        result = execute(kernel, 'int i;\nfor (i = 0; i < 500; i = i + 1) { printf("%d\\n", i); }\nint z = 1 / 0;')
+    finally:
+        from jointlang_kernel.kernel.output import DEFAULT_MAX_LINES
+
+        kernel.output.max_lines = DEFAULT_MAX_LINES
+    assert result.reply["status"] == "error"
+    assert result.stdout.splitlines()[-1] == "499" and "output throttled" in result.stderr
+    assert result.stdout.count("\n") < 100
+
+
+def test_session_build_failure_is_reported_and_the_next_cell_builds_again(kernel, monkeypatch):
+    import jointlang_kernel.session as session_module
+
+    real = session_module.Session
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("arm files missing")
+
+    monkeypatch.setattr(session_module, "Session", broken)
+    result = execute(kernel, "int a = 1;")
+    assert result.reply["ename"] == "InternalError" and "arm files missing" in result.error_text
+    assert "building the JointLang session failed" in LOG.getvalue()
+    monkeypatch.setattr(session_module, "Session", real)
+    ok(execute(kernel, "int a = 1;"))
+
+
+def test_interrupt_while_the_session_is_being_built_leaves_it_intact(kernel, monkeypatch):
+    """The build runs off the main thread, so SIGINT cannot break it half-way."""
+    import jointlang_kernel.session as session_module
+
+    real = session_module.Session
+
+    def slow(*args, **kwargs):
+        time.sleep(0.8)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(session_module, "Session", slow)
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.2, interrupt)
+    timer.start()
+    result = execute(kernel, "int b = 2;")
+    stopped = time.perf_counter()
+    timer.join()
+    assert result.reply["ename"] == "Interrupted" and stopped - sent[0] < 0.5
+    ok(execute(kernel, "int b = 2;"))
+    assert ok(execute(kernel, "b")).of_type("execute_result")

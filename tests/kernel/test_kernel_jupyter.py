@@ -3,8 +3,11 @@ jupyter_kernel_test's suite with every sample filled, then what only a kernel
 process can show -- signal interrupts, the e-stop, bad input over the wire,
 throttled output, comms and widgets, and no listening port of its own."""
 
+import atexit
 import os
 import random
+import shutil
+import tempfile
 import time
 from pathlib import Path
 from queue import Empty
@@ -18,9 +21,14 @@ MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTim
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 
 
+IPYTHON_DIR = tempfile.mkdtemp(prefix="jointlang-test-ipython-")   # a history database of our own
+atexit.register(shutil.rmtree, IPYTHON_DIR, ignore_errors=True)
+
+
 def kernel_env(speed="max"):
     env = dict(os.environ)
     env["JOINTLANG_SPEED"] = speed
+    env["IPYTHONDIR"] = IPYTHON_DIR
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
     return env
 
@@ -103,11 +111,21 @@ def stream(messages, name):
     return "".join(m["content"]["text"] for m in messages if m["msg_type"] == "stream" and m["content"]["name"] == name)
 
 
+def start_running(kc, code, settle=0.0):
+    """Send a cell and return once the kernel is busy with it (an interrupt before that is ignored)."""
+    msg_id = kc.execute(code)
+    while True:
+        msg = kc.get_iopub_msg(timeout=30)
+        if msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "execute_input":
+            break
+    time.sleep(settle)
+    return msg_id
+
+
 def test_interrupt_stops_an_infinite_loop_within_half_a_second(client):
     km, kc = client
     run(kc, "int spins = 0;")
-    msg_id = kc.execute("while (1) { spins = spins + 1; }")
-    time.sleep(0.5)
+    msg_id = start_running(kc, "while (1) { spins = spins + 1; }", settle=0.3)
     sent = time.perf_counter()
     km.interrupt_kernel()
     reply = kc.get_shell_msg(timeout=10)
@@ -116,6 +134,26 @@ def test_interrupt_stops_an_infinite_loop_within_half_a_second(client):
     assert reply["content"]["status"] == "error" and reply["content"]["ename"] == "Interrupted"
     _, messages = run(kc, "spins > 0")
     assert result_text(messages) == "1"
+
+
+def test_interrupt_stops_an_endless_printing_loop_with_its_output_throttled(client):
+    km, kc = client
+    msg_id = start_running(kc, 'while (1) { printf("spin\\n"); }', settle=0.5)
+    sent = time.perf_counter()
+    km.interrupt_kernel()
+    messages = []
+    while True:
+        msg = kc.get_iopub_msg(timeout=10)
+        if msg["parent_header"].get("msg_id") != msg_id:
+            continue
+        if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
+            break
+        messages.append(msg)
+    assert time.perf_counter() - sent < 1.0
+    kinds = [m["msg_type"] for m in messages]
+    assert kinds[-1] == "error"                      # the throttle notice and tail come first
+    assert stream(messages, "stdout").count("spin") < 5000
+    assert "output throttled" in stream(messages, "stderr")
 
 
 def test_bad_input_over_the_wire_is_answered_and_state_is_kept(client):
@@ -220,12 +258,19 @@ def test_kernel_listens_only_on_the_jupyter_ports(client):
 
 
 def test_interrupt_during_a_paced_run_is_the_emergency_stop():
-    """This one kernel paces runs (JOINTLANG_SPEED=1 with a live view): an unpaced run ends too fast to interrupt."""
+    """This one kernel paces runs (JOINTLANG_SPEED=1 with a live view): an unpaced run ends too
+    fast to interrupt. Its first cell is interrupted at once, while the session is being built."""
     km, kc = start(speed="1")
     try:
+        # first, an interrupt while the session may still be being built: the kernel must stay usable
+        msg_id = start_running(kc, "while (1) { }", settle=0.1)
+        km.interrupt_kernel()
+        reply = kc.get_shell_msg(timeout=10)
+        assert reply["parent_header"]["msg_id"] == msg_id and reply["content"]["ename"] == "Interrupted"
+        assert run(kc, "int usable = 1;")[0]["content"]["status"] == "ok"
         run(kc, "%view")
-        msg_id = kc.execute("matrix c = [10];\nPushJointPoly(1, c, 60.0);\nStopTimerAt(60.0);\nStartTimer();")
-        time.sleep(0.8)
+        msg_id = start_running(kc, "matrix c = [10];\nPushJointPoly(1, c, 60.0);\nStopTimerAt(60.0);\nStartTimer();",
+                               settle=0.8)
         sent = time.perf_counter()
         km.interrupt_kernel()
         reply = kc.get_shell_msg(timeout=10)

@@ -96,3 +96,11 @@ def test_environment_max_speed_overrides_a_live_view(kernel):
     ok(execute(kernel, "%speed 2"))
     kernel.view_shown()
     assert kernel.jl_session.robot.pace is None
+
+
+def test_jointlang_speed_environment_sets_the_initial_pacing(monkeypatch):
+    from jointlang_kernel.kernel.kernel import _env_speed
+
+    for raw, expected in (("max", (True, None)), ("2.5", (False, 2.5)), ("", (False, 1.0)), ("fast", (False, 1.0))):
+        monkeypatch.setenv("JOINTLANG_SPEED", raw)
+        assert _env_speed() == expected, raw

@@ -82,3 +82,14 @@ def test_else_if_chains_parse(run):
 
 def test_dangling_else_binds_to_nearest_if(run):
     assert run("if (1) if (0) printf(\"a\"); else printf(\"b\");") == "b"
+
+
+def test_parser_table_cache_lives_in_the_user_cache_dir_or_is_skipped(tmp_path, monkeypatch):
+    from jointlang_kernel.lang.parser import _cache_file
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert _cache_file().startswith(str(tmp_path / "jointlang"))
+    blocked = tmp_path / "file"
+    blocked.write_text("not a directory")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))
+    assert _cache_file() is False

@@ -176,3 +176,7 @@ def test_functions_can_update_global_matrix_elements(run):
 def test_nested_loops_continue_the_inner_loop(run):
     src = "int k = 0; for (int i = 0; i < 3; i++) for (int j = 0; j < 3; j++) { if (j == 1) continue; k += 1; } printf(\"%d\", k);"
     assert run(src) == "6"
+
+
+def test_one_declaration_can_declare_several_variables(run):
+    assert run('double x, y = 2; int a = 1, b, c = a + 2; printf("%g %g %d %d %d", x, y, a, b, c);') == "0 2 1 0 3"

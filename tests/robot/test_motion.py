@@ -393,3 +393,14 @@ def test_a_runaway_polynomial_trips_a_switch_instead_of_going_nan(make_arm):
     with pytest.raises(LimitSwitchError):
         robot.finish()
     assert not robot.running
+
+
+def test_an_arm_with_its_own_dt_ticks_at_k_times_dt(make_arm):
+    """dt = 0.05, 10 deg/s for 0.1 s with no binding limit: two ticks of 0.5 deg, then at rest."""
+    robot = Robot(make_arm(max_accel=FAST, dt=0.05))
+    robot.push(1, [10.0], 0.1)
+    robot.start()
+    robot.finish()
+    rec = robot.recording
+    np.testing.assert_array_equal(rec.t, np.arange(4) * 0.05)
+    np.testing.assert_allclose(rec.pos[:, 0], [0, 0.25, 0.75, 1.0], atol=1e-12)

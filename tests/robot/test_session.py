@@ -193,3 +193,21 @@ def test_keyboard_interrupt_during_the_run_is_an_emergency_stop(session):
     assert rec.end_reason == "estop" and not session.robot.running
     assert len(rec) == 4 and session.robot.time == pytest.approx(0.3)
     assert session.robot.q[0] == rec.pos[-1, 0]
+
+
+def test_warnings_go_to_stderr_by_default(tmp_path, capsys):
+    Session(workdir=tmp_path).execute("PushJointPoly(1, [1], 1);", cell=True)
+    assert "StartTimer() was never called" in capsys.readouterr().err
+
+
+def test_plot_after_the_run_ended_in_the_same_program_shows_that_run(session, sink):
+    session.execute("""
+void main() {
+    PushJointPoly(1, [10], 0.2);
+    StopTimerAt(0.2);
+    StartTimer();
+    Wait(1);
+    Plot();
+}""")
+    assert len(sink.figures) == 3
+    assert len(sink.figures[0].axes[0].get_lines()[0].get_xdata()) == 3

@@ -86,7 +86,8 @@ def jupyterlab(timeout: float = 60.0):
     env["JUPYTER_CONFIG_DIR"] = str(tmp / "config")
     env["JUPYTERLAB_SETTINGS_DIR"] = str(tmp / "settings")
     env["JUPYTERLAB_WORKSPACES_DIR"] = str(tmp / "workspaces")
-    env["JOINTLANG_SPEED"] = env.get("JOINTLANG_SPEED", "max")
+    # the notebooks choose their pacing with %speed (CI's JOINTLANG_SPEED=max would force it)
+    env.pop("JOINTLANG_SPEED", None)
     notification = tmp / "settings" / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings"
     notification.parent.mkdir(parents=True)
     notification.write_text(json.dumps({"fetchNews": "false", "checkForUpdates": False}))
@@ -96,6 +97,7 @@ def jupyterlab(timeout: float = 60.0):
         "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--port-retries=0",
         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
         "--LabApp.expose_app_in_browser=True",
+        "--JupyterNotebookApp.expose_app_in_browser=True",
         "--LabApp.news_url=",
         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
         "--LabApp.extension_manager=readonly",

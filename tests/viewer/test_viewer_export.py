@@ -19,7 +19,7 @@ from jointlang_kernel.viewer.widget import meshcat_bundle
 
 from jointlang_kernel.robot.robot import Robot
 
-from conftest import move
+from viewer_helpers import move
 
 
 def _session(robot, tmp_path):
@@ -43,6 +43,12 @@ def test_page_is_written_into_the_working_directory_and_inlines_the_viewer(robot
     text = written.read_text(encoding="utf-8")
     assert meshcat_bundle().decode("utf-8") in text
     assert "new MeshCat.Viewer" in text
+
+
+def test_page_keeps_the_license_notices_of_the_inlined_viewer(robot, tmp_path):
+    text = export_html(_session(robot, tmp_path), "demo.html").read_text(encoding="utf-8")
+    assert '<script type="text/plain" id="meshcat-licenses">' in text
+    assert "Copyright (c) 2018 Robin Deits" in text and "Three.js Authors" in text
 
 
 def test_page_fetches_nothing_from_the_network(robot, tmp_path):

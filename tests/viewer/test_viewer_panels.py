@@ -14,7 +14,7 @@ from jointlang_kernel.viewer.scene import frame_path
 
 from jointlang_kernel.robot.robot import Robot
 
-from conftest import move, session_for
+from viewer_helpers import move, session_for
 
 
 @pytest.fixture
@@ -63,6 +63,17 @@ def test_sliders_are_disabled_during_a_run_and_follow_it_afterwards(session):
     assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
 
 
+def test_readout_follows_a_live_run_a_few_times_per_simulated_second(session):
+    panel = view_panel(session).panel
+    values = []
+    panel.readout.observe(lambda change: values.append(change["new"]), names="value")
+    session.robot.pace = None  # full speed: a frame every simulated second
+    move(session.robot, [90.0, 0.0], 3.0)
+    running = [v for v in values if "running" in v]
+    assert len(running) == 3 and "t = 1.00 s" in running[0]
+    assert "running" not in values[-1]
+
+
 def test_home_button_returns_every_joint_home(session):
     panel = view_panel(session).panel
     session.robot.set_pose([10.0, 20.0])
@@ -85,6 +96,13 @@ def test_speed_control_reports_the_factor_or_sets_the_pace(session):
     alone = view_panel(session).panel
     alone.speed.value = "0.5x"
     assert session.robot.pace == 2.0
+
+
+def test_speed_control_shows_a_factor_set_with_percent_speed(session):
+    panel = view_panel(session, speed=3.0).panel
+    assert panel.speed.value == "3x"
+    assert list(panel.speed.options).index("3x") == list(panel.speed.options).index("2x") + 1
+    assert view_panel(session, speed=None).panel.speed.value == "max"
 
 
 def test_replay_slider_scrubs_the_last_run_without_moving_the_robot(session):
@@ -174,3 +192,29 @@ def test_save_refuses_a_path_outside_the_working_directory(session, tmp_path):
     editor.save_button.click()
     assert not (tmp_path.parent / "elsewhere.toml").exists()
     assert "plain file name" in editor.status.value
+
+
+def test_joints_can_be_added_and_removed_before_apply(session):
+    editor = dh_editor(session).editor
+    editor.add_button.click()
+    assert len(editor.cells) == 3
+    _cell(editor, 2, "type").value = "prismatic"
+    _cell(editor, 2, "min").value = "0"
+    _cell(editor, 2, "max").value = "20"
+    _cell(editor, 2, "home").value = "5"
+    editor.apply_button.click()
+    assert [j.type for j in session.robot.arm.joints] == ["revolute", "revolute", "prismatic"]
+    editor.remove_button.click()
+    editor.remove_button.click()
+    editor.remove_button.click()  # the last joint stays
+    assert len(editor.cells) == 1
+    assert "at least one joint" in editor.status.value
+
+
+def test_arm_model_errors_point_at_their_cells():
+    from jointlang_kernel.viewer.dh_editor import cells_of_error
+
+    assert cells_of_error("joint 2 ('elbow'): field 'range' max must be finite, got inf") == [(1, "max")]
+    assert cells_of_error("joint 1: field 'range' has min > max (3 > 1)") == [(0, "min"), (0, "max")]
+    assert cells_of_error("joint 3 ('pen'): field 'max_accel' must be positive, got 0") == [(2, "max_accel")]
+    assert cells_of_error("paper: field 'u' must be perpendicular to 'normal'") == []

@@ -14,7 +14,7 @@ from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.robot import Robot
 
-from conftest import move, queue_move
+from viewer_helpers import move, queue_move
 
 
 def _paced(robot, pace, seconds=3.0, end=(90.0, 0.0)):
