@@ -9,22 +9,44 @@ recorded run, and without any recording it becomes a warning.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 from typing import Callable
 
 from jointlang_kernel.errors import JointLangError
-from jointlang_kernel.lang.interpreter import ExecResult, Interpreter
+from jointlang_kernel.lang.interpreter import ExecResult, Interpreter, Limits
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.builtins import robot_builtins
 from jointlang_kernel.robot.mfile import resolve_export_path, write_m
-from jointlang_kernel.robot.plots import run_figures
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.robot import Robot
 
 
 def _stderr_warn(message: str) -> None:
     print(message, file=sys.stderr)
+
+
+LIMIT_VARIABLES = {"JOINTLANG_MAX_ELEMENTS": "max_elements", "JOINTLANG_MAX_DEPTH": "max_depth"}
+
+
+def limits_from_env(warn: Callable[[str], None] = _stderr_warn) -> Limits:
+    """The language's resource limits, each overridable by an environment variable (docs/limits.md)."""
+    values = {}
+    for var, field in LIMIT_VARIABLES.items():
+        raw = os.environ.get(var, "").strip()
+        if not raw:
+            continue
+        try:
+            value = int(raw.replace("_", ""))
+        except ValueError:
+            value = 0
+        if value < 1:
+            warn(f"warning: {var}={raw!r} is not a whole number of 1 or more; using the default "
+                 f"{getattr(Limits(), field)}")
+            continue
+        values[field] = value
+    return Limits(**values)
 
 
 class _Request:
@@ -52,7 +74,8 @@ class Session:
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
         self.robot.observers.append(self)
-        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write)
+        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write,
+                                       limits=limits_from_env(self.warn))
 
     # ---- robot observer ----------------------------------------------------------------------
     def run_ended(self, robot: Robot) -> None:
@@ -118,6 +141,8 @@ class Session:
                 self.warn(f"warning: {what} had nothing to show: no run was recorded (call StartTimer())")
                 continue
             if req.kind == "plot":
+                from jointlang_kernel.robot.plots import run_figures  # matplotlib: only when plotting
+
                 for fig in run_figures(rec):
                     if self.display is not None:
                         self.display(fig)

@@ -81,7 +81,7 @@ def execute(path: Path, *, timeout: int = 600) -> float:
     )
     client.execute()
     nb.metadata.pop("widgets", None)
-    _stable_widget_outputs(nb, path.relative_to(REPO).as_posix())
+    _stable_widget_outputs(nb, Path(os.path.relpath(path, REPO)).as_posix())
     nbformat.validate(nb)
     nbformat.write(nb, path)
     return time.monotonic() - start
@@ -111,9 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     for path in paths:
         seconds = execute(path)
         total += seconds
-        print(f"{path.relative_to(REPO)}: {seconds:.1f} s")
+        print(f"{os.path.relpath(path)}: {seconds:.1f} s")
     if not args.notebooks and not args.no_image:
-        print(f"{plots_image().relative_to(REPO)} redrawn")
+        print(f"{os.path.relpath(plots_image())} redrawn")
     print(f"{len(paths)} notebook(s) in {total:.1f} s")
     return 0
 

@@ -7,8 +7,45 @@
 // shipped in the installed `meshcat` package and injects it once as a script.
 // Every view announces itself with {type: "ready"} so the kernel replays the
 // scene and the current pose to a view rendered after they were sent.
+//
+// While the cell that shows the view still runs (say `%view` and a program in
+// one cell) the kernel cannot answer, so the first widget of a kernel also
+// carries the bundle in its state (`_bundle`), and the commands that reach the
+// model before its first view exists are kept for that view.
 
 const BUNDLE_PROMISE = "__jointlangMeshcatBundle";
+const EARLY = "__jointlangEarlyCommands";
+const EARLY_LIMIT = 500; // messages; later ones are covered by the replay on "ready"
+
+function earlyStore() {
+  if (!globalThis[EARLY]) globalThis[EARLY] = new Map();
+  return globalThis[EARLY];
+}
+
+function initialize({ model }) {
+  const key = model.get("_key");
+  if (!key) return;
+  const kept = [];
+  earlyStore().set(key, kept);
+  const keep = (msg, buffers) => {
+    if (msg && msg.type === "commands" && kept.length < EARLY_LIMIT && earlyStore().get(key) === kept) {
+      kept.push(buffers);
+    }
+  };
+  model.on("msg:custom", keep);
+  return () => {
+    model.off("msg:custom", keep);
+    earlyStore().delete(key);
+  };
+}
+
+function takeEarly(model) {
+  const key = model.get("_key");
+  const kept = key ? earlyStore().get(key) : undefined;
+  if (!kept) return [];
+  earlyStore().delete(key);
+  return kept;
+}
 
 function injectBundle(text) {
   // Hide AMD/CommonJS loaders so the UMD bundle defines window.MeshCat.
@@ -22,6 +59,16 @@ function injectBundle(text) {
 function loadMeshcat(model) {
   if (globalThis.MeshCat && globalThis.MeshCat.Viewer) {
     return Promise.resolve(globalThis.MeshCat);
+  }
+  const shipped = model.get("_bundle");
+  if (!globalThis[BUNDLE_PROMISE] && shipped && shipped.byteLength) {
+    try {
+      const bytes = new Uint8Array(shipped.buffer, shipped.byteOffset, shipped.byteLength);
+      const meshcat = injectBundle(new TextDecoder().decode(bytes));
+      if (meshcat && meshcat.Viewer) return Promise.resolve(meshcat);
+    } catch (err) {
+      console.warn("JointLang: the shipped viewer bundle did not load, asking the kernel", err);
+    }
   }
   if (!globalThis[BUNDLE_PROMISE]) {
     globalThis[BUNDLE_PROMISE] = new Promise((resolve, reject) => {
@@ -114,6 +161,7 @@ function render({ model, el }) {
         applyHeight();
         viewer.set_3d_pane_size();
       });
+      for (const buffers of takeEarly(model)) applyBuffers(viewer, buffers);
       for (const buffers of pending.splice(0)) applyBuffers(viewer, buffers);
       status.remove();
       el.jointlangViewer = viewer;
@@ -138,4 +186,4 @@ function render({ model, el }) {
   };
 }
 
-export default { render };
+export default { initialize, render };

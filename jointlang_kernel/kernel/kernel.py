@@ -357,25 +357,22 @@ class JointLangKernel(IPythonKernel):
             return {"status": "ok", "found": False, "data": {}, "metadata": {}}
 
     async def do_is_complete(self, code):
-        return is_complete(code)
+        try:
+            return is_complete(code)
+        except Exception:
+            self.log.error("is_complete failed", exc_info=True)
+            return {"status": "unknown"}
 
 
 def is_complete(code: str) -> dict:
-    """``is_complete_reply`` content: incomplete while something is open, invalid if unfixable."""
-    from jointlang_kernel.lang.parser import completeness, prepare
+    """``is_complete_reply`` content for the cell without its magic lines: incomplete while a
+    brace, bracket, parenthesis, string or comment is open, invalid if no input can fix it."""
+    from jointlang_kernel.lang.parser import completeness
 
     body = code_only(code)
     if not body.strip():
         return {"status": "complete"}
-    try:
-        status, indent = completeness(body)
-        if status == "invalid":
-            # the issue's rule: an open string is incomplete, like an open bracket
-            prep = prepare(body)
-            if prep.unclosed_string is not None and prep.mismatch is None:
-                status, indent = "incomplete", "    " * sum(1 for ch, _ in prep.open if ch == "{")
-    except Exception:
-        return {"status": "unknown"}
+    status, indent = completeness(body)
     if status == "incomplete":
         return {"status": "incomplete", "indent": indent}
     return {"status": status}

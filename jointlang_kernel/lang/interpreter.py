@@ -3,6 +3,7 @@ environment (one per notebook kernel or CLI run)."""
 
 from __future__ import annotations
 
+import gc
 import itertools
 import sys
 from dataclasses import dataclass
@@ -126,6 +127,18 @@ class Interpreter:
 
     # ---- compile and run -------------------------------------------------------------------
     def _compile(self, source: str, filename: str, cell: bool):
+        # the front end allocates many short-lived objects (tokens, nodes, Python ast; about 100k for
+        # a 2,000-line program) that reference counting frees: the cyclic collector would only walk
+        # them again and again while they are being built
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            return self._compile_source(source, filename, cell)
+        finally:
+            if collecting:
+                gc.enable()
+
+    def _compile_source(self, source: str, filename: str, cell: bool):
         try:
             program = parse(source, filename, cell=cell)
             env = self._env.copy()

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.parse_tree_builder import ExpandSingleChild
+from lark.parsers.lalr_analysis import Shift
 
 from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
@@ -68,72 +70,75 @@ _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _NUMBER = re.compile(r"(\d+\.\d*|\.\d+|\d+)([eE][+-]?\d+)?")
 
 
-# One step of the pre-pass: the gap before a token (whitespace and closed comments), then the
-# token's first part: a name, a number, or any other single character.
-_STEP = re.compile(r"((?:[ \t\r\n\f\v]+|//[^\n]*|/\*.*?\*/)*)(?:([A-Za-z_][A-Za-z0-9_]*)|((?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)|(.))?",
-                   re.S)
-_STRING_BODY = re.compile(r'(?:[^"\\\n]|\\.)*', re.S)
-_COMMENT = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.S)
-_NOT_NEWLINE = re.compile(r"[^\n]")
-
-
 def prepare(source: str) -> Prepared:
-    """Blank comments and make MATLAB's bracket whitespace rule explicit (see module doc).
-
-    Steps from token to token; the gap before a token is its whitespace and comments (all of it
-    is "pending" space for the matrix rule: its last character may become ',' and its first
-    newline ';').
-    """
+    """Blank comments and make MATLAB's bracket whitespace rule explicit (see module doc)."""
+    out = list(source)
     n = len(source)
     stack: list[tuple[str, int, str]] = []      # (char, offset, kind) kind: { ( index matrix
     result = Prepared(text="")
     prev = "start"                               # value | open | op | kw | sep | start
-    edits: list[tuple[int, str]] = []            # (offset, ',' or ';') inside matrix literals
-    comments = False
-    step = _STEP.match
+    pending: list[int] = []                      # offsets of whitespace since the last token
     i = 0
     while i < n:
-        m = step(source, i)
-        gap_start, i = i, m.end(1)
-        if not comments and i > gap_start and "/" in source[gap_start:i]:
-            comments = True
-        if i >= n:
-            break
         c = source[i]
-        if c == "/" and m.group(4) and source.startswith("/*", i):   # a comment that is never closed
-            result.unclosed_comment = i
-            comments = True
-            break
+        if c in " \t\r\n\f\v":
+            pending.append(i)
+            i += 1
+            continue
+        if c == "/" and i + 1 < n and source[i + 1] == "/":
+            j = source.find("\n", i)
+            j = n if j < 0 else j
+            for k in range(i, j):
+                out[k] = " "
+                pending.append(k)
+            i = j
+            continue
+        if c == "/" and i + 1 < n and source[i + 1] == "*":
+            j = source.find("*/", i + 2)
+            if j < 0:
+                result.unclosed_comment = i
+                j = n
+            else:
+                j += 2
+            for k in range(i, j):
+                if out[k] != "\n":
+                    out[k] = " "
+                pending.append(k)
+            i = j
+            continue
         # a token starts at i: apply the matrix-literal whitespace rule first
         in_matrix = bool(stack) and stack[-1][2] == "matrix"
-        had_space = i > gap_start
-        if in_matrix and had_space and prev == "value":
-            newline = source.find("\n", gap_start, i)
-            if newline >= 0 and c not in "];,":
-                edits.append((newline, ";"))
+        if in_matrix and pending and prev == "value":
+            newline = next((k for k in pending if source[k] == "\n"), None)
+            if newline is not None and c not in "];,":
+                out[newline] = ";"
                 prev = "sep"
             elif _starts_element(source, i):
-                edits.append((i - 1, ","))
+                out[pending[-1]] = ","
                 prev = "sep"
-        word = m.group(2)
-        if word is not None:
-            prev = "kw" if word in KEYWORDS else "value"
-            i = m.end()
-            continue
-        if m.group(3) is not None:
-            prev = "value"
-            i = m.end()
-            continue
+        had_space = bool(pending)
+        pending = []
         if c == '"':
-            j = _STRING_BODY.match(source, i + 1).end()
-            if j < n and source[j] == '"':
-                i = j + 1
-            else:
+            j = i + 1
+            while j < n and source[j] != '"' and source[j] != "\n":
+                j += 2 if source[j] == "\\" else 1
+            if j >= n or source[j] != '"':
                 if result.unclosed_string is None:
                     result.unclosed_string = i
-                # stopped at a newline (scanning goes on from there) or at the end
-                i = j if j < n and source[j] == "\n" else n
+                i = min(j, n)
+            else:
+                i = j + 1
             prev = "value"
+            continue
+        m = _IDENT.match(source, i)
+        if m:
+            prev = "kw" if m.group() in KEYWORDS else "value"
+            i = m.end()
+            continue
+        m = _NUMBER.match(source, i)
+        if m:
+            prev = "value"
+            i = m.end()
             continue
         if c == "[":
             index = prev == "value" and not (in_matrix and had_space)
@@ -159,22 +164,9 @@ def prepare(source: str) -> Prepared:
         else:
             prev = "op"
         i += 1
-    result.text = _blank(source, comments, edits)
+    result.text = "".join(out)
     result.open = [(ch, off) for ch, off, _ in stack]
     return result
-
-
-def _blank(source: str, comments: bool, edits: list[tuple[int, str]]) -> str:
-    """The source with comments blanked (newlines kept) and the matrix separators written in."""
-    text = source
-    if comments:
-        text = _COMMENT.sub(lambda m: _NOT_NEWLINE.sub(" ", m.group()), _strings_kept(source))
-    if not edits:
-        return text
-    out = list(text)
-    for k, ch in edits:
-        out[k] = ch
-    return "".join(out)
 
 
 def _starts_element(source: str, i: int) -> bool:
@@ -468,6 +460,161 @@ def _lark() -> Lark:
         return Lark.open("grammar.lark", **options)
 
 
+@functools.lru_cache(maxsize=1)
+def _lean_setup(parser: Lark):
+    """(parse table, per-state scanners) for _run_lark, or None when lark is not laid out as expected."""
+    try:
+        probe = parser.parse_interactive("")
+        conf = probe.parser_state.parse_conf
+        callbacks = conf.callbacks
+        if any(isinstance(k, str) for k in callbacks):      # terminal callbacks: leave it to lark
+            return None
+        table = {}
+        for state, row in conf.states.items():
+            lean = {}
+            for symbol, (action, arg) in row.items():
+                if action is Shift:
+                    lean[symbol] = (True, arg)
+                else:
+                    callback = callbacks[arg]
+                    size = len(arg.expansion)
+                    unit = size == 1 and type(callback) is ExpandSingleChild
+                    lean[symbol] = (False, (size, None if unit else callback, arg.origin.name))
+            table[state] = lean
+        lexers = probe.lexer_thread.lexer.lexers          # the contextual lexer's, by parser state
+        if set(lexers) != set(table):
+            return None
+        scanners = _Scanners(lexers)
+        scanners[conf.start_state]                         # lark's scanner is laid out as expected
+        return table, scanners, {}
+    except Exception:   # pragma: no cover - another lark version
+        return None
+
+
+class _Scanners(dict):
+    """Parser state -> (match, ignored types, callbacks, types that can hold a newline) of the
+    contextual lexer's lexer for that state, made on first use (as lark builds them)."""
+
+    def __init__(self, lexers: dict) -> None:
+        super().__init__()
+        self._lexers = lexers
+
+    def __missing__(self, state):
+        lexer = self._lexers[state]
+        scanner = lexer.scanner
+        patterns = [p.match for p in scanner._mres]
+        if len(patterns) == 1:
+            match = patterns[0]
+        else:   # pragma: no cover - lark splits a scanner only past 100 terminals
+            def match(text, pos):
+                for one in patterns:
+                    found = one(text, pos)
+                    if found is not None:
+                        return found
+                return None
+        entry = self[state] = (match, lexer.ignore_types, lexer.callback, lexer.newline_types)
+        return entry
+
+
+def _after_units(table: dict, top, below, kind: str):
+    """The state after the unit reductions that token ``kind`` causes on top of ``below``.
+
+    Each unit reduction pops ``top`` and pushes the goto of ``below`` for its rule, so the chain
+    depends on these three only (_run_lark remembers it).  Stops where the next action is a shift,
+    another reduction, or missing (a syntax error, raised from that state).
+    """
+    state = top
+    while True:
+        action = table[state].get(kind)
+        if action is None or action[0] or action[1][1] is not None:
+            return state
+        state = table[below][action[1][2]][1]
+
+
+def _run_lark(parser: Lark, text: str):
+    """What ``parser.parse(text)`` returns (or raises), lexing and parsing in one lean loop.
+
+    lark's own loop hashes and compares ``Rule`` objects in Python on every reduction and calls a
+    wrapper for every unit rule (``?expr: assign`` ...), about 3.6 reductions per token here, and
+    its lexer goes through several calls per token.  This loop reads a copy of lark's table whose
+    reduce entries are resolved up front to (size, callback, rule name) -- a chain of unit rules
+    that only pass their child on (callback None) is one remembered change of state -- and matches with the regex of lark's
+    contextual lexer for the parser's state, making the Tokens lark makes.  Where no terminal
+    matches, lark's own lexer is resumed at that point and raises its own error; the end of the
+    input is fed through lark's ParserState.
+    """
+    setup = _lean_setup(parser)
+    if setup is None:    # pragma: no cover - another lark version
+        return parser.parse(text)
+    table, scanners, units = setup
+    interactive = parser.parse_interactive(text)
+    lexer_thread = interactive.lexer_thread
+    lexer_state = lexer_thread.state
+    state = interactive.parser_state
+    conf = state.parse_conf
+    state_stack = state.state_stack
+    value_stack = state.value_stack
+    pos, line, line_start = 0, 1, 0
+    end = len(text)
+    token = None
+    while pos < end:
+        match, ignore, callbacks, newline_types = scanners[state_stack[-1]]
+        found = match(text, pos)
+        if found is None:
+            counter = lexer_state.line_ctr
+            counter.char_pos, counter.line, counter.line_start_pos = pos, line, line_start
+            counter.column = pos - line_start + 1
+            lexer_state.last_token = token
+            next(iter(lexer_thread.lex(state)))      # raises lark's UnexpectedCharacters / UnexpectedToken
+            raise RuntimeError("the lexer disagrees with lark's")   # pragma: no cover
+        value, kind = found.group(), found.lastgroup
+        start, start_line, start_col = pos, line, pos - line_start + 1
+        if kind in newline_types:
+            newlines = value.count("\n")
+            if newlines:
+                line += newlines
+                line_start = pos + value.rindex("\n") + 1
+        pos += len(value)
+        if kind in ignore and kind not in callbacks:
+            continue
+        made = Token(kind, value, start, start_line, start_col, line, pos - line_start + 1, pos)
+        if kind in callbacks:
+            made = callbacks[kind](made)        # e.g. a NAME that is a keyword here
+            if kind in ignore:
+                continue
+            kind = made.type
+        token = made
+        while True:                             # shift the token, after the reductions it completes
+            top = state_stack[-1]
+            try:
+                shift, arg = table[top][kind]
+            except KeyError:
+                expected = {s for s in conf.states[top].keys() if s.isupper()}
+                raise UnexpectedToken(token, expected, state=state, interactive_parser=None) from None
+            if shift:
+                state_stack.append(arg)
+                value_stack.append(token)
+                break
+            size, callback, origin = arg
+            if callback is None:                # unit rules: the value stays, only the state changes
+                key = (top, state_stack[-2], kind)
+                after = units.get(key)
+                if after is None:
+                    after = units[key] = _after_units(table, top, state_stack[-2], kind)
+                state_stack[-1] = after
+                continue
+            if size:
+                children = value_stack[-size:]
+                del state_stack[-size:]
+                del value_stack[-size:]
+                value_stack.append(callback(children))
+            else:
+                value_stack.append(callback([]))
+            state_stack.append(table[state_stack[-1]][origin][1])
+    end_token = Token.new_borrow_pos("$END", "", token) if token else Token("$END", "", 0, 1, 1)
+    return state.feed_token(end_token, True)
+
+
 def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSyntaxError | None]:
     """Parse prepared text into nodes; also the first reserved word used as a name, if any.
 
@@ -478,7 +625,7 @@ def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSynt
         _BUILDER._positions = pos
         _BUILDER.keyword_error = None
         try:
-            return parser.parse(text), _BUILDER.keyword_error
+            return _run_lark(parser, text), _BUILDER.keyword_error
         finally:
             _BUILDER._positions = None
             _BUILDER.keyword_error = None

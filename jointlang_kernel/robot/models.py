@@ -35,6 +35,7 @@ from jointlang_kernel.resources import arms_dir
 from jointlang_kernel.robot.arm import PRISMATIC, REVOLUTE, Arm, Joint, Paper
 
 DEFAULT_DT = 0.1
+MIN_DT = 0.001  # seconds; a finer tick makes a run of a few seconds millions of steps
 DEFAULTS = {
     REVOLUTE: {"range": (-180.0, 180.0), "max_accel": 180.0},
     PRISMATIC: {"range": (0.0, 100.0), "max_accel": 100.0},
@@ -96,6 +97,9 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
     dt = _number(data.get("dt", DEFAULT_DT), lambda m: fail(f"field 'dt' {m}"))
     if not dt > 0:
         raise fail(f"field 'dt' must be positive, got {dt:g}")
+    if dt < MIN_DT:
+        raise fail(f"field 'dt' must be at least {MIN_DT:g} s, got {dt:g}",
+                   hint="a smaller tick would make every second of a run take millions of simulation steps")
     description = data.get("description", "")
     if not isinstance(description, str):
         raise fail("field 'description' must be a string")

@@ -6,7 +6,9 @@ At tick k, for every joint at once (numpy over joints):
     a  = (dv - v) / dt, clamped to [-max_accel, +max_accel]
     pv = v;  v = v + a·dt;  p = p + (v + pv)/2·dt
 
-then the limit switches: a joint with p < min or p > max trips the run at that tick.
+then the limit switches: a joint with p < min or p > max trips the run at that tick
+(by more than LIMIT_TOLERANCE, so a joint driven back exactly onto a limit does not
+trip on a rounding error of the position sum).
 A block of ticks is simulated at once: desired velocities come from the
 controller for the whole block, the velocity recurrence runs tick by tick, the
 positions are the running (sequential) sum of the trapezoids, and the first
@@ -26,6 +28,7 @@ from jointlang_kernel.robot.controller import EPS, Controller
 
 #: A run stops with an error once it reaches this much simulated time without ending.
 MAX_RUN_SECONDS = 7200.0
+LIMIT_TOLERANCE = 1e-9  # how far past a limit a position must be to trip its switch
 
 
 def first_tick_at_or_after(time: float, dt: float) -> int:
@@ -112,7 +115,8 @@ class Simulator:
         pos = np.cumsum(np.vstack([np.asarray(p, dtype=float)[None, :], steps]), axis=0)[1:]
 
         end, reason, tripped = count, None, None
-        outside = (pos < self.lower) | (pos > self.upper) | ~np.isfinite(pos)
+        outside = ((pos < self.lower - LIMIT_TOLERANCE) | (pos > self.upper + LIMIT_TOLERANCE)
+                   | ~np.isfinite(pos))
         rows = np.flatnonzero(outside.any(axis=1))
         if rows.size:
             end, reason = int(rows[0]) + 1, "limit"

@@ -15,7 +15,6 @@ from contextlib import contextmanager
 from typing import Callable
 
 import ipywidgets as W
-import numpy as np
 
 from ..errors import JointLangError
 from .view import WidgetView
@@ -203,10 +202,24 @@ class ViewPanel:
 
     # -- widget callbacks -------------------------------------------------------------
     def _slider_moved(self, change) -> None:
-        if self._syncing:
+        if self._syncing or getattr(self.robot, "running", False):
             return
         q = [float(s.value) for s in self.sliders]
+        if self._is_echo(q):
+            return
         self.robot.set_pose(q)
+
+    def _is_echo(self, values) -> bool:
+        """Whether slider values are only the robot's pose snapped to the sliders' steps.
+
+        The browser rounds a value the kernel sets (say 89.93) to the slider's step (90.0)
+        and sends it back; taking that as a drag would move the arm by itself.
+        """
+        for slider, value, q in zip(self.sliders, values, self.robot.q):
+            shown = min(max(float(q), slider.min), slider.max)
+            if abs(value - shown) > 0.5 * slider.step + 1e-9:
+                return False
+        return True
 
     def _home(self) -> None:
         self.robot.set_pose(list(self.robot.arm.home()))
@@ -234,10 +247,13 @@ class ViewPanel:
         self.view.show_sample(int(change["new"]))
 
     def _frame_shown(self, q, t: float) -> None:
-        """Follow a live run in the sliders and the readout (twice per simulated second, to keep messages few)."""
+        """Follow a live run in the readout (twice per simulated second, to keep messages few).
+
+        The sliders are not moved during a run: the browser snaps a value to the slider's
+        step and sends it back, and that late echo would pull the arm back after the run.
+        """
         if t - self._readout_time >= READOUT_INTERVAL - 1e-9:
             self._readout_time = t
-            self._set_sliders(q)
             self._update_readout(q, t)
 
     # -- robot observer ---------------------------------------------------------------

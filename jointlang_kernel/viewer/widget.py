@@ -10,6 +10,7 @@ opened after the scene was built -- or re-rendered when a notebook is reopened
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -57,8 +58,20 @@ class ArmViewWidget(anywidget.AnyWidget):
 
     height = traitlets.Int(420).tag(sync=True)
     overlay = traitlets.Unicode("").tag(sync=True)
+    # The first widget of a kernel carries the viewer bundle in its state, so a view shown by a
+    # cell that is still running (the kernel cannot answer the bundle request) starts at once.
+    _bundle = traitlets.Bytes(b"").tag(sync=True)
+    # Names the model on the page, where commands that arrive before its first view are kept.
+    _key = traitlets.Unicode("").tag(sync=True)
+    _bundle_shipped = False
+    _count = 0
 
     def __init__(self, window: MeshcatWindow | None = None, **kwargs) -> None:
+        ArmViewWidget._count += 1
+        kwargs.setdefault("_key", f"jointlang-view-{os.getpid()}-{ArmViewWidget._count}")
+        if not ArmViewWidget._bundle_shipped:
+            kwargs.setdefault("_bundle", meshcat_bundle())
+            ArmViewWidget._bundle_shipped = True
         super().__init__(**kwargs)
         self.window = window if window is not None else MeshcatWindow()
         self.window.sink = self._send_commands

@@ -73,8 +73,7 @@ def test_inspect_a_user_function_shows_its_declared_signature(kernel):
 
 def test_inspect_a_magic_and_a_keyword(kernel):
     assert inspect(kernel, "%arm puma560", cursor_pos=2)["data"]["text/plain"].startswith("%arm NAME|PATH")
-    assert "loop" in inspect(kernel, "while (1) {}", cursor_pos=2)["data"]["text/plain"] or \
-        "repeat" in inspect(kernel, "while (1) {}", cursor_pos=2)["data"]["text/plain"]
+    assert inspect(kernel, "while (1) {}", cursor_pos=2)["data"]["text/plain"].startswith("while (condition)")
 
 
 def test_inspect_unknown_name_is_not_found(kernel):

@@ -111,6 +111,15 @@ def stream(messages, name):
     return "".join(m["content"]["text"] for m in messages if m["msg_type"] == "stream" and m["content"]["name"] == name)
 
 
+def wait_idle(kc, msg_id, timeout=30):
+    """Until the kernel is idle after ``msg_id`` (after an error, requests sent earlier are aborted)."""
+    while True:
+        msg = kc.get_iopub_msg(timeout=timeout)
+        if (msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "status"
+                and msg["content"]["execution_state"] == "idle"):
+            return
+
+
 def start_running(kc, code, settle=0.0):
     """Send a cell and return once the kernel is busy with it (an interrupt before that is ignored)."""
     msg_id = kc.execute(code)
@@ -132,6 +141,7 @@ def test_interrupt_stops_an_infinite_loop_within_half_a_second(client):
     assert reply["parent_header"]["msg_id"] == msg_id
     assert time.perf_counter() - sent < 0.5
     assert reply["content"]["status"] == "error" and reply["content"]["ename"] == "Interrupted"
+    wait_idle(kc, msg_id)
     _, messages = run(kc, "spins > 0")
     assert result_text(messages) == "1"
 
@@ -267,6 +277,7 @@ def test_interrupt_during_a_paced_run_is_the_emergency_stop():
         km.interrupt_kernel()
         reply = kc.get_shell_msg(timeout=10)
         assert reply["parent_header"]["msg_id"] == msg_id and reply["content"]["ename"] == "Interrupted"
+        wait_idle(kc, msg_id)
         assert run(kc, "int usable = 1;")[0]["content"]["status"] == "ok"
         run(kc, "%view")
         msg_id = start_running(kc, "matrix c = [10];\nPushJointPoly(1, c, 60.0);\nStopTimerAt(60.0);\nStartTimer();",
@@ -279,6 +290,7 @@ def test_interrupt_during_a_paced_run_is_the_emergency_stop():
         assert time.perf_counter() - sent < 0.5
         assert reply["content"]["ename"] == "EmergencyStop"
         assert "recording up to this moment is kept" in "\n".join(reply["content"]["traceback"])
+        wait_idle(kc, msg_id)
         _, messages = run(kc, "GetJointAngle(1)")
         angle = float(result_text(messages))
         assert 0 < angle < 600

@@ -175,6 +175,27 @@ def test_lower_limit_trip_is_named(make_arm):
     assert len(robot.recording) == 2   # p = -1.5 at the first tick
 
 
+def test_a_joint_driven_back_exactly_onto_its_limit_does_not_trip_on_rounding(make_arm):
+    """Out to 0.3 and back by the same trapezoids: the sum lands a few ulps below 0, not a trip."""
+    robot = Robot(make_arm(lo=0, hi=10, max_accel=FAST))
+    robot.push(1, [0.1], 3.0)
+    robot.push(1, [-0.1], 3.0)
+    robot.start()
+    robot.finish()
+    rec = robot.recording
+    assert rec.end_reason == "done" and robot.trip is None
+    assert abs(rec.pos[-1, 0]) < 1e-12
+
+
+def test_a_joint_past_its_limit_by_more_than_the_tolerance_trips(make_arm):
+    robot = Robot(make_arm(lo=0, hi=10, max_accel=FAST))
+    robot.push(1, [-1e-6], 1.0)
+    robot.start()
+    with pytest.raises(LimitSwitchError, match="lower limit"):
+        robot.finish()
+    assert len(robot.recording) == 2
+
+
 def test_tick_times_come_from_k_not_a_running_sum(make_arm):
     robot = Robot(make_arm())
     robot.stop_at(100.0)

@@ -1,12 +1,14 @@
-"""The arm view in a real browser: JupyterLab, the jointlang kernel, headless Chromium.
+"""The arm view in a real browser: JupyterLab and Notebook 7, the jointlang kernel, headless Chromium.
 
-Starts JupyterLab on loopback with a temporary notebook, opens it in Debian's
+Starts JupyterLab on loopback with temporary notebooks, opens them in Debian's
 Chromium through Playwright, runs ``%arm two_link_planar`` + ``%view``, a short
-program and ``%export html``, and checks from screenshots that the canvas shows
-the arm, that the picture changes when the program moves it and when a slider is
-dragged, and that the exported page renders offline.  Screenshots are kept under
-``artifacts/viewer/``.  In CI (CI=true) a missing Chromium fails the test; only
-elsewhere is it skipped.
+program (paced at %speed 1), a limit-switch trip and ``%export html``, and checks
+from screenshots that the canvas shows the arm, that frames arrive during the run,
+that the picture changes when the program moves it, when a slider is dragged and
+when the eye is turned, that the trip's message sits over the arm until the arm is
+moved back, and that the exported page renders and scrubs offline.  Screenshots
+are kept under ``artifacts/viewer/``.  In CI (CI=true) a missing Chromium fails
+the test; only elsewhere is it skipped.
 """
 
 from __future__ import annotations
@@ -14,7 +16,6 @@ from __future__ import annotations
 import os
 import shutil
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -40,7 +41,19 @@ PushJointPoly(2, up, 2);  // the elbow turns on past its 190 degree limit
 StartTimer();
 """
 
-CELLS = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, "%export html replay.html", TRIP, "%pose 0 170"]
+CHECK = 'printf("q = %.4f %.4f\\n", GetJointAngle(1), GetJointAngle(2));'
+
+CELLS = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, CHECK, "%export html replay.html", TRIP, "%pose 0 170"]
+
+
+def _expected_pose_text() -> str:
+    """What CHECK prints when nothing but the program moved the arm."""
+    from jointlang_kernel.session import Session
+
+    session = Session(write=lambda text: None)
+    session.execute(PROGRAM, cell=True)
+    q = session.robot.q
+    return f"q = {q[0]:.4f} {q[1]:.4f}"
 
 
 def _chromium() -> str:
@@ -163,6 +176,13 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         assert arm_pixels(moved) > 400
         assert changed_pixels(home, moved) > 1500, "the program's motion did not reach the view"
 
+        # the sliders follow the run's end without moving the arm (no echo of their snapped values)
+        _run_cell(page, 2)
+        printed = page.evaluate(
+            "window.jupyterapp.shell.currentWidget.content.widgets[2].node"
+            ".querySelector('.jp-OutputArea-output').innerText")
+        assert printed.strip() == _expected_pose_text()
+
         # dragging the shoulder slider moves the arm
         readout_before = page.locator(".jointlang-readout").first.inner_text()
         handle = page.locator(".jointlang-view-panel .jointlang-joint-slider .noUi-handle").first
@@ -195,12 +215,12 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         assert changed_pixels(dragged, orbited) > 1500, "dragging on the canvas did not turn the view"
 
         # %export html writes the replay page
-        _run_cell(page, 2)
+        _run_cell(page, 3)
         exported = lab.root / "replay.html"
         assert exported.is_file()
 
         # a limit-switch trip puts its message over the arm until the arm is moved back
-        _run_cell(page, 3)
+        _run_cell(page, 4)
         overlay = page.locator(".jointlang-arm-view-overlay").first
         try:
             page.wait_for_function(
@@ -209,12 +229,12 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
             )
         except Exception:
             outputs = page.evaluate(
-                "[...document.querySelectorAll('.jp-Cell')].slice(3).map(c => c.innerText.slice(-600)).join('\\n----\\n')")
+                "[...document.querySelectorAll('.jp-Cell')].slice(4).map(c => c.innerText.slice(-600)).join('\\n----\\n')")
             raise AssertionError(f"no limit-switch overlay; the cells show:\n{outputs}") from None
         assert overlay.is_visible()
         assert "joint 2" in overlay.inner_text()
         _save("4-view-limit-trip.png", page.locator(".jointlang-arm-view-box").first.screenshot())
-        _run_cell(page, 4)
+        _run_cell(page, 5)
         page.wait_for_function(
             "getComputedStyle(document.querySelector('.jointlang-arm-view-overlay')).display === 'none'",
             timeout=30_000,
@@ -246,21 +266,30 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
     (ARTIFACTS / "timing.txt").write_text(f"browser test: {elapsed:.1f} s\n")
 
 
-def test_arm_view_renders_and_follows_a_program_in_notebook_7(lab):
-    cells = ["%arm two_link_planar\n%speed max\n%view", PROGRAM]
+def test_notebook_7_shows_a_run_live_in_the_cell_that_opens_the_view(lab):
+    """`%view` and the program in one cell: the kernel is busy the whole time, yet the view
+    starts (the first widget carries the viewer bundle) and shows the scene and the frames."""
+    cells = ["%arm two_link_planar\n%speed 0.5\n%view\n" + PROGRAM]  # a 6 s run
     (lab.root / "nb7.ipynb").write_text(notebook_json(cells, "jointlang", "jointlang"))
     with chromium_page(lab.chromium) as page:
         page.goto(lab.url("notebooks/nb7.ipynb"))
         _wait_for_kernel(page)
-        _run_cell(page, 0)
+        _start_cell(page, 0)
         page.wait_for_function(
             "document.querySelector('.jointlang-arm-view canvas')"
             " && !document.querySelector('.jointlang-arm-view-status')",
             timeout=60_000,
         )
-        home = _view_shot(page)
-        _run_cell(page, 1)
-        moved = _view_shot(page)
-        _save("6-notebook7-after-program.png", moved)
-        assert arm_pixels(home) > 400 and arm_pixels(moved) > 400
-        assert changed_pixels(home, moved) > 1500
+        busy = "document.querySelector('.jointlang-view-panel').innerText.includes('(running)')"
+        live = []
+        for _ in range(3):
+            page.wait_for_timeout(600)
+            live.append((page.evaluate(busy), page.locator(".jointlang-arm-view-box").first.screenshot()))
+        _wait_for_cell(page, 0)
+        done = _view_shot(page)
+        _save("6-notebook7-during-run.png", live[1][1])
+        _save("7-notebook7-after-run.png", done)
+        assert live[1][0], "the panel did not report the run in progress"
+        assert all(arm_pixels(shot) > 400 for _, shot in live), "the arm is missing while the cell runs"
+        assert changed_pixels(live[0][1], live[1][1]) > 300, "no frames during the run"
+        assert arm_pixels(done) > 400

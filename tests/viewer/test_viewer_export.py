@@ -12,12 +12,11 @@ import pytest
 import umsgpack
 
 from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import export_html
 from jointlang_kernel.viewer.scene import ROOT, frame_path
-from jointlang_kernel.viewer.view import decode
+from jointlang_kernel.viewer.window import decode
 from jointlang_kernel.viewer.widget import meshcat_bundle
-
-from jointlang_kernel.robot.robot import Robot
 
 from viewer_helpers import move
 

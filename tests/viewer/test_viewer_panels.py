@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
 from jointlang_kernel.robot.models import parse_arm
+from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import dh_editor, view_panel
 from jointlang_kernel.viewer.dh_editor import BAD_CLASS
 from jointlang_kernel.viewer.scene import frame_path
-
-from jointlang_kernel.robot.robot import Robot
 
 from viewer_helpers import move, session_for
 
@@ -72,6 +69,31 @@ def test_readout_follows_a_live_run_a_few_times_per_simulated_second(session):
     running = [v for v in values if "running" in v]
     assert len(running) == 3 and "t = 1.00 s" in running[0]
     assert "running" not in values[-1]
+
+
+def test_the_browser_snapping_a_slider_to_its_step_does_not_move_the_arm(session):
+    panel = view_panel(session).panel
+    move(session.robot, [90.0, 0.0], 3.0)
+    after = session.robot.q.copy()
+    assert after[0] != round(after[0] / 0.5) * 0.5  # the run ended between two slider steps
+    panel.sliders[0].value = round(after[0] / 0.5) * 0.5  # what the slider sends back
+    np.testing.assert_array_equal(session.robot.q, after)
+    panel.sliders[0].value = round(after[0] / 0.5) * 0.5 + 0.5  # a real drag by one step
+    assert session.robot.q[0] == round(after[0] / 0.5) * 0.5 + 0.5
+
+
+def test_sliders_ignore_the_browser_during_a_run(session):
+    panel = view_panel(session).panel
+
+    class Drag:
+        def ticked(self, robot, k):
+            if k == 3:
+                panel.sliders[1].value = 20.0
+
+    session.robot.observers.append(Drag())
+    move(session.robot, [90.0, 0.0], 3.0)
+    assert panel.status.value == ""
+    assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
 
 
 def test_home_button_returns_every_joint_home(session):

@@ -5,14 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from jointlang_kernel.viewer import HeadlessView
-from jointlang_kernel.viewer.scene import ROOT, frame_path
-from jointlang_kernel.viewer.stream import FULL_SPEED_INTERVAL, MAX_WALL_FPS, frame_interval
-
 from jointlang_kernel.errors import LimitSwitchError
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.robot import Robot
+from jointlang_kernel.viewer import HeadlessView
+from jointlang_kernel.viewer.scene import ROOT, frame_path
+from jointlang_kernel.viewer.stream import FULL_SPEED_INTERVAL, MAX_WALL_FPS, frame_interval
 
 from viewer_helpers import move, queue_move
 
@@ -49,7 +48,7 @@ def test_paced_runs_of_a_tenth_second_arm_send_one_message_per_tick(robot):
 def test_full_speed_runs_send_about_one_frame_per_simulated_second(robot):
     robot.pace = None
     view, messages = _run(robot, seconds=60.0)
-    assert len(messages) <= 60 / FULL_SPEED_INTERVAL + 2
+    assert 60 / FULL_SPEED_INTERVAL - 1 <= len(messages) <= 60 / FULL_SPEED_INTERVAL + 2
     assert view.last_stats.messages_per_second <= 1.0 / FULL_SPEED_INTERVAL + 0.05
 
 
@@ -58,7 +57,6 @@ def test_fast_pace_is_throttled_to_the_wall_frame_rate():
     robot = Robot(arm.__class__(**{**arm.__dict__, "dt": 0.01}))
     robot.pace = 0.1  # ten times faster than real time: 10 simulated seconds in 1 wall second
     view = HeadlessView(robot)
-    robot.observers.append(view)
     interval = frame_interval(0.01, 0.1)
     assert interval == pytest.approx(1.0 / (MAX_WALL_FPS * 0.1))
     # drive the observer with a 10 s recording, tick by tick, as the robot does
@@ -71,7 +69,7 @@ def test_fast_pace_is_throttled_to_the_wall_frame_rate():
         view.ticked(robot, k)
     view.run_ended(robot)
     sent = len(view.messages) - before
-    assert sent <= 10.0 / interval + 2  # MAX_WALL_FPS frames per wall second
+    assert 10.0 / interval - 1 <= sent <= 10.0 / interval + 2  # MAX_WALL_FPS frames per wall second
 
 
 def test_streamed_frames_end_at_the_final_pose(robot):

@@ -9,7 +9,6 @@ import umsgpack
 
 from jointlang_kernel.viewer import ArmViewWidget, HeadlessView, WidgetView
 from jointlang_kernel.viewer.scene import ROOT, frame_path
-from jointlang_kernel.viewer.view import decode
 from jointlang_kernel.viewer.widget import meshcat_bundle
 from jointlang_kernel.viewer.window import MeshcatWindow
 
@@ -106,6 +105,14 @@ def test_widget_serves_the_meshcat_bundle_of_the_installed_package():
     assert content == {"type": "bundle"}
     assert buffers == [meshcat_bundle()]
     assert b"MeshCat" in buffers[0][:2000]
+
+
+def test_only_the_first_widget_of_a_kernel_carries_the_bundle_in_its_state(monkeypatch):
+    monkeypatch.setattr(ArmViewWidget, "_bundle_shipped", False)
+    first, second = _widget(), _widget()
+    assert first._bundle == meshcat_bundle()
+    assert second._bundle == b""
+    assert first._key and second._key and first._key != second._key
 
 
 def test_widget_overlay_follows_the_limit_message(robot):

@@ -1,0 +1,106 @@
+"""The front end's machinery: spans built while lark parses, the lean LALR loop, error order."""
+
+import gc
+
+import pytest
+from lark.exceptions import UnexpectedInput
+
+from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.lang import nodes as N
+from jointlang_kernel.lang import parser as P
+from jointlang_kernel.lang.interpreter import Interpreter
+from jointlang_kernel.lang.parser import completeness, parse
+
+
+def where(span):
+    return span.line, span.col, span.end_line, span.end_col
+
+
+def test_parentheses_belong_to_the_parent_span_not_the_node_span():
+    stmt = parse("y = (a + b) * c;\n").items[0]
+    assign = stmt.expr
+    assert where(stmt.span) == (1, 1, 1, 17)
+    assert where(assign.span) == (1, 1, 1, 16)
+    assert where(assign.value.span) == (1, 5, 1, 16)        # (a + b) * c, from the '('
+    assert where(assign.value.left.span) == (1, 6, 1, 11)   # a + b, without its parentheses
+
+
+def test_spans_of_calls_matrices_and_declarations():
+    call = parse("f((x), [1 (2)\n 3]);").items[0].expr
+    assert where(call.span) == (1, 1, 2, 5)
+    assert where(call.args[0].span) == (1, 4, 1, 5)
+    assert where(call.args[1].span) == (1, 8, 2, 4)
+    assert [[where(x.span) for x in row] for row in call.args[1].rows] == [[(1, 9, 1, 10), (1, 12, 1, 13)], [(2, 2, 2, 3)]]
+    program = parse("double x, y = (2);")
+    decl = program.items[0]
+    assert where(program.span) == (1, 1, 1, 19)             # the program takes in the ';'
+    assert where(decl.span) == (1, 1, 1, 18)                # the declaration does not
+    assert [where(d.span) for d in decl.items] == [(1, 8, 1, 9), (1, 11, 1, 12)]
+
+
+@pytest.mark.parametrize("src, headline", [
+    ("x = int; y = ;", "t.jc:1:14: error: unexpected ';'; expected an expression"),
+    ("x = int;", "t.jc:1:5: error: 'int' is a reserved word and cannot be used as a name"),
+    ("(a)", "t.jc:1:3: error: missing ';' at the end of the statement"),
+    ("int f(int n) {\n  return (n)\n}", "t.jc:2:13: error: missing ';' at the end of the statement"),
+])
+def test_a_syntax_error_anywhere_comes_before_a_reserved_word_used_as_a_name(src, headline):
+    with pytest.raises(JointLangError) as info:
+        parse(src, "t.jc")
+    assert info.value.headline() == headline
+
+
+def test_completeness_of_a_reserved_word_used_as_a_name():
+    assert completeness("x = int;") == ("invalid", "")
+    assert completeness("x = (1 +") == ("incomplete", "")
+    assert completeness("int y = 2;") == ("complete", "")
+
+
+PROGRAMS = [
+    "", ";", "int x = 1;", "matrix A = [1 -2; 3 4]'; A[1,2] += 2^-1;", "x++; --y; !z;",
+    'void main() { printf("%d\\n", f(1, 2)); }', "for (;;) { break; }", "if (a) b; else { c = [ ]; }",
+    "x = 1 +", "x = ;", "int 3x;", "y = x &", "a = 'b';", "f(1,);", "x = (1", "double if = 2;",
+]
+
+
+def dump(x):
+    if isinstance(x, N.Node):
+        return type(x).__name__, {k: dump(v) for k, v in vars(x).items()}
+    if isinstance(x, list):
+        return [dump(v) for v in x]
+    return x
+
+
+def outcome(run, src):
+    prep = P.prepare(src)
+    P._BUILDER._positions = P.Positions(src)
+    try:
+        return "ok", dump(run(prep.text))
+    except UnexpectedInput as exc:
+        token = getattr(exc, "token", None)
+        return (type(exc).__name__, exc.pos_in_stream, sorted(getattr(exc, "expected", None) or ()),
+                token and (token.type, str(token), token.start_pos, token.line, token.column))
+    finally:
+        P._BUILDER._positions = None
+
+
+@pytest.mark.parametrize("src", PROGRAMS)
+def test_the_lean_loop_gives_what_lark_gives(src):
+    lark = P._lark()
+    assert P._lean_setup(lark) is not None
+    assert outcome(lambda text: P._run_lark(lark, text), src) == outcome(lark.parse, src)
+
+
+def test_the_collector_is_back_on_after_compiling_even_after_an_error():
+    assert gc.isenabled()
+    Interpreter().check("int x = 1;")
+    assert gc.isenabled()
+    with pytest.raises(JointLangError):
+        Interpreter().check("int x = ;")
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        Interpreter().check("int x = 1;")
+        assert not gc.isenabled()
+    finally:
+        gc.enable()

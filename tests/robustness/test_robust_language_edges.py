@@ -1,0 +1,116 @@
+"""Edge values the fuzzers reach: non-finite numbers in the math built-ins, ints with thousands of
+digits, printf conversions that ask for a gigabyte, overflowing matrix arithmetic.  Each gives a
+clear JointLang error (or a result) -- never the interpreter's "problem in JointLang itself"
+fallback, and never a Python warning on stderr."""
+
+from __future__ import annotations
+
+import warnings
+
+import pytest
+
+from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
+from jointlang_kernel.lang.display import format_value
+from jointlang_kernel.lang.interpreter import Interpreter
+from jointlang_kernel.lang.types import Type
+
+INF = "(1.0e300 * 1.0e300)"
+NAN = f"({INF} - {INF})"
+BIG = "int big = 1; int i; for (i = 0; i < 5000; i++) { big = big * 10; }"
+
+
+def outcome(source: str) -> tuple[str, str]:
+    """("ok", printed) or (error class, message) of a program run in a fresh interpreter."""
+    out: list[str] = []
+    try:
+        Interpreter(write=out.append).execute(source, "prog.jc", cell=True)
+    except JointLangError as err:
+        assert "problem in JointLang itself" not in (err.hint or ""), err.render()
+        assert err.span is not None, err.render()
+        return type(err).__name__, err.message
+    return "ok", "".join(out)
+
+
+@pytest.mark.parametrize("call", [f"floor({NAN})", f"ceil({NAN})", f"round({NAN})", f"sin({INF})",
+                                  f"cos({INF})", f"tan({INF})", f"fmod({INF}, 2.0)", f"ceil({INF})",
+                                  f"round({INF})", f"floor(-{INF})"])
+def test_math_builtins_on_non_finite_values_answer_clearly(call):
+    kind, text = outcome(f"double r = {call};")
+    if kind != "ok":
+        assert kind == "JointLangRuntimeError"
+        assert call.split("(")[0] in text or "number" in text, text
+
+
+def test_printing_an_int_with_five_thousand_digits():
+    kind, text = outcome(BIG + ' printf("%d\\n", big);')
+    if kind == "ok":
+        assert text == "1" + "0" * 5000 + "\n"
+    else:
+        assert kind == "JointLangRuntimeError" and "digits" in text, text
+
+
+def test_disp_of_an_int_with_five_thousand_digits():
+    kind, text = outcome(BIG + " disp(big);")
+    if kind == "ok":
+        assert text.strip() == "1" + "0" * 5000
+    else:
+        assert kind == "JointLangRuntimeError" and "digits" in text, text
+
+
+def test_a_cell_result_with_five_thousand_digits_can_be_shown():
+    result = Interpreter(write=lambda s: None).execute(BIG + " big", cell=True)
+    text = format_value(result.value, result.type)
+    assert isinstance(text, str) and text
+
+
+@pytest.mark.parametrize("fmt", ["%1000000000d", "%.1000000000f", "%999999999s", "%-100000000e"])
+def test_printf_refuses_a_gigantic_width_or_precision(fmt):
+    arg = {"d": "1", "f": "1.5", "s": '"x"', "e": "2.5"}[fmt[-1]]
+    kind, text = outcome(f'printf("{fmt}", {arg});')
+    assert kind == "JointLangRuntimeError", (kind, len(text))
+    assert "width" in text or "precision" in text
+
+
+def test_printf_keeps_ordinary_widths():
+    assert outcome('printf("[%8.3f|%-5d|%05d]", 3.14159, 42, 7);') == ("ok", "[   3.142|42   |00007]")
+
+
+def test_an_outer_product_past_the_element_limit_is_refused_before_allocating():
+    kind, text = outcome("matrix a = ones(5000, 1); matrix b = a * a';")
+    assert kind == "ok"
+    it = Interpreter(write=lambda s: None)
+    from jointlang_kernel.lang.limits import Limits
+
+    it.limits = Limits(max_elements=1_000_000)
+    with pytest.raises(JointLangRuntimeError, match="more than the limit of 1000000"):
+        it.execute("matrix a = ones(5000, 1); matrix b = a * a';")
+
+
+def test_repeated_int_squaring_stops_with_a_clear_error():
+    kind, text = outcome("int x = 3; int i; for (i = 0; i < 64; i++) { x = x * x; }")
+    assert kind == "JointLangRuntimeError" and "too large" in text, (kind, text)
+
+
+def test_ints_keep_working_far_past_64_bits():
+    assert outcome('int x = 2147483647; x = x * x * x * x; printf("%d", x % 1000007);') == (
+        "ok", str((2147483647 ** 4) % 1000007))
+
+
+@pytest.mark.parametrize("program", [
+    "matrix A = [1 2; 3 4]; A = A^1000000000;",
+    "matrix A = [1.0e308 1.0e308] * 10;",
+    "matrix A = [1.0e308 1] + [1.0e308 1];",
+    "matrix A = [1.0e308; 1] * [1.0e308 1];",
+    f"matrix A = [{INF} 1]; A = A - A;",
+    "matrix A = [1.0e308 0; 0 1.0e308]; double d = det(A);",
+    "matrix A = [1 2; 3 4] / 1.0e-320;",
+])
+def test_overflowing_matrix_arithmetic_shows_no_python_warning(program):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        outcome(program)
+    assert not caught, [str(w.message) for w in caught]
+
+
+def test_an_int_value_shown_by_format_value_is_its_digits():
+    assert format_value(12345678901234567890, Type.INT) == "12345678901234567890"
