@@ -6,6 +6,8 @@ and inside matrix literals it turns element-separating whitespace into ',' and r
 newlines into ';' (MATLAB's rule: ``[1 -2]`` has two elements, ``[1 - 2]`` and ``[1-2]``
 one).  The pass replaces characters one for one, so offsets into the prepared text are
 offsets into the student's text; line and column are computed from the original source.
+The nodes are built while lark parses (no parse tree is made), in a lean loop over lark's own
+parse table and lexers (see :func:`_run_lark`).
 """
 
 from __future__ import annotations
@@ -214,8 +216,9 @@ class _Builder:
     to its last child's end.  A node's own span leaves the parentheses out (``(a + b)`` keeps the
     span of ``a + b``), and its parent's span takes them in.  Tokens carry ``start_pos``/``end_pos``.
 
-    One instance serves the process; ``_parse_prepared`` gives it the Positions of the text being
-    parsed (under a lock).  A reserved word used as a name is remembered, not raised, so that a
+    Method names are rule names (lark looks them up by name; a terminal's name, e.g. ``NAME``, would
+    make a lexer callback).  One instance serves the process; ``_parse_prepared`` gives it the
+    Positions of the text being parsed (under a lock).  A reserved word used as a name is remembered, not raised, so that a
     syntax error anywhere in the source is reported first (the tree is only valid once lark has
     read all of it).
     """

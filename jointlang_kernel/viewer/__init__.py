@@ -30,7 +30,7 @@ def view_panel(session, **kwargs):
 
 def dh_editor(session):
     """The ``%dh`` editor: an editable table of the arm's DH parameters (an ipywidgets box)."""
-    from .dh_editor import dh_editor as build
+    from .dh_table import dh_editor as build
 
     return build(session)
 

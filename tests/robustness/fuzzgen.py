@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 INT, DOUBLE, MATRIX = "int", "double", "matrix"
 
 INT_LITERALS = ["0", "1", "2", "3", "5", "7", "10", "12", "100", "255", "1000", "65536", "2147483647"]
-DOUBLE_LITERALS = ["0.0", "0.5", "1.5", "2.25", "3.0", "0.1", "10.0", "2.5e3", "1.0e-3", "7.75", "1.0e300"]
+DOUBLE_LITERALS = ["0.0", "0.5", "1.5", "2.25", "3.0", "0.1", "10.0", "2.5e3", "1.0e-3", "7.75", "1.0e300", "1.0e308"]
 
 
 class RefError(Exception):
@@ -76,6 +76,14 @@ def _math1(f):
     return g
 
 
+def _c_rounding(f):
+    """C's floor/ceil: a whole number, and a NaN or an infinity stays what it is."""
+    def g(x):
+        x = float(x)
+        return float(f(x)) if math.isfinite(x) else x
+    return g
+
+
 def _csqrt(x):
     if float(x) < 0:
         raise RefError("sqrt of a negative number")
@@ -100,7 +108,7 @@ def _cexp(x):
 
 REFERENCE_HELPERS = {
     "to_int": _to_int, "cdiv": _cdiv, "cmod": _cmod, "fdiv": _fdiv, "cpow": _cpow, "csqrt": _csqrt,
-    "cfmod": _cfmod, "cexp": _cexp, "cfloor": _math1(math.floor), "cceil": _math1(math.ceil),
+    "cfmod": _cfmod, "cexp": _cexp, "cfloor": _c_rounding(math.floor), "cceil": _c_rounding(math.ceil),
     "csin": _math1(math.sin), "ccos": _math1(math.cos), "cabs": _math1(abs), "math": math,
 }
 

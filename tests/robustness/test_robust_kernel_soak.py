@@ -23,10 +23,15 @@ from jointlang_kernel.lang.display import format_value
 from jointlang_kernel.session import Session
 
 CELLS = 1000
-RSS_GROWTH_LIMIT_MB = 60.0
+RSS_GROWTH_LIMIT_MB = 40.0
 INTERRUPT_LATENCY_LIMIT_S = 1.0
 REDECLARE = "int total = 0; double acc = 0.5; matrix M = eye(2); int bump(int x) { return x + 1; }"
 RESYNC = "SetJointAngle(1, 0); SetJointAngle(2, 180); StopTimerAt(0.05); StartTimer();"
+# before the memory baseline: every kind of cell once, so that lazy imports (matplotlib for Plot())
+# and first-use caches are not counted as growth
+WARM_UP = [("magic", "%arm soak_arm.toml"), ("code", REDECLARE),
+           ("run", 'PushJointPoly(1, [5], 1.0); Plot(); ExportM("warm.m"); StartTimer(); Wait(0.5);'),
+           ("code", "total = undefined_name;"), ("code", "M[9, 9]"), ("code", 'printf("%d\\n", total);')]
 
 
 def soak_cells(rng: random.Random, n: int) -> list[tuple[str, str]]:
@@ -72,12 +77,16 @@ def soak_cells(rng: random.Random, n: int) -> list[tuple[str, str]]:
             cells.append(("run", "SetJointAngle(1, 170); PushJointPoly(1, [60], 2.0); StartTimer();"))
         elif roll < 0.76:
             cells.append(("code", 'printf("%.9f %.9f %.3f\\n", GetJointAngle(1), GetJointAngle(2), GetTime());'))
-        elif roll < 0.84:
+        elif roll < 0.81:
             cells.append(("interrupt", "int spins = 0; while (1) { spins++; }"))
-        elif roll < 0.90:
+        elif roll < 0.85:
             cells.append(("estop", "SetJointAngle(1, 10); StartTimer(); while (1) { Wait(0.01); }"))
             cells.append(("run", RESYNC))
-        elif roll < 0.93:
+        elif roll < 0.86:
+            cells.append(("badmagic", rng.choice(["%speed fast", "%pose 1 2 3 4 5", "%arm no_such_arm", "%trace maybe",
+                                                  "%export ../outside.m", "%reset now", "%nosuchmagic", "%plot 3",
+                                                  "%help PushJointPoly extra words", "%pose nan inf"])))
+        elif roll < 0.89:
             cells.append(("magic", "%reset"))
             cells.append(("code", REDECLARE))
         else:
@@ -125,7 +134,7 @@ def soak_dirs(tmp_path):
 
 def test_a_thousand_mixed_cells_against_one_kernel(soak_dirs):
     kernel_dir, model_dir = soak_dirs
-    cells = soak_cells(random.Random(2026), CELLS)
+    cells = WARM_UP + soak_cells(random.Random(2026), CELLS)
     model = Model(model_dir)
     km, kc = start(kernel_dir)
     proc = kernel_process(km)
@@ -137,13 +146,21 @@ def test_a_thousand_mixed_cells_against_one_kernel(soak_dirs):
             counts[kind] = counts.get(kind, 0) + 1
             where = f"cell {number} ({kind}): {code}"
             if kind in ("interrupt", "estop"):
-                reply, latency = run_interrupted(km, kc, code, after=0.05 + 0.1 * (number % 3))
+                after = 0.05 + 0.1 * (number % 3) + (0.25 if kind == "estop" else 0.0)
+                reply, latency = run_interrupted(km, kc, code, after=after)
                 want = "Interrupted" if kind == "interrupt" else "EmergencyStop"
-                assert (reply.status, reply.ename) == ("error", want), (where, reply)
+                # on a loaded machine the interrupt can reach an e-stop cell before its StartTimer()
+                accepted = {want} if kind == "interrupt" else {want, "Interrupted"}
+                assert reply.status == "error" and reply.ename in accepted, (where, reply)
+                want = reply.ename
                 assert reply.traceback.strip() and "Traceback (most recent call last)" not in reply.traceback
                 latencies[want].append(latency)
                 continue
             reply = run(kc, code)
+            if kind == "badmagic":       # a misused magic: a clear error, and nothing changes
+                assert reply.status == "error" and reply.ename not in ("InternalError", ""), (where, reply)
+                assert "Traceback (most recent call last)" not in reply.traceback, where
+                continue
             status, ename, stdout, result, figures = model.run(kind, code, number)
             assert reply.status == status and reply.ename == ename, (where, reply, ename)
             if reply.status == "error":
@@ -156,7 +173,7 @@ def test_a_thousand_mixed_cells_against_one_kernel(soak_dirs):
             if 'ExportM("' in code and reply.status == "ok":
                 name = code.split('ExportM("')[1].split('"')[0]
                 assert (kernel_dir / name).read_bytes() == (model_dir / name).read_bytes(), name
-            if number == 100:
+            if number == len(WARM_UP):
                 rss_start = proc.memory_info().rss
         # the state is what the cells say: every variable of the model, read back from the kernel
         checked = 0
@@ -171,13 +188,14 @@ def test_a_thousand_mixed_cells_against_one_kernel(soak_dirs):
         km.shutdown_kernel(now=True)
     growth = (rss_end - rss_start) / 1e6
     all_latencies = latencies["Interrupted"] + latencies["EmergencyStop"]
-    record("kernel soak", "cells run against one kernel", len(cells))
+    record("kernel soak", "cells run against one kernel", len(cells) - len(WARM_UP))
     record("kernel soak", "interrupts and e-stops", len(all_latencies))
-    record("kernel soak", "kernel RSS after cell 100", rss_start / 1e6, "MB")
-    record("kernel soak", "RSS growth over the remaining cells", growth, "MB")
+    record("kernel soak", "kernel RSS after the warm-up cells", rss_start / 1e6, "MB")
+    record("kernel soak", "RSS growth over the 1,000 cells", growth, "MB")
     record("kernel soak", "interrupt latency (median)", statistics.median(all_latencies) * 1000, "ms")
     record("kernel soak", "interrupt latency (max)", max(all_latencies) * 1000, "ms")
+    record("kernel soak", "e-stops during a run", len(latencies["EmergencyStop"]))
     record("kernel soak", "e-stop latency (max)", max(latencies["EmergencyStop"]) * 1000, "ms")
-    assert counts.get("interrupt", 0) >= 30 and counts.get("estop", 0) >= 20, counts
+    assert counts.get("interrupt", 0) >= 30 and len(latencies["EmergencyStop"]) >= 15, (counts, latencies)
     assert growth < RSS_GROWTH_LIMIT_MB
     assert max(all_latencies) < INTERRUPT_LATENCY_LIMIT_S

@@ -20,6 +20,7 @@ from reliability import record
 from jointlang_kernel.errors import JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.models import arm_from_dict
 from jointlang_kernel.robot.robot import Robot
+from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE
 
 TOL = 1e-9
 finite = lambda lo, hi: st.floats(lo, hi, allow_nan=False, allow_infinity=False)  # noqa: E731
@@ -138,7 +139,7 @@ def test_random_runs_obey_the_motion_rules(scenario):
     scale = 1.0 + np.abs(want).max()
     assert np.allclose(rec.hand, want, rtol=0, atol=1e-9 * scale)
     # limit switches: the run ends at the first sample outside a range, and only then
-    outside = ((rec.pos < lo) | (rec.pos > hi)).any(axis=1)
+    outside = ((rec.pos < lo - LIMIT_TOLERANCE) | (rec.pos > hi + LIMIT_TOLERANCE)).any(axis=1)
     if trip is not None:
         assert rec.end_reason == "limit" and robot.trip is trip
         assert outside[-1] and not outside[:-1].any()

@@ -8,7 +8,7 @@ import pytest
 from jointlang_kernel.robot.models import parse_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import dh_editor, view_panel
-from jointlang_kernel.viewer.dh_editor import BAD_CLASS
+from jointlang_kernel.viewer.dh_table import BAD_CLASS
 from jointlang_kernel.viewer.scene import frame_path
 
 from viewer_helpers import move, session_for
@@ -234,7 +234,7 @@ def test_joints_can_be_added_and_removed_before_apply(session):
 
 
 def test_arm_model_errors_point_at_their_cells():
-    from jointlang_kernel.viewer.dh_editor import cells_of_error
+    from jointlang_kernel.viewer.dh_table import cells_of_error
 
     assert cells_of_error("joint 2 ('elbow'): field 'range' max must be finite, got inf") == [(1, "max")]
     assert cells_of_error("joint 1: field 'range' has min > max (3 > 1)") == [(0, "min"), (0, "max")]
