@@ -25,7 +25,8 @@ from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.controller import Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
-from jointlang_kernel.robot.simulator import MAX_RUN_SECONDS, Simulator, first_tick_at_or_after, ticks_for
+from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Simulator, first_tick_at_or_after,
+                                                ticks_for)
 
 BLOCK = 4096  # ticks simulated per block at full speed
 
@@ -127,7 +128,8 @@ class Robot:
             self.trip = None
 
     def _outside(self) -> int | None:
-        lo, hi = self.arm.lower(), self.arm.upper()
+        # the simulator's tolerance: a run that ended without a trip can always start again
+        lo, hi = self.arm.lower() - LIMIT_TOLERANCE, self.arm.upper() + LIMIT_TOLERANCE
         bad = np.flatnonzero((self.q < lo) | (self.q > hi))
         return int(bad[0]) if bad.size else None
 

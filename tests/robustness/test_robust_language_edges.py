@@ -116,3 +116,28 @@ def test_overflowing_matrix_arithmetic_shows_no_python_warning(program):
 def test_an_int_value_shown_by_format_value_is_its_digits():
     assert format_value(12345678901234567890, Type.INT) == "12345678901234567890"
     assert format_value(-(10 ** 4400) * 123456, Type.INT) in ("-123456" + "0" * 4400, "-1.2345e+4405")
+
+
+def _caret_char(err: JointLangError) -> str:
+    """The character of the shown source line that the caret points at."""
+    text, caret = err.render().splitlines()[1:3]
+    at = caret.index("^")
+    return text[at] if at < len(text) else ""
+
+
+@pytest.mark.xfail(strict=True, reason="errors.py excerpt: tabs are expanded but the caret column is not, and "
+                                       "splitlines() breaks lines at \\r, \\f, \\v where the parser does not")
+@pytest.mark.parametrize("source", ["int x = 1;\n\tint y = ;\n", "void main() {\n\t\tdouble d = 1 +* 2;\n}\n",
+                                    "int x = 1;\x0cint y = ;\n"])
+def test_the_caret_points_at_the_error_on_lines_with_tabs_and_form_feeds(source):
+    with pytest.raises(JointLangError) as info:
+        Interpreter(write=lambda s: None).execute(source, "prog.jc", cell=True)
+    err = info.value
+    line = source.split("\n")[err.span.line - 1]
+    assert _caret_char(err) == line[err.span.col - 1]
+
+
+def test_the_caret_points_at_the_error_on_lines_with_spaces():
+    with pytest.raises(JointLangError) as info:
+        Interpreter(write=lambda s: None).execute("int x = 1;\n    int y = ;\n", "prog.jc", cell=True)
+    assert _caret_char(info.value) == ";"

@@ -3,8 +3,8 @@
 For every generated run: |acceleration| <= max_accel; positions move at most max|v|·dt per tick;
 two runs of the same program are bit-for-bit identical; the recorded hand is the forward
 kinematics of the recorded joints (computed here from the DH table, independently of arm.py);
-a limit trip ends the run at the first sample outside a range, and a run that does not trip
-never leaves the ranges.
+a limit trip ends the run at the first sample outside a range (by more than the simulator's
+LIMIT_TOLERANCE), and a run that does not trip never leaves the ranges.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from reliability import record
 from jointlang_kernel.errors import JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.models import arm_from_dict
 from jointlang_kernel.robot.robot import Robot
+from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE
 from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE
 
 TOL = 1e-9
@@ -154,6 +155,8 @@ def test_random_runs_obey_the_motion_rules(scenario):
         assert not outside.any()
         assert rec.end_reason in ("done", "stopped")
         assert np.all(robot.v == 0)
+        robot.start()               # a run that did not trip leaves the arm ready for the next one
+        assert robot.running
 
 
 @settings(CI, max_examples=60, deadline=None)
@@ -167,3 +170,17 @@ def test_the_same_program_gives_a_bit_identical_run(scenario):
     assert (ra.end_reason, ra.message) == (rb.end_reason, rb.message)
     assert (trip_a is None) == (trip_b is None)
     assert a.q.tobytes() == b.q.tobytes()
+
+
+def test_a_run_ending_a_rounding_error_past_its_limit_can_start_again():
+    """0.1 deg/s for 3 s ends at 0.30000000000000004 on a joint whose range ends at 0.3: no trip
+    (the simulator's tolerance), so StartTimer() must not call the joint out of range."""
+    arm = arm_from_dict({"name": "edge", "length_unit": "cm", "joints": [
+        {"theta": 0.0, "d": 0.0, "a": 1.0, "alpha": 0.0, "range": [-1.0, 0.3], "max_accel": 1e6, "home": 0.0}]})
+    robot = Robot(arm)
+    robot.push(1, [0.1], 3.0)
+    robot.start()
+    robot.finish()
+    assert robot.recording.end_reason == "done" and robot.q[0] > 0.3
+    robot.start()
+    assert robot.running
