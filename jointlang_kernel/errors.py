@@ -61,20 +61,35 @@ class JointLangError(Exception):
         prefix = f"{where}: " if where else ""
         return f"{prefix}{self.kind}: {self.message}"
 
-    def excerpt(self) -> list[str]:
-        """The source line with a caret under the construct, gutter-numbered."""
+    def excerpt(self, width: int = 160) -> list[str]:
+        """The source line with a caret under the construct, gutter-numbered.
+
+        Lines are the parser's (split at newlines only); tabs and other control characters
+        are shown as spaces so the caret stays under the construct, and a very long line
+        (a pasted megabyte) is cut to ``width`` characters around the caret.
+        """
         if self.span is None or self.source is None:
             return []
-        lines = self.source.splitlines()
+        lines = self.source.split("\n")
         if not 1 <= self.span.line <= len(lines):
             return []
-        text = lines[self.span.line - 1].expandtabs(4)
-        col = max(1, min(self.span.col, len(text) + 1))
-        width = 1
+        raw = lines[self.span.line - 1]
+        text = _shown(raw)
+        col = len(_shown(raw[: max(0, self.span.col - 1)])) + 1
+        col = max(1, min(col, len(text) + 1))
+        caret = 1
         if self.span.end_line == self.span.line and self.span.end_col and self.span.end_col > self.span.col:
-            width = min(self.span.end_col - self.span.col, max(1, len(text) + 1 - col))
+            end = len(_shown(raw[: self.span.end_col - 1])) + 1
+            caret = max(1, min(end - col, len(text) + 1 - col))
+        if len(text) > width:
+            start = max(0, min(col - 1 - width // 2, len(text) - width))
+            prefix = "..." if start > 0 else ""
+            suffix = "..." if start + width < len(text) else ""
+            text = prefix + text[start:start + width] + suffix
+            col = col - start + len(prefix)
+            caret = max(1, min(caret, len(text) + 1 - col))
         gutter = f"{self.span.line:>5} | "
-        return [gutter + text, " " * (len(gutter) - 2) + "| " + " " * (col - 1) + "^" * width]
+        return [gutter + text, " " * (len(gutter) - 2) + "| " + " " * (col - 1) + "^" * caret]
 
     def render(self) -> str:
         """The full text shown to the student."""
@@ -85,6 +100,12 @@ class JointLangError(Exception):
 
     def __str__(self) -> str:
         return self.render()
+
+
+def _shown(text: str) -> str:
+    """A source line as it is printed: tabs expanded, other control characters as spaces."""
+    text = text.expandtabs(4)
+    return "".join(" " if ch < " " or ch == "\x7f" else ch for ch in text)
 
 
 class JointLangSyntaxError(JointLangError):

@@ -37,7 +37,7 @@ from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.kernel.cells import code_only, split_cell
 from jointlang_kernel.kernel.magics import parse_speed, run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
-from jointlang_kernel.kernel.tracebacks import colour_traceback, render_clipped
+from jointlang_kernel.kernel.tracebacks import colour_traceback
 
 __all__ = ["JointLangKernel", "LANGUAGE_INFO"]
 
@@ -247,7 +247,7 @@ class JointLangKernel(IPythonKernel):
         except JointLangError as err:
             if err.filename == "<cell>":
                 err.filename = filename
-            return self._error(type(err).__name__, err.message, render_clipped(err))
+            return self._error(type(err).__name__, err.message, err.render())
         except KeyboardInterrupt:
             err = JointLangError(
                 "the cell was interrupted",

@@ -99,12 +99,30 @@ def _pow(x: float, y: float) -> float:
 def _fmod(x: float, y: float) -> float:
     if y == 0:
         raise JointLangRuntimeError("fmod(x, 0) is undefined: the divisor is zero")
+    if math.isinf(x):
+        raise JointLangRuntimeError(f"fmod({_num(x)}, y) is undefined: x must be a finite number")
     return math.fmod(x, y)
 
 
 def _round(x: float) -> float:
     """C's round: halves away from zero (Python's round() rounds halves to even)."""
+    if not math.isfinite(x):
+        return x  # as in C: NaN and the infinities round to themselves
     return float(math.floor(x + 0.5)) if x >= 0 else -float(math.floor(-x + 0.5))
+
+
+def _whole(f):
+    """floor/ceil as C has them: a double, and NaN or an infinity stays what it is."""
+    return lambda x: float(f(x)) if math.isfinite(x) else x
+
+
+def _angle(name: str, f, scale: float = 1.0):
+    """A trigonometric function; the angle must be finite (sin(Inf) has no value)."""
+    def checked(x: float) -> float:
+        if not math.isfinite(x):
+            raise JointLangRuntimeError(f"{name}({_num(x)}) is undefined: the angle must be a finite number")
+        return f(x * scale)
+    return checked
 
 
 def _dims(name: str, r: int, c: int) -> None:
@@ -140,6 +158,8 @@ def _norm(a: np.ndarray) -> float:
         return 0.0
     if 1 in a.shape:
         return float(np.linalg.norm(a.ravel()))
+    if not np.isfinite(a).all():  # no singular values: NaN if any element is NaN, else Inf (as MATLAB)
+        return math.nan if np.isnan(a).any() else math.inf
     return float(np.linalg.norm(a, 2))
 
 
@@ -157,9 +177,9 @@ _RAD, _DEG = math.pi / 180.0, 180.0 / math.pi
 _in_unit = lambda x: -1.0 <= x <= 1.0  # noqa: E731
 
 _TABLE = [
-    _fn("sin", "double x", D, "Sine of x, with x in radians (sind takes degrees).", math.sin),
-    _fn("cos", "double x", D, "Cosine of x, with x in radians (cosd takes degrees).", math.cos),
-    _fn("tan", "double x", D, "Tangent of x, with x in radians (tand takes degrees).", math.tan),
+    _fn("sin", "double x", D, "Sine of x, with x in radians (sind takes degrees).", _angle("sin", math.sin)),
+    _fn("cos", "double x", D, "Cosine of x, with x in radians (cosd takes degrees).", _angle("cos", math.cos)),
+    _fn("tan", "double x", D, "Tangent of x, with x in radians (tand takes degrees).", _angle("tan", math.tan)),
     _fn("asin", "double x", D, "Arc sine of x in radians, for x between -1 and 1.",
         _domain("asin", math.asin, _in_unit, "the arc sine needs a value between -1 and 1")),
     _fn("acos", "double x", D, "Arc cosine of x in radians, for x between -1 and 1.",
@@ -167,9 +187,9 @@ _TABLE = [
     _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan),
     _fn("atan2", "double y, double x", D,
         "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2),
-    _fn("sind", "double x", D, "Sine of x, with x in degrees.", lambda x: math.sin(x * _RAD)),
-    _fn("cosd", "double x", D, "Cosine of x, with x in degrees.", lambda x: math.cos(x * _RAD)),
-    _fn("tand", "double x", D, "Tangent of x, with x in degrees.", lambda x: math.tan(x * _RAD)),
+    _fn("sind", "double x", D, "Sine of x, with x in degrees.", _angle("sind", math.sin, _RAD)),
+    _fn("cosd", "double x", D, "Cosine of x, with x in degrees.", _angle("cosd", math.cos, _RAD)),
+    _fn("tand", "double x", D, "Tangent of x, with x in degrees.", _angle("tand", math.tan, _RAD)),
     _fn("asind", "double x", D, "Arc sine of x in degrees, for x between -1 and 1.",
         _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1")),
     _fn("acosd", "double x", D, "Arc cosine of x in degrees, for x between -1 and 1.",
@@ -185,8 +205,8 @@ _TABLE = [
     _fn("log", "double x", D, "Natural logarithm of x, for x greater than 0.", _log),
     _fn("log10", "double x", D, "Base-10 logarithm of x, for x greater than 0.", _log10),
     _fn("pow", "double x, double y", D, "x raised to the power y (the same as x^y).", _pow),
-    _fn("floor", "double x", D, "The largest whole number not greater than x (a double).", lambda x: float(math.floor(x))),
-    _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", lambda x: float(math.ceil(x))),
+    _fn("floor", "double x", D, "The largest whole number not greater than x (a double).", _whole(math.floor)),
+    _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", _whole(math.ceil)),
     _fn("round", "double x", D, "x rounded to the nearest whole number, halves away from zero (a double).", _round),
     _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod),
     _fn("min", "double a, double b", D, "The smaller of a and b.", lambda a, b: a if a <= b else b),

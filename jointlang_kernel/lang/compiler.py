@@ -377,6 +377,8 @@ class Compiler:
             return _call("_rt_imod", [left, right], span)
         if op == "/" and lt is I and rt is I:
             return _call("_rt_idiv", [left, right], span)
+        if op == "*" and lt is I and rt is I:
+            return _call("_rt_imul", [left, right], span)
         return _at(ast.BinOp(left, _ARITH[op](), right), span)
 
     def _matrix(self, e: N.MatrixLit) -> ast.expr:

@@ -15,7 +15,10 @@ def _scalar(x: float) -> str:
     if isinstance(x, (bool, np.bool_)):
         return str(int(x))
     if isinstance(x, int):
-        return str(x)
+        try:
+            return str(x)
+        except ValueError:  # more than 4300 digits
+            return _big_int(x)
     if math.isnan(x):
         return "NaN"
     if math.isinf(x):
@@ -25,6 +28,18 @@ def _scalar(x: float) -> str:
     if abs(x) >= 1e5 or abs(x) < 1e-4:
         return f"{x:.4e}"
     return f"{x:.4f}"
+
+
+def _big_int(x: int) -> str:
+    """An int too long to convert to text, as MATLAB's short e-notation (1.2346e+5000)."""
+    e = int(math.log10(abs(x)))
+    lead = abs(x) // 10 ** (e - 4)
+    while lead >= 100_000:
+        lead, e = lead // 10, e + 1
+    while lead < 10_000:
+        e -= 1
+        lead = abs(x) // 10 ** (e - 4)
+    return f"{'-' if x < 0 else ''}{lead // 10_000}.{lead % 10_000:04d}e+{e}"
 
 
 def _matrix_cells(a: np.ndarray) -> list[list[str]]:
@@ -60,7 +75,7 @@ def format_value(value, type: Type) -> str:
         width = max(len(c) for r in cells for c in r)
         return "\n".join("".join(c.rjust(width + 3) for c in r) for r in cells)
     if type is Type.INT:
-        return str(int(value))
+        return _scalar(int(value))
     return _scalar(float(value))
 
 

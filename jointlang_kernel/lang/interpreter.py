@@ -88,7 +88,7 @@ class Interpreter:
         g: dict[str, object] = {"__builtins__": {}}
         helpers = {
             "madd": rt.madd, "msub": rt.msub, "mmul": rt.mmul, "mdiv": rt.mdiv, "mpow": rt.mpow,
-            "mneg": rt.mneg, "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose, "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod,
+            "mneg": rt.mneg, "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose, "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul,
             "to_int": rt.to_int, "float": float, "range": range, "row": rt.row, "matrix": rt.matrix,
             "concat": rt.concat, "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2,
             "empty": lambda: np.zeros((0, 0)), "as_matrix": rt.as_matrix, "sprintf": sprintf,
@@ -172,6 +172,8 @@ class Interpreter:
         old_limit = sys.getrecursionlimit()
         depth = _stack_depth()
         sys.setrecursionlimit(max(old_limit, depth + self.limits.max_depth + 60))
+        errstate = np.errstate(all="ignore")  # an overflow gives Inf/NaN, as in C; no Python warning
+        errstate.__enter__()
         try:
             exec(code, g)
             value = g[TOP]()
@@ -191,6 +193,7 @@ class Interpreter:
             self._locate(err, exc.__traceback__)
             raise err from None
         finally:
+            errstate.__exit__(None, None, None)
             sys.setrecursionlimit(old_limit)
             CURRENT.reset(token)
         if program.final is None:

@@ -12,6 +12,7 @@ from jointlang_kernel.lang.types import Type, article
 # %[flags][width][.precision][length]conversion
 _SPEC = re.compile(r"%([-+ #0]*)(\d+)?(?:\.(\d*))?(hh|h|ll|l|L)?(.?)", re.S)
 CONVERSIONS = "diufFeEgGxXoscp%"
+MAX_FIELD = 10_000   # largest printf width or precision: a bigger one would build a string of gigabytes
 _ACCEPTS = {
     **{c: (Type.INT,) for c in "diuxXoc"},
     **{c: (Type.INT, Type.DOUBLE) for c in "fFeEgG"},
@@ -54,6 +55,9 @@ def parse_format(fmt: str) -> Format:
         elif conv not in CONVERSIONS or conv in "p%":
             raise FormatError(f"'%{conv}' is not a printf conversion; use %d %i %f %e %g %s %c or %%")
         else:
+            for what, n in (("width", width), ("precision", prec)):
+                if n and int(n) > MAX_FIELD:
+                    raise FormatError(f"the {what} of '{m.group(0)}' is more than {MAX_FIELD} characters")
             py = "%" + flags + (width or "") + ("." + prec if prec is not None else "") + ("d" if conv in "iu" else conv)
             pieces.append(Conversion(m.group(0), conv, py))
         pos = m.end()
@@ -110,7 +114,11 @@ def sprintf(fmt: str, *args) -> str:
             v = float(v)
         elif p.conv in "diuxXoc":
             v = int(v)
-        out.append(p.py % v)
+        try:
+            out.append(p.py % v)
+        except ValueError:  # Python converts at most 4300 digits of an int to text
+            raise JointLangRuntimeError(f"the int has too many digits to print with '{p.text}' (more than 4300)",
+                                        hint="print it as a double with %g, or use smaller numbers") from None
         k += 1
     return "".join(out)
 

@@ -54,6 +54,17 @@ def imod(a: int, b: int) -> int:
     return a - idiv(a, b) * b
 
 
+MAX_INT_BITS = 100_000  # about 30,000 digits; repeated squaring would otherwise fill the memory
+
+
+def imul(a: int, b: int) -> int:
+    """int * int, refused before it is computed when the result would pass MAX_INT_BITS."""
+    if a.bit_length() + b.bit_length() > MAX_INT_BITS + 1:
+        raise JointLangRuntimeError(f"an int became too large (more than {MAX_INT_BITS} bits, about 30000 digits)",
+                                    hint="use a double for very large numbers")
+    return a * b
+
+
 def fdiv(a, b) -> float:
     if b == 0:
         raise JointLangRuntimeError("division by zero")
@@ -110,6 +121,7 @@ def mmul(a, b) -> np.ndarray:
     if a.__class__ is _ND and b.__class__ is _ND:
         if a.shape[1] != b.shape[0]:
             raise _product_mismatch(a, b)
+        check_elements(a.shape[0], b.shape[1])  # an outer product can be far larger than its factors
         return a @ b
     return np.multiply(a, b, dtype=np.float64)
 

@@ -1,5 +1,6 @@
 """Plots and the MATLAB/Octave export of a recording."""
 
+import os
 import shutil
 import subprocess
 
@@ -11,6 +12,8 @@ from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.robot import plots
 from jointlang_kernel.robot.mfile import m_script, resolve_export_path, write_m
 from jointlang_kernel.robot.robot import Robot
+
+IN_CI = os.environ.get("CI") == "true"  # in CI a missing Octave is a failure, not a skip
 
 
 @pytest.fixture
@@ -96,7 +99,7 @@ def test_export_paths_must_stay_under_the_working_directory(tmp_path):
         resolve_export_path("run.txt", tmp_path)
 
 
-@pytest.mark.skipif(shutil.which("octave-cli") is None, reason="GNU Octave is not installed")
+@pytest.mark.skipif(shutil.which("octave-cli") is None and not IN_CI, reason="GNU Octave is not installed")
 def test_octave_loads_the_export_and_gets_the_same_numbers(tmp_path, recording):
     write_m(recording, tmp_path / "run.m")
     script = (
@@ -116,7 +119,7 @@ def test_octave_loads_the_export_and_gets_the_same_numbers(tmp_path, recording):
     np.testing.assert_array_equal(values, expected)
 
 
-@pytest.mark.skipif(shutil.which("octave-cli") is None or shutil.which("gnuplot") is None,
+@pytest.mark.skipif((shutil.which("octave-cli") is None or shutil.which("gnuplot") is None) and not IN_CI,
                     reason="GNU Octave with gnuplot is not installed")
 def test_the_plotting_code_of_the_export_runs_in_octave(tmp_path, recording):
     """Forced on (figures invisible), the plotting part makes one figure per joint plus the trace."""

@@ -20,7 +20,7 @@ import psutil
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from conftest import CaseTimeout, cpu_time_limit  # noqa: E402
+from robust_support import CaseTimeout, cpu_time_limit  # noqa: E402
 
 from jointlang_kernel.errors import JointLangError  # noqa: E402
 from jointlang_kernel.lang.interpreter import Interpreter  # noqa: E402

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from conftest import CI, CaseTimeout, cpu_time_limit
+from robust_support import CI, CaseTimeout, cpu_time_limit
 from fuzzgen import Program, programs
 from hypothesis import given, settings
 from reliability import record

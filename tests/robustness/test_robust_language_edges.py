@@ -125,8 +125,6 @@ def _caret_char(err: JointLangError) -> str:
     return text[at] if at < len(text) else ""
 
 
-@pytest.mark.xfail(strict=True, reason="errors.py excerpt: tabs are expanded but the caret column is not, and "
-                                       "splitlines() breaks lines at \\r, \\f, \\v where the parser does not")
 @pytest.mark.parametrize("source", ["int x = 1;\n\tint y = ;\n", "void main() {\n\t\tdouble d = 1 +* 2;\n}\n",
                                     "int x = 1;\x0cint y = ;\n"])
 def test_the_caret_points_at_the_error_on_lines_with_tabs_and_form_feeds(source):

@@ -17,7 +17,7 @@ import re
 from pathlib import Path
 
 import pytest
-from conftest import CI, CaseTimeout, cpu_time_limit
+from robust_support import CI, CaseTimeout, cpu_time_limit
 from fuzzgen import programs
 from hypothesis import given, settings, strategies as st
 from reliability import record

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CI
+from robust_support import CI
 from hypothesis import given, settings, strategies as st
 from reliability import record
 
