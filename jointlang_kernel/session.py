@@ -71,6 +71,7 @@ class Session:
         self.workdir = Path(workdir) if workdir is not None else Path.cwd()
         self.warn = warn or _stderr_warn
         self.views: list[object] = []
+        self.run_origin = None  # (span, source, filename) of the StartTimer() call of the current run
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
         self.robot.observers.append(self)
@@ -116,6 +117,8 @@ class Session:
             try:
                 robot.finish()
             except JointLangError as exc:
+                if self.run_origin is not None:   # a trip after the program ended: point at StartTimer()
+                    exc.located(*self.run_origin)
                 if error is None:
                     error = exc
                 else:

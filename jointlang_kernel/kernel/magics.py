@@ -196,7 +196,19 @@ def _export(host: MagicHost, args: str) -> None:
         from jointlang_kernel import viewer
 
         written = viewer.export_html(session, path)
-    host.write(f"wrote {written if written is not None else path}\n")
+    host.write(f"wrote {_shown_path(written, session.workdir) if written is not None else path}\n")
+
+
+def _shown_path(path, workdir) -> str:
+    """A written file as the student named it: relative to the working directory when inside it
+    (stored notebook outputs must not carry this machine's absolute paths)."""
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        return path.resolve().relative_to(Path(workdir).resolve()).as_posix()
+    except ValueError:
+        return str(path)
 
 
 @magic("%whos", "List the variables with their type and value.")

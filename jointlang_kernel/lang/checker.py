@@ -555,11 +555,23 @@ class Checker:
             return D
         raise self.error(f"unknown operator '{op}'", where)  # pragma: no cover
 
+    def _args_text(self, e: N.Call) -> str | None:
+        """The arguments of a call as the student typed them (when they are on one line)."""
+        if not e.args:
+            return None
+        first, last = e.args[0].span, e.args[-1].span
+        if first.line != last.line or last.end_line != first.line or last.end_col is None:
+            return None
+        return self.source.split("\n")[first.line - 1][first.col - 1:last.end_col - 1]
+
     def _call(self, e: N.Call) -> Type:
         name = e.name
         v = self._lookup(name)
         if v is not None:
-            raise self.error(f"'{name}' is a variable ({article(v.type)}), not a function", e.name_span)
+            hint = None
+            if v.type is Type.MATRIX:
+                hint = f"index a matrix with square brackets, as in {name}[{self._args_text(e) or 'i'}] (indices start at 1)"
+            raise self.error(f"'{name}' is a variable ({article(v.type)}), not a function", e.name_span, hint=hint)
         if name == "printf":
             return self._printf(e)
         if name == "disp":

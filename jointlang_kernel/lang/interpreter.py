@@ -207,6 +207,19 @@ class Interpreter:
             value = int(value)
         return ExecResult(value, t)
 
+    def call_site(self) -> tuple[Span, str, str] | None:
+        """(span, source, filename) of the JointLang call running now, for a built-in that
+        wants to remember where it was called (StartTimer: a run's later errors point there)."""
+        frame = sys._getframe(1)
+        while frame is not None:
+            code = frame.f_code
+            if code.co_filename in self._units:
+                span = _position(code, frame.f_lasti)
+                if span is not None:
+                    return (span, *self._units[code.co_filename])
+            frame = frame.f_back
+        return None
+
     def _locate(self, err: JointLangError, tb) -> None:
         """Attach the position of the innermost JointLang construct on the traceback."""
         found = None

@@ -101,9 +101,13 @@ def robot_builtins(robot: "Robot", session: "Session") -> dict[str, Builtin]:
     def hand():
         return robot.hand().reshape(3, 1).astype(float)
 
+    def start():
+        robot.start()
+        session.run_origin = session.interpreter.call_site()
+
     def table():
         yield "PushJointPoly", (Param("joint", I), Param("c", M), Param("duration", D)), V, push
-        yield "StartTimer", (), V, robot.start
+        yield "StartTimer", (), V, start
         yield "StopTimerAt", (Param("t", D),), V, robot.stop_at
         yield "Wait", (Param("s", D),), V, robot.wait
         yield "GetTime", (), D, lambda: float(robot.time)

@@ -50,7 +50,7 @@ def test_export_m_magic_writes_the_script_in_the_working_folder(kernel, tmp_path
     ok(execute(kernel, MOVE))
     result = ok(execute(kernel, "%export m run.m"))
     assert (tmp_path / "run.m").read_text().strip()
-    assert "run.m" in result.stdout
+    assert result.stdout == "wrote run.m\n"   # relative: stored notebook outputs carry no machine paths
 
 
 def test_pose_and_trace_magics_drive_the_robot(kernel):

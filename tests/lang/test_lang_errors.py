@@ -67,6 +67,12 @@ def test_misspelled_names_get_did_you_mean(run):
     assert run.error("double x = sqrtt(2);").hint == "did you mean 'sqrt'?"
 
 
+def test_a_matrix_indexed_with_parentheses_gets_the_bracket_form_as_hint(run):
+    err = run.error("matrix v = [1; 2; 3];\ndouble x = v(k + 1, 1);")
+    assert err.message == "'v' is a variable (a matrix), not a function"
+    assert err.hint == "index a matrix with square brackets, as in v[k + 1, 1] (indices start at 1)"
+
+
 def test_misspelled_robot_builtin_gets_did_you_mean():
     push = Builtin("PushJointPoly", (Param("joint", Type.INT), Param("c", Type.MATRIX), Param("duration", Type.DOUBLE)),
                    Type.VOID, "Queues a velocity polynomial for a joint.", lambda j, c, d: None)

@@ -211,3 +211,12 @@ void main() {
 }""")
     assert len(sink.figures) == 3
     assert len(sink.figures[0].axes[0].get_lines()[0].get_xdata()) == 3
+
+
+def test_a_trip_after_the_program_ended_points_at_the_start_timer_call(session):
+    code = "SetJointAngle(1, 150);\nPushJointPoly(1, [40], 2);\n  StartTimer();\nprintf(\"done\\n\");\n"
+    with pytest.raises(LimitSwitchError) as info:
+        session.execute(code, "cell.jc")
+    err = info.value
+    assert (err.span.line, err.span.col) == (3, 3)
+    assert err.render().startswith("cell.jc:3:3: error: joint 1 (shoulder) tripped its upper limit switch")
