@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 from jointlang_kernel.errors import JointLangError
-from jointlang_kernel.lang.interpreter import Interpreter
 
 
 def _parser() -> argparse.ArgumentParser:

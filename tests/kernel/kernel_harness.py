@@ -13,6 +13,9 @@ import io
 import json
 import logging
 import os
+import signal
+import threading
+import time
 from dataclasses import dataclass, field
 
 from jupyter_client.session import Session
@@ -122,6 +125,23 @@ def execute(kernel, code: str, *, silent: bool = False, store_history: bool = Tr
     for m in messages:
         assert m["parent_header"].get("msg_id") == msg["header"]["msg_id"], m
     return Result(reply, messages, out.getvalue(), err.getvalue())
+
+
+def execute_interrupted(kernel, code: str, *, after: float) -> tuple[Result, float]:
+    """Execute ``code`` and send this process SIGINT (the kernel's interrupt) ``after`` seconds
+    into it; returns the result and the seconds from the signal to the reply."""
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(after, interrupt)
+    timer.start()
+    result = execute(kernel, code)
+    stopped = time.perf_counter()
+    timer.join()
+    return result, stopped - sent[0]
 
 
 def complete(kernel, code: str, cursor_pos: int | None = None) -> dict:

@@ -1,14 +1,11 @@
 """Cells against one persistent session: results, errors, persistence, bad input,
 interrupts, internal errors -- through the kernel's execute path, in process."""
 
-import os
 import random
-import signal
-import threading
 import time
 
 
-from kernel_harness import LOG, execute
+from kernel_harness import LOG, execute, execute_interrupted
 
 
 def ok(result):
@@ -110,21 +107,11 @@ def test_one_megabyte_cells_are_answered(kernel):
 
 def test_interrupt_stops_an_infinite_loop_within_half_a_second(kernel):
     ok(execute(kernel, "int counter = 0;"))
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    timer = threading.Timer(0.3, interrupt)
-    timer.start()
-    result = execute(kernel, "while (1) { counter = counter + 1; }")
-    stopped = time.perf_counter()
-    timer.join()
+    result, latency = execute_interrupted(kernel, "while (1) { counter = counter + 1; }", after=0.3)
     assert result.reply["status"] == "error"
     assert result.reply["ename"] == "Interrupted"
     assert "interrupted" in result.error_text
-    assert stopped - sent[0] < 0.5
+    assert latency < 0.5
     after = ok(execute(kernel, "counter > 0"))
     assert after.of_type("execute_result")[0]["content"]["data"]["text/plain"] == "1"
 
@@ -199,17 +186,7 @@ def test_interrupt_while_the_session_is_being_built_leaves_it_intact(kernel, mon
         return real(*args, **kwargs)
 
     monkeypatch.setattr(session_module, "Session", slow)
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    timer = threading.Timer(0.2, interrupt)
-    timer.start()
-    result = execute(kernel, "int b = 2;")
-    stopped = time.perf_counter()
-    timer.join()
-    assert result.reply["ename"] == "Interrupted" and stopped - sent[0] < 0.5
+    result, latency = execute_interrupted(kernel, "int b = 2;", after=0.2)
+    assert result.reply["ename"] == "Interrupted" and latency < 0.5
     ok(execute(kernel, "int b = 2;"))
     assert ok(execute(kernel, "b")).of_type("execute_result")

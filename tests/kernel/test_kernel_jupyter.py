@@ -196,7 +196,7 @@ def test_a_million_printed_lines_are_throttled(client):
 def test_widget_display_is_parented_to_the_request_and_its_comm_is_live(client):
     km, kc = client
     msg_id = kc.execute("%view")
-    reply, messages = None, []
+    messages = []
     while True:
         msg = kc.get_iopub_msg(timeout=30)
         if msg["parent_header"].get("msg_id") == msg_id:

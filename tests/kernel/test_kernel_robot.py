@@ -1,11 +1,6 @@
 """Runs, the e-stop, figures, exports and the live view through the kernel."""
 
-import os
-import signal
-import threading
-import time
-
-from kernel_harness import execute
+from kernel_harness import execute, execute_interrupted
 
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
 
@@ -75,20 +70,10 @@ def test_interrupt_during_a_run_is_the_emergency_stop(kernel):
     kernel.speed = 1.0
     kernel.view_shown()                                   # paced in real time, as with a live view
     assert kernel.jl_session.robot.pace == 1.0
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    timer = threading.Timer(0.4, interrupt)
-    timer.start()
-    result = execute(kernel, "matrix c = [10];\nPushJointPoly(1, c, 100.0);\nStopTimerAt(100.0);\nStartTimer();")
-    stopped = time.perf_counter()
-    timer.join()
+    result, latency = execute_interrupted(kernel, "matrix c = [10];\nPushJointPoly(1, c, 100.0);\nStopTimerAt(100.0);\nStartTimer();", after=0.4)
     assert result.reply["status"] == "error"
     assert result.reply["ename"] == "EmergencyStop"
-    assert stopped - sent[0] < 0.5
+    assert latency < 0.5
     robot = kernel.jl_session.robot
     assert 0 < len(robot.recording) < 1000                # the recording so far is kept
     angle = float(value(ok(execute(kernel, "GetJointAngle(1)"))))

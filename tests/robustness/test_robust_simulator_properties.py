@@ -21,7 +21,6 @@ from jointlang_kernel.errors import JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.models import arm_from_dict
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE
-from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE
 
 TOL = 1e-9
 finite = lambda lo, hi: st.floats(lo, hi, allow_nan=False, allow_infinity=False)  # noqa: E731
