@@ -212,11 +212,9 @@ class Interpreter:
         wants to remember where it was called (StartTimer: a run's later errors point there)."""
         frame = sys._getframe(1)
         while frame is not None:
-            code = frame.f_code
-            if code.co_filename in self._units:
-                span = _position(code, frame.f_lasti)
-                if span is not None:
-                    return (span, *self._units[code.co_filename])
+            found = self._where(frame.f_code, frame.f_lasti)
+            if found:
+                return found
             frame = frame.f_back
         return None
 
@@ -224,14 +222,16 @@ class Interpreter:
         """Attach the position of the innermost JointLang construct on the traceback."""
         found = None
         while tb is not None:
-            code = tb.tb_frame.f_code
-            if code.co_filename in self._units:
-                span = _position(code, tb.tb_lasti)
-                if span is not None:
-                    found = (span, *self._units[code.co_filename])
+            found = self._where(tb.tb_frame.f_code, tb.tb_lasti) or found
             tb = tb.tb_next
         if found:
             err.located(*found)
+
+    def _where(self, code, lasti: int) -> tuple[Span, str, str] | None:
+        """(span, source, filename) of an instruction, if it belongs to compiled JointLang."""
+        unit = self._units.get(code.co_filename)
+        span = _position(code, lasti) if unit is not None else None
+        return (span, *unit) if span is not None else None
 
 
 def _stack_depth() -> int:

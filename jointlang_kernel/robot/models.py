@@ -86,9 +86,7 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
     def fail(message: str, hint: str | None = None) -> ArmModelError:
         return ArmModelError(message, hint=hint, filename=where)
 
-    unknown = sorted(set(data) - TOP_KEYS)
-    if unknown:
-        raise fail(f"unknown key '{unknown[0]}'", hint="allowed keys: " + ", ".join(sorted(TOP_KEYS)))
+    _no_unknown(data, TOP_KEYS, fail, "key")
     for key in ("name", "length_unit"):
         if key not in data:
             raise fail(f"missing field '{key}'")
@@ -127,6 +125,13 @@ def _number(value, fail) -> float:
     return float(value)
 
 
+def _no_unknown(table: dict, allowed, fail, what: str = "field") -> None:
+    """A misspelt key is an error naming it and listing the allowed ones (never silently ignored)."""
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise fail(f"unknown {what} '{unknown[0]}'", hint=f"allowed {what}s: " + ", ".join(sorted(allowed)))
+
+
 def _joint(table, index: int, where: str) -> Joint:
     label = f"joint {index}"
     if isinstance(table, dict) and isinstance(table.get("name"), str):
@@ -137,9 +142,7 @@ def _joint(table, index: int, where: str) -> Joint:
 
     if not isinstance(table, dict):
         raise fail("must be a table")
-    unknown = sorted(set(table) - JOINT_KEYS)
-    if unknown:
-        raise fail(f"unknown field '{unknown[0]}'", hint="allowed fields: " + ", ".join(sorted(JOINT_KEYS)))
+    _no_unknown(table, JOINT_KEYS, fail)
     kind = table.get("type", REVOLUTE)
     if kind not in (REVOLUTE, PRISMATIC):
         raise fail(f"field 'type' must be \"revolute\" or \"prismatic\", got {kind!r}")
@@ -186,9 +189,7 @@ def _paper(table, where: str) -> Paper:
 
     if not isinstance(table, dict):
         raise fail("must be a table")
-    unknown = sorted(set(table) - PAPER_KEYS)
-    if unknown:
-        raise fail(f"unknown field '{unknown[0]}'", hint="allowed fields: " + ", ".join(sorted(PAPER_KEYS)))
+    _no_unknown(table, PAPER_KEYS, fail)
     for key in sorted(PAPER_KEYS):
         if key not in table:
             raise fail(f"missing field '{key}'")
