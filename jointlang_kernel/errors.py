@@ -26,6 +26,7 @@ class JointLangError(Exception):
     """Base of every error the student or instructor can see."""
 
     kind = "error"
+    notes: tuple[str, ...] = ()   # extra facts, one "note: ..." line each after the hint
 
     def __init__(
         self,
@@ -96,6 +97,7 @@ class JointLangError(Exception):
         parts = [self.headline(), *self.excerpt()]
         if self.hint:
             parts.append(f"hint: {self.hint}")
+        parts.extend(f"note: {note}" for note in self.notes)
         return "\n".join(parts)
 
     def __str__(self) -> str:

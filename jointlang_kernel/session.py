@@ -1,10 +1,22 @@
-"""One Session: an Interpreter, the Robot it drives, and the views watching it.
+"""One Session: an Interpreter and the Robot it drives (views watch the robot as its observers).
 
 ``execute`` runs a program, lets a run it started continue to its end, and then
 performs the Plot()/ExportM() requests: a request made during a run (or before
 the program starts one) is for the run that ends next; one made after a run
 ended is for that run; one with no run at all in this program is for the last
 recorded run, and without any recording it becomes a warning.
+
+Everything the session tells the student besides the program's own output and
+its error goes to ``warn``, one line each, starting with ``warning: `` (the
+location follows where there is one): the notes on joints the acceleration limit
+held back at the end of a run, polynomials too short to act, polynomials left
+without StartTimer(), Plot()/ExportM() with nothing to show.  The CLI prints them
+on stderr; in a graded notebook the course's nbgrader configuration drops stderr
+output matching ``^warning: ``, so a correct cell with a note still scores.
+
+The queues stay trustworthy across cells: polynomials pushed by a cell that stops
+with an error (or an interrupt) before its run starts are discarded, and the error
+says so; polynomials left pending without StartTimer() are warned about once.
 """
 
 from __future__ import annotations
@@ -14,12 +26,12 @@ import sys
 from pathlib import Path
 from typing import Callable
 
-from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.lang.interpreter import ExecResult, Interpreter, Limits
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.builtins import robot_builtins
 from jointlang_kernel.robot.mfile import resolve_export_path, write_m
-from jointlang_kernel.robot.recording import Recording
+from jointlang_kernel.robot.recording import Recording, held_back_note
 from jointlang_kernel.robot.robot import Robot
 
 
@@ -50,12 +62,14 @@ def limits_from_env(warn: Callable[[str], None] = _stderr_warn) -> Limits:
 
 
 class _Request:
-    def __init__(self, kind: str, path: Path | None, recording: Recording | None) -> None:
-        self.kind, self.path, self.recording = kind, path, recording
+    """A Plot() or ExportM() call, performed when its run has ended."""
+
+    def __init__(self, kind: str, path: Path | None, recording: Recording | None, site) -> None:
+        self.kind, self.path, self.recording, self.site = kind, path, recording, site
 
 
 class Session:
-    """The interpreter, the robot and the views, run together (one per kernel or CLI run)."""
+    """The interpreter and the robot, run together (one per kernel or CLI run)."""
 
     def __init__(
         self,
@@ -70,27 +84,55 @@ class Session:
         self.display = display
         self.workdir = Path(workdir) if workdir is not None else Path.cwd()
         self.warn = warn or _stderr_warn
-        self.views: list[object] = []
         self.run_origin = None  # (span, source, filename) of the StartTimer() call of the current run
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
+        self._queued_before = self.robot.controller.snapshot()  # the queues no failed cell may touch
+        self._stop_before: float | None = None                  # and the StopTimerAt() time with them
+        self._warned_unstarted = self._queued_before            # the queues last warned about
         self.robot.observers.append(self)
         self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write,
                                        limits=limits_from_env(self.warn))
 
     # ---- robot observer ----------------------------------------------------------------------
+    def arm_changed(self, robot: Robot) -> None:
+        self._forget_queues()
+
     def run_ended(self, robot: Robot) -> None:
         self._ended = robot.recording
+        self._forget_queues()
         for req in self._pending:
             if req.recording is None:
                 req.recording = robot.recording
+        if robot.recording is not None and robot.recording.end_reason in ("done", "stopped", "limit"):
+            for held in robot.recording.held_back():
+                self.warn("warning: " + held_back_note(robot.recording, held))
 
-    # ---- the Plot / ExportM built-ins ---------------------------------------------------------
+    def _forget_queues(self) -> None:
+        """The queues were emptied (a run ended, a new arm): nothing earlier is pending any more."""
+        self._queued_before = self._warned_unstarted = self.robot.controller.snapshot()
+        self._stop_before = self.robot.stop_time
+
+    # ---- the ProgramHost of the interface built-ins ------------------------------------------
+    def timer_started(self) -> None:
+        self.run_origin = self.interpreter.call_site()
+
     def request_plot(self) -> None:
-        self._pending.append(_Request("plot", None, self._current()))
+        self._pending.append(_Request("plot", None, self._current(), self.interpreter.call_site()))
 
     def request_export(self, path: str) -> None:
-        self._pending.append(_Request("export", resolve_export_path(path, self.workdir), self._current()))
+        self._pending.append(_Request("export", resolve_export_path(path, self.workdir), self._current(),
+                                      self.interpreter.call_site()))
+
+    def warn_at_call(self, message: str) -> None:
+        self._warn_at(self.interpreter.call_site(), message)
+
+    def _warn_at(self, site, message: str) -> None:
+        where = ""
+        if site is not None:
+            span, _source, filename = site
+            where = f"{filename}:{span.line}:{span.col}: "
+        self.warn(f"warning: {where}{message}")
 
     def _current(self) -> Recording | None:
         """The recording a request made now is for (None: the run that ends next)."""
@@ -98,7 +140,7 @@ class Session:
 
     # ---- running code ------------------------------------------------------------------------
     def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
-        """Run ``source``; finish its run; do its Plot/ExportM requests; warn about unused polynomials."""
+        """Run ``source``; finish its run; do its Plot/ExportM requests; keep the queues honest."""
         self._pending = []
         self._ended = None
         robot = self.robot
@@ -108,6 +150,9 @@ class Session:
             result = self.interpreter.execute(source, filename, cell=cell)
         except KeyboardInterrupt:
             if not robot.running:
+                discarded = self._discard_unstarted()
+                if discarded and cell:
+                    self.warn(f"warning: {self._discarded_text(discarded, 'was interrupted')}")
                 raise
             error = robot.emergency_stop()
         except JointLangError as exc:
@@ -122,44 +167,94 @@ class Session:
                 if error is None:
                     error = exc
                 else:
-                    self.warn(exc.render())
+                    self._warn_at(self.run_origin, f"after the error the arm moved on, and {exc.message}")
         try:
             self._perform()
         except JointLangError as exc:
             if error is None:
                 error = exc
-        if not robot.running and robot.controller.pending:
-            self.warn("warning: polynomials were pushed but StartTimer() was never called, so the arm did "
-                      "not move; they will run at the next StartTimer()")
         if error is not None:
+            discarded = self._discard_unstarted()
+            if discarded and cell:
+                error.notes = (*error.notes, self._discarded_text(discarded, "stopped with this error"))
             raise error
+        self._queued_before, self._stop_before = robot.controller.snapshot(), robot.stop_time
+        self._warn_unstarted(cell)
         return result
+
+    def _discard_unstarted(self) -> int:
+        """Drop the polynomials (and a StopTimerAt() time) given since the queues were last known
+        good; how many polynomials there were."""
+        controller = self.robot.controller
+        if self.robot.running:
+            return 0
+        self.robot.stop_time = self._stop_before
+        before = sum(len(q) for q in self._queued_before[0])
+        discarded = controller.count() - before
+        if discarded > 0:
+            controller.restore(self._queued_before)
+        return max(discarded, 0)
+
+    @staticmethod
+    def _discarded_text(count: int, how: str) -> str:
+        what = "the polynomial this cell pushed was" if count == 1 else f"the {count} polynomials this cell pushed were"
+        return f"{what} discarded: it {how} before its run started (%queues lists what is still queued)"
+
+    def _warn_unstarted(self, cell: bool) -> None:
+        """Polynomials left without StartTimer(): warned once, when the queues have grown."""
+        controller = self.robot.controller
+        if self.robot.running or not controller.pending:
+            return
+        state = controller.snapshot()
+        if state == self._warned_unstarted:
+            return
+        self._warned_unstarted = state
+        if cell:
+            remedies = "StartTimer() (in this cell or a later one) runs them, %queues clear discards them"
+        else:
+            remedies = "call StartTimer() after pushing them"
+        self.warn("warning: polynomials were pushed but StartTimer() was never called, so the arm did not "
+                  f"move: {remedies}")
 
     def _perform(self) -> None:
         pending, self._pending = self._pending, []
         for req in pending:
             rec = req.recording or self.robot.recording
+            what = "Plot()" if req.kind == "plot" else "ExportM()"
             if rec is None:
-                what = "Plot()" if req.kind == "plot" else "ExportM()"
-                self.warn(f"warning: {what} had nothing to show: no run was recorded (call StartTimer())")
+                self._warn_at(req.site, f"{what} had nothing to show: no run was recorded (call StartTimer())")
                 continue
-            if req.kind == "plot":
-                from jointlang_kernel.robot.plots import run_figures  # matplotlib: only when plotting
+            try:
+                if req.kind == "plot":
+                    from jointlang_kernel.robot.plots import run_figures  # matplotlib: only when plotting
 
-                for fig in run_figures(rec):
-                    if self.display is not None:
-                        self.display(fig)
-            else:
-                write_m(rec, req.path)
+                    for fig in run_figures(rec):
+                        if self.display is not None:
+                            self.display(fig)
+                else:
+                    write_m(rec, req.path, workdir=self.workdir)
+            except JointLangError as exc:
+                if req.site is not None:
+                    exc.located(*req.site)
+                raise
 
     # ---- arm and state -------------------------------------------------------------------------
     def load_arm(self, name_or_path: str | Path | Arm) -> Arm:
         return self.robot.load_arm(name_or_path if isinstance(name_or_path, Arm) else str(name_or_path))
 
-    def add_view(self, view: object) -> None:
-        """Attach a view (a robot observer) to this session's robot."""
-        self.views.append(view)
-        self.robot.observers.append(view)
+    def queued(self) -> list[list]:
+        """The polynomials waiting for the next StartTimer(), per joint (Segments, in order)."""
+        return [list(q) for q in self.robot.controller.queues]
+
+    def clear_queues(self) -> int:
+        """Discard every queued polynomial (``%queues clear``); how many there were."""
+        if self.robot.running:
+            raise JointLangRuntimeError("the queues cannot be cleared while a run is in progress")
+        count = self.robot.controller.count()
+        self.robot.controller.clear()
+        self.robot.stop_time = None
+        self._forget_queues()
+        return count
 
     def reset(self) -> None:
         """Forget every variable, function, queue and recording; the arm goes home."""

@@ -19,7 +19,7 @@ from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
 
-__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "parse_speed", "lsmagic_text", "help_text"]
+__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "parse_speed", "lsmagic_text", "help_text", "queues_text"]
 
 
 class MagicHost(Protocol):
@@ -191,7 +191,8 @@ def _export(host: MagicHost, args: str) -> None:
     if kind == "m":
         from jointlang_kernel.robot.mfile import resolve_export_path, write_m
 
-        written = write_m(_last_recording(host, "%export m"), resolve_export_path(path, session.workdir))
+        written = write_m(_last_recording(host, "%export m"), resolve_export_path(path, session.workdir),
+                          workdir=session.workdir)
     else:
         from jointlang_kernel import viewer
 
@@ -209,6 +210,43 @@ def _shown_path(path, workdir) -> str:
         return path.resolve().relative_to(Path(workdir).resolve()).as_posix()
     except ValueError:
         return str(path)
+
+
+@magic("%queues [clear]", "List the velocity polynomials waiting for the next StartTimer(), per joint; 'clear' discards them.")
+def _queues(host: MagicHost, args: str) -> None:
+    words = _words("queues", args)
+    session = host.jl_session
+    if words == ["clear"]:
+        count = session.clear_queues()
+        host.write(f"discarded {count} polynomial{'s' if count != 1 else ''}; the queues are empty\n"
+                   if count else "the queues were already empty\n")
+        return
+    if words:
+        raise _usage_error("queues", "%queues takes nothing or 'clear'")
+    host.write(queues_text(session) + "\n")
+
+
+def queues_text(session: Any) -> str:
+    """What ``%queues`` shows: each joint's pending polynomials with their times and coefficients."""
+    robot = session.robot
+    queued = session.queued()
+    lines = []
+    for i, (joint, segments) in enumerate(zip(robot.arm.joints, queued)):
+        if not segments:
+            continue
+        total = sum(seg.duration for seg in segments)
+        lines.append(f"joint {i + 1} ({joint.name}): {len(segments)} polynomial{'s' if len(segments) != 1 else ''}, "
+                     f"{total:g} s in all")
+        for seg in segments:
+            coeffs = ", ".join(f"{c:.6g}" for c in seg.coeffs)
+            lines.append(f"  t = {seg.start:g} to {seg.end:g} s ({seg.duration:g} s): c = [{coeffs}]")
+    if not lines:
+        lines.append("no polynomials are queued")
+    else:
+        lines.append("(times are from the next StartTimer(); c is lowest order first; %queues clear discards them)")
+    if robot.stop_time is not None:
+        lines.append(f"StopTimerAt({robot.stop_time:g}) is set for the next run")
+    return "\n".join(lines)
 
 
 @magic("%whos", "List the variables with their type and value.")

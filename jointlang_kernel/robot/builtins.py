@@ -1,23 +1,36 @@
 """The program interface functions (the paper's Section 2.2.4, plus Wait and the getters),
-as language built-ins bound to one Robot and one Session.
+as language built-ins bound to one Robot and to the program host that runs them.
 
 Joints are numbered from 1.  Angles are in degrees (revolute joints) or the arm's
 length unit (prismatic joints); velocities per second.
+
+What is not the robot's business -- when Plot()/ExportM() act, where a run started,
+how a warning reaches the student -- belongs to the host (the session), which hands
+itself in as a :class:`ProgramHost`; this module never imports the session.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.builtins import Builtin, Param
 from jointlang_kernel.lang.types import Type
+from jointlang_kernel.robot.controller import EPS
 
 if TYPE_CHECKING:  # pragma: no cover
     from jointlang_kernel.robot.robot import Robot
-    from jointlang_kernel.session import Session
+
+
+class ProgramHost(Protocol):
+    """What the interface built-ins ask of the program's host, beyond the robot."""
+
+    def timer_started(self) -> None: ...             # StartTimer() has just started a run
+    def request_plot(self) -> None: ...              # Plot()
+    def request_export(self, path: str) -> None: ... # ExportM(path)
+    def warn_at_call(self, message: str) -> None: ... # a warning at the built-in call running now
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 
@@ -83,11 +96,16 @@ def _int_arg(value, what: str) -> int:
     raise JointLangRuntimeError(f"{what} must be a whole number, got {value!r}")
 
 
-def robot_builtins(robot: "Robot", session: "Session") -> dict[str, Builtin]:
-    """The interface built-ins bound to ``robot`` and ``session`` (for Plot/ExportM)."""
+def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
+    """The interface built-ins bound to ``robot`` and ``host``."""
 
     def push(joint, c, duration):
-        robot.push(_int_arg(joint, "the joint number"), c, duration)
+        segment = robot.push(_int_arg(joint, "the joint number"), c, duration)
+        dt = robot.arm.dt
+        if segment.duration <= dt + EPS:
+            host.warn_at_call(
+                f"the polynomial for joint {joint} lasts {segment.duration:g} s, one tick (dt = {dt:g} s) or "
+                "less: the joint follows it for one tick at most and hardly moves; give it several ticks")
 
     def set_joint(j, q):
         robot.set_joint(_int_arg(j, "the joint number"), q)
@@ -103,7 +121,7 @@ def robot_builtins(robot: "Robot", session: "Session") -> dict[str, Builtin]:
 
     def start():
         robot.start()
-        session.run_origin = session.interpreter.call_site()
+        host.timer_started()
 
     def table():
         yield "PushJointPoly", (Param("joint", I), Param("c", M), Param("duration", D)), V, push
@@ -117,7 +135,7 @@ def robot_builtins(robot: "Robot", session: "Session") -> dict[str, Builtin]:
         yield "NumJoints", (), I, lambda: robot.arm.n
         yield "SetJointAngle", (Param("j", I), Param("q", D)), V, set_joint
         yield "Trace", (Param("on", I),), V, lambda on: robot.set_trace(bool(on))
-        yield "Plot", (), V, session.request_plot
-        yield "ExportM", (Param("path", S),), V, session.request_export
+        yield "Plot", (), V, host.request_plot
+        yield "ExportM", (Param("path", S),), V, host.request_export
 
     return {name: Builtin(name, params, ret, DOCS[name], func) for name, params, ret, func in table()}

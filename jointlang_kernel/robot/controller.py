@@ -5,7 +5,9 @@ joint ended (the first at t = 0); one pushed during a run starts at
 ``max(end of the previous, now)``.  A polynomial starting at ``s`` with
 duration ``d`` is active for ``s < t <= s + d`` (1e-9 tolerance); with no
 active polynomial the desired velocity is 0.  Desired velocities are evaluated
-for a whole block of tick times at once.
+for a whole block of tick times at once, together with the exact integral of the
+polynomials between ticks: where the polynomials lead each joint, which the arm
+reaches only when its acceleration limit never cuts in.
 """
 
 from __future__ import annotations
@@ -37,6 +39,14 @@ class Segment:
             out = out * tau + c
         return out
 
+    def distance(self, tau: np.ndarray) -> np.ndarray:
+        """The integral of the polynomial from its start to ``tau`` (clipped to [0, duration])."""
+        tau = np.clip(np.asarray(tau, dtype=float), 0.0, self.duration)
+        out = np.zeros_like(tau)
+        for power in range(len(self.coeffs), 0, -1):
+            out = (out + self.coeffs[power - 1] / power) * tau
+        return out
+
 
 class Controller:
     """Per-joint polynomial queues and the desired velocity at any tick time."""
@@ -65,25 +75,51 @@ class Controller:
         """Whether any polynomial is queued."""
         return any(self.queues)
 
+    def count(self) -> int:
+        """How many polynomials are queued on all joints."""
+        return sum(len(q) for q in self.queues)
+
+    def snapshot(self) -> tuple:
+        """The queues as they are now, for :meth:`restore`."""
+        return tuple(tuple(q) for q in self.queues), tuple(self._ends)
+
+    def restore(self, state: tuple) -> None:
+        """Put the queues back as they were at :meth:`snapshot` (polynomials pushed since are dropped)."""
+        queues, ends = state
+        self.queues = [list(q) for q in queues]
+        self._ends = list(ends)
+
     def last_end(self) -> float:
         """The time at which every queue is used up (0 when all are empty)."""
         return max((q[-1].end for q in self.queues if q), default=0.0)
 
-    def desired(self, t: np.ndarray) -> np.ndarray:
-        """(len(t), n) desired velocities at increasing tick times ``t``; drops polynomials used up before t[0]."""
+    def commanded(self, t: np.ndarray, t_before: float) -> tuple[np.ndarray, np.ndarray]:
+        """What the polynomials ask at increasing tick times ``t``: ``(velocity, travel)``, both (len(t), n).
+
+        ``velocity[i]`` is the desired velocity at ``t[i]``; ``travel[i]`` the exact integral of the
+        polynomials over ``(t[i-1], t[i]]`` (``t[-1]`` being ``t_before``, the previous tick).
+        Polynomials used up by ``t_before`` are dropped from the queues.
+        """
         t = np.asarray(t, dtype=float)
-        out = np.zeros((t.shape[0], self.n))
+        vel = np.zeros((t.shape[0], self.n))
+        travel = np.zeros((t.shape[0], self.n))
         if t.shape[0] == 0:
-            return out
-        first, last = t[0], t[-1]
+            return vel, travel
+        before = np.concatenate([[t_before], t[:-1]])
+        last = t[-1]
         for j, queue in enumerate(self.queues):
-            while queue and first > queue[0].end + EPS:
+            while queue and t_before >= queue[0].end:
                 queue.pop(0)
             for seg in queue:
-                if last <= seg.start + EPS:
+                if last <= seg.start:
                     break
                 i0 = int(np.searchsorted(t, seg.start + EPS, side="right"))
                 i1 = int(np.searchsorted(t, seg.end + EPS, side="right"))
                 if i1 > i0:
-                    out[i0:i1, j] = seg.velocity(t[i0:i1] - seg.start)
-        return out
+                    vel[i0:i1, j] = seg.velocity(t[i0:i1] - seg.start)
+                # the ticks whose interval overlaps the polynomial's (start, end]
+                k0 = int(np.searchsorted(t, seg.start, side="right"))
+                k1 = min(t.shape[0], int(np.searchsorted(before, seg.end, side="left")))
+                if k1 > k0:
+                    travel[k0:k1, j] += seg.distance(t[k0:k1] - seg.start) - seg.distance(before[k0:k1] - seg.start)
+        return vel, travel

@@ -1,5 +1,9 @@
 """Figures of a recording: one per joint (the paper's Figure 14) and the trace (Figure 13).
 
+Each joint's panel draws what the polynomials commanded -- their velocity and the
+position it leads to -- dashed in the colours of the actual velocity and position,
+so a joint the acceleration limit held back shows as solid lines leaving dashed ones.
+
 Built on ``matplotlib.figure.Figure`` with the Agg canvas only -- no pyplot state,
 so figures are independent objects the kernel can display and the CLI can save.
 """
@@ -28,6 +32,8 @@ def _joint_axes(ax, rec: Recording, j: int) -> None:
     ax.plot(rec.t, rec.pos[:, j], color=POSITION, label=f"position ({unit})")
     ax.plot(rec.t, rec.vel[:, j], color=VELOCITY, label=f"velocity ({unit}/s)")
     ax.plot(rec.t, rec.acc[:, j], color=ACCELERATION, label=f"acceleration ({unit}/s²)")
+    ax.plot(rec.t, rec.cmd_pos[:, j], color=POSITION, linestyle="--", label="commanded position")
+    ax.plot(rec.t, rec.cmd_vel[:, j], color=VELOCITY, linestyle="--", label="commanded velocity")
     ax.set_title(f"Joint {j + 1} ({rec.joint_names[j]}) of {rec.arm_name}")
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"{unit}, {unit}/s, {unit}/s²")
@@ -36,7 +42,8 @@ def _joint_axes(ax, rec: Recording, j: int) -> None:
 
 
 def joint_figure(rec: Recording, j: int) -> Figure:
-    """Position (red), velocity (blue) and acceleration (green) of joint ``j`` (0-based) against time."""
+    """Position (red), velocity (blue) and acceleration (green) of joint ``j`` (0-based) against time,
+    with the commanded position and velocity dashed."""
     fig = _figure(7, 4)
     _joint_axes(fig.add_subplot(), rec, j)
     return fig

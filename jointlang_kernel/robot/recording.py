@@ -3,15 +3,28 @@
 Each sample holds every joint's position, velocity and the acceleration
 applied in that tick (0 for the t = 0 sample), the hand position, whether the
 trace was on, and -- for an arm with a sheet of paper -- whether the pen left ink.
+Beside what the arm did it keeps what the polynomials commanded (velocity, and
+the position it leads to) and where the acceleration limit held a joint back,
+so plots, exports and the end-of-run notes can show the difference.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from jointlang_kernel.robot.arm import Arm, Paper
+
+
+class HeldBack(NamedTuple):
+    """How the acceleration limit held one joint back during a run."""
+
+    joint: int             # 0-based
+    seconds: float         # simulated time spent at the clamp
+    commanded_end: float   # where the polynomials lead by the end of the run
+    actual_end: float      # where the joint ended
 
 
 @dataclass
@@ -33,6 +46,10 @@ class Recording:
     _acc: np.ndarray = field(default=None, repr=False)
     _hand: np.ndarray = field(default=None, repr=False)
     _traced: np.ndarray = field(default=None, repr=False)
+    _cmd_vel: np.ndarray = field(default=None, repr=False)
+    _cmd_pos: np.ndarray = field(default=None, repr=False)
+    _held: np.ndarray = field(default=None, repr=False)
+    max_accel: tuple[float, ...] = ()
 
     @classmethod
     def for_arm(cls, arm: Arm) -> "Recording":
@@ -43,6 +60,7 @@ class Recording:
             length_unit=arm.length_unit,
             dt=arm.dt,
             paper=arm.paper,
+            max_accel=tuple(float(j.max_accel) for j in arm.joints),
         )
 
     def __post_init__(self) -> None:
@@ -59,6 +77,9 @@ class Recording:
             "_acc": np.empty((capacity, j)),
             "_hand": np.empty((capacity, 3)),
             "_traced": np.empty(capacity, dtype=bool),
+            "_cmd_vel": np.empty((capacity, j)),
+            "_cmd_pos": np.empty((capacity, j)),
+            "_held": np.empty((capacity, j), dtype=bool),
         }
         for name, arr in grown.items():
             prev = getattr(self, name)
@@ -66,8 +87,13 @@ class Recording:
                 arr[:old] = prev[:old]
             setattr(self, name, arr)
 
-    def append(self, t, pos, vel, acc, hand, traced) -> None:
-        """Add a block of samples (arrays with one row per sample)."""
+    def append(self, t, pos, vel, acc, hand, traced, *, cmd_vel=None, cmd_pos=None, held=None) -> None:
+        """Add a block of samples (arrays with one row per sample).
+
+        Without ``cmd_vel``/``cmd_pos`` the samples are taken as commanded exactly as they
+        happened (and then, without ``held``, as never held back): a recording put together
+        by hand rather than by the simulator.
+        """
         t = np.atleast_1d(np.asarray(t, dtype=float))
         m = t.shape[0]
         need = self._n + m
@@ -80,6 +106,9 @@ class Recording:
         self._acc[sl] = acc
         self._hand[sl] = hand
         self._traced[sl] = traced
+        self._cmd_vel[sl] = vel if cmd_vel is None else cmd_vel
+        self._cmd_pos[sl] = pos if cmd_pos is None else cmd_pos
+        self._held[sl] = False if held is None else held
         self._n = need
 
     def truncate(self, n: int) -> None:
@@ -118,6 +147,29 @@ class Recording:
         return self._traced[: self._n]
 
     @property
+    def cmd_vel(self) -> np.ndarray:
+        """The velocity the polynomials asked for at each sample (0 where none was active)."""
+        return self._cmd_vel[: self._n]
+
+    @property
+    def cmd_pos(self) -> np.ndarray:
+        """The position the polynomials lead to: the start pose plus their exact integral so far."""
+        return self._cmd_pos[: self._n]
+
+    @property
+    def held(self) -> np.ndarray:
+        """(N, J) bool: at this tick the joint needed more than its acceleration limit."""
+        return self._held[: self._n]
+
+    def held_back(self) -> list[HeldBack]:
+        """Every joint the acceleration limit held back during the run, in joint order."""
+        if self._n == 0:
+            return []
+        ticks = self.held.sum(axis=0)
+        return [HeldBack(j, float(ticks[j]) * self.dt, float(self.cmd_pos[-1, j]), float(self.pos[-1, j]))
+                for j in np.flatnonzero(ticks).tolist()]
+
+    @property
     def ink(self) -> np.ndarray:
         """Samples where the pen touched the paper while the trace was on (all False without paper)."""
         if self.paper is None or self._n == 0:
@@ -127,3 +179,18 @@ class Recording:
     @property
     def duration(self) -> float:
         return float(self.t[-1]) if self._n else 0.0
+
+
+def _amount(value: float, unit: str) -> str:
+    value = round(value, 1) + 0.0   # never "-0.0"
+    return f"{value:.1f}°" if unit == "deg" else f"{value:.1f} {unit}"
+
+
+def held_back_note(rec: Recording, held: HeldBack) -> str:
+    """The sentence that tells a student how the limit changed one joint's motion."""
+    j, unit = held.joint, rec.joint_units[held.joint]
+    limit = f"{rec.max_accel[j]:g}°/s²" if unit == "deg" else f"{rec.max_accel[j]:g} {unit}/s²"
+    seconds = round(held.seconds, 6)
+    return (f"joint {j + 1} ({rec.joint_names[j]}) was held back by its {limit} limit for {seconds:g} s and "
+            f"ended {_amount(abs(held.actual_end - held.commanded_end), unit)} from where its polynomials "
+            f"lead ({_amount(held.commanded_end, unit)})")

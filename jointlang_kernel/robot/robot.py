@@ -49,6 +49,7 @@ class Robot:
         self.arm = arm
         self.q = arm.home()
         self.v = np.zeros(arm.n)
+        self.commanded_q = self.q.copy()   # where the polynomials lead, during a run
         self.controller = Controller(arm.n)
         self.simulator = Simulator(arm)
         self.recording: Recording | None = None
@@ -176,9 +177,10 @@ class Robot:
         self.running = True
         self.k = 0
         self.v = np.zeros(self.arm.n)
+        self.commanded_q = self.q.copy()
         rec = Recording.for_arm(self.arm)
         rec.append([0.0], self.q[None, :], self.v[None, :], np.zeros((1, self.arm.n)),
-                   self.arm.hand(self.q)[None, :], [self.trace])
+                   self.arm.hand(self.q)[None, :], [self.trace])   # nothing is commanded at t = 0
         self.recording = rec
         self._notify("run_started")
 
@@ -245,7 +247,8 @@ class Robot:
                     )
                 count = 1 if self.pace else min(BLOCK, limit - self.k)
                 started = _wallclock.monotonic()
-                block = sim.advance(self.q, self.v, self.k, self.controller, count, stop_k=stop_k, done_k=done_k)
+                block = sim.advance(self.q, self.v, self.commanded_q, self.k, self.controller, count,
+                                    stop_k=stop_k, done_k=done_k)
                 self._record(block)
                 if self.pace:
                     delay = self.pace * dt * len(block.k) - (_wallclock.monotonic() - started)
@@ -262,7 +265,9 @@ class Robot:
         if len(block.k) == 0:
             return
         hands = self.arm.hands(block.pos)
-        self.recording.append(block.t, block.pos, block.vel, block.acc, hands, np.full(len(block.k), self.trace))
+        self.recording.append(block.t, block.pos, block.vel, block.acc, hands, np.full(len(block.k), self.trace),
+                              cmd_vel=block.cmd_vel, cmd_pos=block.cmd_pos, held=block.held)
+        self.commanded_q = block.cmd_pos[-1].copy()
         if any(hasattr(o, "ticked") for o in self.observers):
             # observers see each tick's own state: q, v, k (and time) as of tick k
             for i, k in enumerate(block.k):

@@ -9,6 +9,12 @@ At tick k, for every joint at once (numpy over joints):
 then the limit switches: a joint with p < min or p > max trips the run at that tick
 (by more than LIMIT_TOLERANCE, so a joint driven back exactly onto a limit does not
 trip on a rounding error of the position sum).
+
+A joint is *held back* at a tick when the acceleration it needed exceeded its limit
+(|dv - v|/dt > max_accel, so the clamp cut it).  Beside the state, a block carries
+what the polynomials commanded: the desired velocity and the position it leads to
+(the run's start pose plus the exact integral of the polynomials), so a run can be
+shown and explained against what the program asked for.
 A block of ticks is simulated at once: desired velocities come from the
 controller for the whole block, the velocity recurrence runs tick by tick, the
 positions are the running (sequential) sum of the trapezoids, and the first
@@ -29,6 +35,7 @@ from jointlang_kernel.robot.controller import EPS, Controller
 #: A run stops with an error once it reaches this much simulated time without ending.
 MAX_RUN_SECONDS = 7200.0
 LIMIT_TOLERANCE = 1e-9  # how far past a limit a position must be to trip its switch
+HELD_TOLERANCE = 1e-9   # relative: an acceleration asked for exactly at the limit is not held back
 
 
 def first_tick_at_or_after(time: float, dt: float) -> int:
@@ -56,6 +63,9 @@ class Block:
     pos: np.ndarray        # (m, n)
     vel: np.ndarray        # (m, n)
     acc: np.ndarray        # (m, n)
+    cmd_vel: np.ndarray    # (m, n) the polynomials' velocity at each tick
+    cmd_pos: np.ndarray    # (m, n) the position the polynomials lead to by each tick
+    held: np.ndarray       # (m, n) bool: the acceleration limit cut the joint's acceleration
     reason: str | None     # None, "limit", "stopped" (StopTimerAt), "done" (queues used up, at rest)
     tripped: int | None = None   # 0-based joint index that tripped, for "limit"
 
@@ -74,6 +84,7 @@ class Simulator:
         self,
         p: np.ndarray,
         v: np.ndarray,
+        cmd_p: np.ndarray,
         k0: int,
         controller: Controller,
         count: int,
@@ -81,20 +92,20 @@ class Simulator:
         stop_k: int | None = None,
         done_k: int | None = None,
     ) -> Block:
-        """Simulate up to ``count`` ticks after tick ``k0``.
+        """Simulate up to ``count`` ticks after tick ``k0``; ``cmd_p`` is the commanded position at k0.
 
         The block ends early at a limit trip, at tick ``stop_k`` (StopTimerAt), or at the
         first tick >= ``done_k`` where every |v| <= 1e-9 (queues used up); ``None`` disables a rule.
         """
         with np.errstate(all="ignore"):  # a runaway polynomial trips a switch instead of warning
-            return self._advance(p, v, k0, controller, count, stop_k, done_k)
+            return self._advance(p, v, cmd_p, k0, controller, count, stop_k, done_k)
 
-    def _advance(self, p, v, k0, controller, count, stop_k, done_k) -> Block:
+    def _advance(self, p, v, cmd_p, k0, controller, count, stop_k, done_k) -> Block:
         dt = self.dt
         n = p.shape[0]
         k = np.arange(k0 + 1, k0 + count + 1)
         t = k * dt
-        dv = controller.desired(t)
+        dv, travel = controller.commanded(t, k0 * dt)
         acc = np.empty((count, n))
         vel = np.empty((count, n))
         amax, amin = self.max_accel, -self.max_accel
@@ -113,6 +124,8 @@ class Simulator:
         prev = np.vstack([np.asarray(v, dtype=float)[None, :], vel[:-1]])
         steps = (vel + prev) / 2 * dt
         pos = np.cumsum(np.vstack([np.asarray(p, dtype=float)[None, :], steps]), axis=0)[1:]
+        held = np.abs(dv - prev) / dt > self.max_accel * (1 + HELD_TOLERANCE)
+        cmd_pos = np.cumsum(np.vstack([np.asarray(cmd_p, dtype=float)[None, :], travel]), axis=0)[1:]
 
         end, reason, tripped = count, None, None
         outside = ((pos < self.lower - LIMIT_TOLERANCE) | (pos > self.upper + LIMIT_TOLERANCE)
@@ -129,4 +142,5 @@ class Simulator:
             hits = np.flatnonzero(at_rest)
             if hits.size and (reason is None or hits[0] + 1 < end):
                 end, reason, tripped = int(hits[0]) + 1, "done", None
-        return Block(k[:end], t[:end], pos[:end], vel[:end], acc[:end], reason, tripped)
+        return Block(k[:end], t[:end], pos[:end], vel[:end], acc[:end], dv[:end], cmd_pos[:end], held[:end],
+                     reason, tripped)

@@ -58,7 +58,7 @@ def test_a_boundary_tick_belongs_to_the_polynomial_that_ends_there():
     c.push(0, [1.0], 0.3)
     c.push(0, [2.0], 0.3)
     t = np.arange(1, 8) * 0.1
-    np.testing.assert_array_equal(c.desired(t)[:, 0], [1, 1, 1, 2, 2, 2, 0])
+    np.testing.assert_array_equal(c.commanded(t, 0.0)[0][:, 0], [1, 1, 1, 2, 2, 2, 0])
 
 
 def test_polynomial_is_evaluated_at_tau_from_its_own_start():
@@ -66,7 +66,7 @@ def test_polynomial_is_evaluated_at_tau_from_its_own_start():
     c = Controller(1)
     c.push(0, [5.0], 0.2)
     c.push(0, [[1.0], [2.0]], 0.2)
-    np.testing.assert_allclose(c.desired(np.arange(1, 6) * 0.1)[:, 0], [5, 5, 1.2, 1.4, 0], atol=1e-12)
+    np.testing.assert_allclose(c.commanded(np.arange(1, 6) * 0.1, 0.0)[0][:, 0], [5, 5, 1.2, 1.4, 0], atol=1e-12)
 
 
 def test_push_during_a_run_starts_now_or_at_the_end_of_the_previous(make_arm):

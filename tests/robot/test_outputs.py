@@ -27,13 +27,18 @@ def recording():
     return robot.recording
 
 
-def test_joint_figure_draws_position_red_velocity_blue_acceleration_green(recording):
+def test_joint_figure_draws_position_red_velocity_blue_acceleration_green_and_the_commanded_dashed(recording):
     fig = plots.joint_figure(recording, 1)
     assert isinstance(fig, Figure)
     ax = fig.axes[0]
-    colors = [line.get_color() for line in ax.get_lines()]
-    assert colors == ["red", "blue", "green"]
-    np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), recording.pos[:, 1])
+    lines = ax.get_lines()
+    assert [(ln.get_color(), ln.get_linestyle()) for ln in lines] == [
+        ("red", "-"), ("blue", "-"), ("green", "-"), ("red", "--"), ("blue", "--")]
+    np.testing.assert_array_equal(lines[0].get_ydata(), recording.pos[:, 1])
+    np.testing.assert_array_equal(lines[3].get_ydata(), recording.cmd_pos[:, 1])
+    np.testing.assert_array_equal(lines[4].get_ydata(), recording.cmd_vel[:, 1])
+    legend = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert legend[3:] == ["commanded position", "commanded velocity"]
     assert "Joint 2 (elbow)" in ax.get_title()
     assert ax.get_xlabel() == "time (s)" and "deg/s" in ax.get_ylabel()
 
