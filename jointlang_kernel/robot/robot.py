@@ -26,7 +26,7 @@ from jointlang_kernel.robot.controller import Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Simulator, first_tick_at_or_after,
-                                                ticks_for)
+                                                tick_time, ticks_for)
 
 BLOCK = 4096  # ticks simulated per block at full speed
 
@@ -74,8 +74,8 @@ class Robot:
 
     @property
     def time(self) -> float:
-        """The run clock: k·dt during and after a run, 0 before the first."""
-        return self.k * self.arm.dt
+        """The run clock: t_k (k·dt to 12 decimals) during and after a run, 0 before the first."""
+        return float(tick_time(self.k, self.arm.dt))
 
     def joint_index(self, joint: int) -> int:
         """1-based joint number -> 0-based index, or a clear error naming the valid range."""

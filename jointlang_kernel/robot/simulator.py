@@ -19,11 +19,14 @@ A block of ticks is simulated at once: desired velocities come from the
 controller for the whole block, the velocity recurrence runs tick by tick, the
 positions are the running (sequential) sum of the trapezoids, and the first
 tick that trips a switch or meets an end rule cuts the block there.
-Tick times are always ``k * dt`` from the integer k, never a running sum.
+Tick times are always ``k * dt`` from the integer k, never a running sum, and they are
+the decimal product rounded once (:func:`tick_time`): with dt = 0.1, t_3 is 0.3, not
+0.30000000000000004 -- in GetTime(), plots and .m files alike.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -36,6 +39,33 @@ from jointlang_kernel.robot.controller import EPS, Controller
 MAX_RUN_SECONDS = 7200.0
 LIMIT_TOLERANCE = 1e-9  # how far past a limit a position must be to trip its switch
 HELD_TOLERANCE = 1e-9   # relative: an acceleration asked for exactly at the limit is not held back
+
+
+@functools.lru_cache(maxsize=16)
+def _decimal_step(dt: float) -> tuple[int, int] | None:
+    """dt as digits / 10^places from its shortest decimal text (0.1 -> (1, 10)), if it has one."""
+    text = repr(float(dt))
+    if "e" in text or "n" in text:
+        return None
+    whole, _, frac = text.partition(".")
+    frac = frac.rstrip("0")
+    if len(frac) > 22:          # 10^places must be an exact double
+        return None
+    return int(whole + frac), 10 ** len(frac)
+
+
+def tick_time(k, dt: float):
+    """t_k: the decimal k·dt rounded once to a double (k an int or an array of ints).
+
+    Both k·digits and 10^places are exact doubles, so their quotient is the correctly
+    rounded decimal time; past 2^53 (or for a dt without a short decimal form) it is k·dt.
+    """
+    step = _decimal_step(float(dt))
+    k = np.asarray(k)
+    if step is None or (k.size and int(np.max(np.abs(k))) * step[0] >= 2 ** 53):
+        return k * dt
+    digits, scale = step
+    return (k * digits).astype(float) / scale
 
 
 def first_tick_at_or_after(time: float, dt: float) -> int:
@@ -104,8 +134,8 @@ class Simulator:
         dt = self.dt
         n = p.shape[0]
         k = np.arange(k0 + 1, k0 + count + 1)
-        t = k * dt
-        dv, travel = controller.commanded(t, k0 * dt)
+        t = tick_time(k, dt)
+        dv, travel = controller.commanded(t, float(tick_time(k0, dt)))
         acc = np.empty((count, n))
         vel = np.empty((count, n))
         amax, amin = self.max_accel, -self.max_accel

@@ -1,5 +1,7 @@
 """The motion rules, each against numbers computed by hand (dt = 0.1 s, one joint unless said)."""
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 
@@ -202,7 +204,8 @@ def test_tick_times_come_from_k_not_a_running_sum(make_arm):
     robot.start()
     robot.finish()
     t = robot.recording.t
-    np.testing.assert_array_equal(t, np.arange(1001) * 0.1)
+    np.testing.assert_array_equal(t, np.arange(1001) / 10)   # the decimal times: t_3 is 0.3
+    assert repr(float(t[3])) == "0.3" and robot.time == 100.0
 
 
 def test_recording_starts_with_the_state_at_start_timer():
@@ -252,7 +255,7 @@ def _reference(arm, segments, ticks):
     for j, joint in enumerate(arm.joints):
         p, v, rows = joint.home, 0.0, []
         for k in range(1, ticks + 1):
-            t = k * dt
+            t = float(k * Fraction(repr(dt)))   # the decimal tick time, rounded once
             dv = 0.0
             for s, d, c in segments[j]:
                 if s + 1e-9 < t <= s + d + 1e-9:
@@ -423,5 +426,5 @@ def test_an_arm_with_its_own_dt_ticks_at_k_times_dt(make_arm):
     robot.start()
     robot.finish()
     rec = robot.recording
-    np.testing.assert_array_equal(rec.t, np.arange(4) * 0.05)
+    np.testing.assert_array_equal(rec.t, [0, 0.05, 0.1, 0.15])   # 3 * 0.05 would be 0.15000000000000002
     np.testing.assert_allclose(rec.pos[:, 0], [0, 0.25, 0.75, 1.0], atol=1e-12)
