@@ -87,6 +87,7 @@ class Session:
         self.run_origin = None  # (span, source, filename) of the StartTimer() call of the current run
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
+        self._warned_places: set = set()      # (file, line, col, message) warned in the current execute()
         self._queued_before = self.robot.controller.snapshot()  # the queues no failed cell may touch
         self._stop_before: float | None = None                  # and the StopTimerAt() time with them
         self._warned_unstarted = self._queued_before            # the queues last warned about
@@ -125,7 +126,14 @@ class Session:
                                       self.interpreter.call_site()))
 
     def warn_at_call(self, message: str) -> None:
-        self._warn_at(self.interpreter.call_site(), message)
+        """A warning located at the built-in call running now; once per place and program run
+        (a loop does not repeat it)."""
+        site = self.interpreter.call_site()
+        place = None if site is None else (site[2], site[0].line, site[0].col, message)
+        if place in self._warned_places:
+            return
+        self._warned_places.add(place)
+        self._warn_at(site, message)
 
     def _warn_at(self, site, message: str) -> None:
         where = ""
@@ -143,6 +151,7 @@ class Session:
         """Run ``source``; finish its run; do its Plot/ExportM requests; keep the queues honest."""
         self._pending = []
         self._ended = None
+        self._warned_places = set()
         robot = self.robot
         error: JointLangError | None = None
         result = ExecResult()

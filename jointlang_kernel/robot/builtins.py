@@ -104,8 +104,9 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         dt = robot.arm.dt
         if segment.duration <= dt + EPS:
             host.warn_at_call(
-                f"the polynomial for joint {joint} lasts {segment.duration:g} s, one tick (dt = {dt:g} s) or "
-                "less: the joint follows it for one tick at most and hardly moves; give it several ticks")
+                f"the polynomial for joint {joint} lasts {segment.duration:g} s, no more than one tick "
+                f"(dt = {dt:g} s): the simulator asks for its velocity at one tick at most, or at none when it "
+                "falls between two ticks; give a polynomial several ticks")
 
     def set_joint(j, q):
         robot.set_joint(_int_arg(j, "the joint number"), q)
