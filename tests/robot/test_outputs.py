@@ -2,6 +2,7 @@
 
 import os
 import shutil
+import struct
 import subprocess
 
 import numpy as np
@@ -10,7 +11,7 @@ from matplotlib.figure import Figure
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.robot import plots
-from jointlang_kernel.robot.mfile import m_script, resolve_export_path, write_m
+from jointlang_kernel.robot.mfile import m_number, m_script, resolve_export_path, write_m
 from jointlang_kernel.robot.robot import Robot
 
 IN_CI = os.environ.get("CI") == "true"  # in CI a missing Octave is a failure, not a skip
@@ -78,8 +79,22 @@ def test_figures_render_to_png(tmp_path, recording):
 def test_m_script_writes_every_number_exactly(recording):
     text = m_script(recording)
     assert "t = [" in text and "pos = [" in text and "hand = [" in text
+    assert "cmd_pos = [" in text and "cmd_vel = [" in text
     line = text.split("pos = [\n", 1)[1].split("\n", 2)[1]  # second sample
     assert [float(x) for x in line.split()] == recording.pos[1].tolist()
+    times = text.split("t = [\n", 1)[1].split("\n];", 1)[0].split("\n")
+    assert times[:4] == ["0", "0.1", "0.2", "0.3"] and times[-1] == "3"
+
+
+@pytest.mark.parametrize("value, text", [
+    (0.1, "0.1"), (0.30000000000000004, "0.30000000000000004"), (3.0, "3"), (-0.0, "-0"), (1e-05, "1e-05"),
+    (1.5e300, "1.5e+300"), (5e-324, "5e-324"), (2.0 ** 53, "9007199254740992"), (-12.25, "-12.25"),
+    (float("inf"), "Inf"), (float("-inf"), "-Inf"), (float("nan"), "NaN"),
+])
+def test_m_numbers_are_the_shortest_text_that_reads_back(value, text):
+    assert m_number(value) == text
+    if value == value:
+        assert float(text.replace("Inf", "inf")) == value
 
 
 def test_export_is_atomic_and_leaves_no_temp_files(tmp_path, recording):
@@ -90,9 +105,16 @@ def test_export_is_atomic_and_leaves_no_temp_files(tmp_path, recording):
     assert [p.name for p in tmp_path.iterdir()] == ["run.m"]
 
 
-def test_export_into_a_missing_folder_is_a_clear_error(tmp_path, recording):
+def test_export_into_a_missing_folder_outside_an_export_is_a_clear_error(tmp_path, recording):
+    """A path not resolved inside a working directory (the CLI's --export-m) gets no folders made for it."""
     with pytest.raises(JointLangRuntimeError, match="cannot write"):
         write_m(recording, tmp_path / "nowhere" / "run.m")
+
+
+def test_an_export_path_inside_the_working_directory_gets_its_folders(tmp_path, recording):
+    target = resolve_export_path("a/b/run.m", tmp_path)
+    write_m(recording, target, workdir=tmp_path)
+    assert target.read_text().startswith("% JointLang recording")
 
 
 def test_export_paths_must_stay_under_the_working_directory(tmp_path):
@@ -105,23 +127,23 @@ def test_export_paths_must_stay_under_the_working_directory(tmp_path):
 
 
 @pytest.mark.skipif(shutil.which("octave-cli") is None and not IN_CI, reason="GNU Octave is not installed")
-def test_octave_loads_the_export_and_gets_the_same_numbers(tmp_path, recording):
+def test_octave_reads_every_number_of_the_export_back_bit_for_bit(tmp_path, recording):
     write_m(recording, tmp_path / "run.m")
+    series = ["t", "pos", "vel", "acc", "cmd_pos", "cmd_vel", "hand"]
     script = (
         "source('run.m'); "
         "fid = fopen('check.txt', 'w'); "
-        "fprintf(fid, '%d %d %d %d\\n', size(t, 1), size(pos, 2), size(vel, 1), size(hand, 2)); "
-        "fprintf(fid, '%.17g\\n', [t(:); pos(:); vel(:); acc(:); hand(:)]); fclose(fid);"
+        "fprintf(fid, '%d %d %d %d\\n', size(t, 1), size(pos, 2), size(cmd_vel, 1), size(hand, 2)); "
+        f"all = [{'; '.join(f'{name}(:)' for name in series)}]; "
+        "fprintf(fid, '%s\\n', cellstr(num2hex(all)){:}); fclose(fid);"
     )
     proc = subprocess.run(["octave-cli", "--no-gui", "--norc", "--eval", script], cwd=tmp_path,
                           capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)})
     assert proc.returncode == 0, proc.stderr
     lines = (tmp_path / "check.txt").read_text().split("\n")
     assert lines[0].split() == ["31", "2", "31", "3"]
-    values = np.array([float(x) for x in lines[1:] if x])
-    expected = np.concatenate([recording.t, recording.pos.ravel(order="F"), recording.vel.ravel(order="F"),
-                               recording.acc.ravel(order="F"), recording.hand.ravel(order="F")])
-    np.testing.assert_array_equal(values, expected)
+    expected = np.concatenate([np.asarray(getattr(recording, name), dtype=float).ravel(order="F") for name in series])
+    assert [x for x in lines[1:] if x] == [struct.pack(">d", x).hex() for x in expected.tolist()]
 
 
 @pytest.mark.skipif((shutil.which("octave-cli") is None or shutil.which("gnuplot") is None) and not IN_CI,

@@ -1,5 +1,7 @@
 """The interface built-ins inside programs, run through a Session."""
 
+import os
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -220,3 +222,161 @@ def test_a_trip_after_the_program_ended_points_at_the_start_timer_call(session):
     err = info.value
     assert (err.span.line, err.span.col) == (3, 3)
     assert err.render().startswith("cell.jc:3:3: error: joint 1 (shoulder) tripped its upper limit switch")
+
+
+# ---- queues a student can see and trust --------------------------------------------------------
+
+MOVE_TO = """
+void moveTo(double q1, double q2) {
+    PushJointPoly(1, [q1 / 3], 3);
+    PushJointPoly(2, [q2 / 3], 3);
+}
+"""
+
+
+def test_a_cell_that_fails_before_its_run_discards_its_polynomials_and_says_so(session, sink):
+    """Notebook 04's trap: main queued its first move, then stopped; the fixed main must run 9 s, not 12."""
+    session.execute(MOVE_TO, "In[1]", cell=True)
+    broken = "void main() {\n    moveTo(30, -30);\n    double k = 1 / 0.0;\n    moveTo(0, -30);\n    moveTo(-30, 0);\n    StartTimer();\n}"
+    with pytest.raises(JointLangError) as info:
+        session.execute(broken, "In[2]", cell=True)
+    text = info.value.render()
+    assert text.startswith("In[2]:3:16: error: division by zero")
+    assert text.splitlines()[-1] == ("note: the 2 polynomials this cell pushed were discarded: it stopped with this "
+                                     "error before its run started (%queues lists what is still queued)")
+    assert not session.robot.controller.pending and sink.warnings == []
+    session.execute(broken.replace("1 / 0.0", "1 / 2.0"), "In[3]", cell=True)
+    assert session.robot.recording.duration == pytest.approx(9.1)   # 3 moves of 3 s, one tick to rest
+
+
+def test_a_failed_cell_keeps_what_earlier_cells_queued(session, sink):
+    session.execute("PushJointPoly(1, [10], 1);", "In[1]", cell=True)
+    with pytest.raises(JointLangError) as info:
+        session.execute("PushJointPoly(1, [20], 1);\nStopTimerAt(0.5);\nGetJointAngle(9);", "In[2]", cell=True)
+    assert "note: the polynomial this cell pushed was discarded" in info.value.render()
+    assert [[seg.coeffs for seg in q] for q in session.queued()] == [[(10.0,)], []]
+    assert session.robot.stop_time is None           # its StopTimerAt() went with it
+    session.execute("StartTimer();", "In[3]", cell=True)
+    assert session.robot.recording.duration == pytest.approx(1.1)
+
+
+def test_an_error_after_the_run_started_discards_nothing(session):
+    with pytest.raises(JointLangError) as info:
+        session.execute("PushJointPoly(1, [10], 0.5);\nStartTimer();\nGetJointAngle(9);", "In[1]", cell=True)
+    assert "note:" not in info.value.render() and session.robot.recording.duration == pytest.approx(0.6)
+
+
+def test_a_program_that_fails_before_start_timer_shows_only_its_error(session, sink):
+    """The CLI case (issue 12): no 'never called' warning before the real error, and no note either."""
+    with pytest.raises(JointLangError) as info:
+        session.execute("void main() {\n    PushJointPoly(1, [10], 1);\n    int x = 1 / 0;\n    StartTimer();\n}",
+                        "prog.jc")
+    assert sink.warnings == [] and "note:" not in info.value.render()
+
+
+def test_an_interrupt_before_the_run_discards_the_cell_s_polynomials(session, sink):
+    session.execute("PushJointPoly(1, [5], 1);", "In[1]", cell=True)
+    original = session.robot.joint_index
+
+    def interrupted_at_joint_2(joint):   # the SIGINT arrives while GetJointAngle(2) runs
+        if joint == 2:
+            raise KeyboardInterrupt
+        return original(joint)
+
+    session.robot.joint_index = interrupted_at_joint_2
+    with pytest.raises(KeyboardInterrupt):
+        session.execute("PushJointPoly(1, [10], 1);\nGetJointAngle(2);", "In[2]", cell=True)
+    session.robot.joint_index = original
+    assert sink.warnings[-1] == ("warning: the polynomial this cell pushed was discarded: it was interrupted "
+                                 "before its run started (%queues lists what is still queued)")
+    assert [[seg.coeffs for seg in q] for q in session.queued()] == [[(5.0,)], []]
+
+
+def test_the_never_called_warning_comes_once_and_names_both_remedies(session, sink):
+    session.execute("PushJointPoly(1, [10], 1);", "In[1]", cell=True)
+    assert sink.warnings == ["warning: polynomials were pushed but StartTimer() was never called, so the arm did "
+                             "not move: StartTimer() (in this cell or a later one) runs them, %queues clear "
+                             "discards them"]
+    session.execute("int a = 1;", "In[2]", cell=True)
+    session.execute("int b = 2;", "In[3]", cell=True)
+    assert len(sink.warnings) == 1
+    session.execute("PushJointPoly(2, [10], 1);", "In[4]", cell=True)   # more were queued: say so again
+    assert len(sink.warnings) == 2
+    assert session.clear_queues() == 2 and not session.robot.controller.pending
+    session.execute("int c = 3;", "In[5]", cell=True)
+    session.execute("PushJointPoly(1, [10], 1);", "In[6]", cell=True)
+    session.execute("StartTimer();", "In[7]", cell=True)
+    session.execute("int d = 4;", "In[8]", cell=True)
+    assert len(sink.warnings) == 3
+
+
+def test_a_program_left_without_start_timer_gets_the_program_remedy(session, sink):
+    session.execute("void main() { PushJointPoly(1, [10], 1.0); }", "prog.jc")
+    assert sink.warnings == ["warning: polynomials were pushed but StartTimer() was never called, so the arm did "
+                             "not move: call StartTimer() after pushing them"]
+
+
+def test_queued_lists_the_segments_with_their_times(session):
+    session.execute("PushJointPoly(2, [1, 2, 3], 1.5);\nPushJointPoly(2, [4], 0.5);\nStopTimerAt(4);", "In[1]", cell=True)
+    first, second = session.queued()[1]
+    assert (first.start, first.end, first.coeffs) == (0.0, 1.5, (1.0, 2.0, 3.0))
+    assert (second.start, second.end, second.coeffs) == (1.5, 2.0, (4.0,))
+    assert session.clear_queues() == 2
+    assert session.queued() == [[], []] and session.robot.stop_time is None
+
+
+# ---- ExportM and files ------------------------------------------------------------------------------
+
+def test_export_m_creates_missing_folders_inside_the_working_directory(session):
+    session.execute('PushJointPoly(1, [10], 0.2);\nStartTimer();\nExportM("results/week 3/run.m");', "In[1]", cell=True)
+    assert (session.workdir / "results" / "week 3" / "run.m").read_text().startswith("% JointLang recording")
+
+
+def test_a_file_system_error_of_export_m_points_at_the_call(session):
+    (session.workdir / "results").write_text("a file where the folder should be")
+    with pytest.raises(JointLangError) as info:
+        session.execute('PushJointPoly(1, [10], 0.2);\nStartTimer();\n  ExportM("results/run.m");', "In[1]", cell=True)
+    text = info.value.render()
+    assert text.startswith("In[1]:3:3: error: cannot write 'results/run.m': ")
+    assert str(session.workdir) not in text
+
+
+@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o027, 0o640), (0o002, 0o664)])
+def test_exported_files_get_the_users_ordinary_permissions(session, umask, mode):
+    old = os.umask(umask)
+    try:
+        session.execute('PushJointPoly(1, [10], 0.2);\nStartTimer();\nExportM("run.m");', "In[1]", cell=True)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((session.workdir / "run.m").stat().st_mode) == mode
+
+
+def test_an_export_over_an_existing_file_keeps_its_permissions(session):
+    target = session.workdir / "run.m"
+    target.write_text("old")
+    target.chmod(0o600)
+    session.execute('PushJointPoly(1, [10], 0.2);\nStartTimer();\nExportM("run.m");', "In[1]", cell=True)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o600 and target.read_text().startswith("% JointLang")
+
+
+def test_plot_with_nothing_to_show_warns_at_its_call(session, sink):
+    session.execute("int a = 1;\n   Plot();", "In[1]", cell=True)
+    assert sink.warnings == ["warning: In[1]:2:4: Plot() had nothing to show: no run was recorded (call StartTimer())"]
+
+
+# ---- the floors of the house ------------------------------------------------------------------------
+
+def test_the_robot_package_never_imports_the_session_or_the_front_ends():
+    """robot/ is below session.py: the session hands itself to the built-ins as a ProgramHost."""
+    import ast
+
+    package = Path(__file__).resolve().parents[2] / "jointlang_kernel"
+    upstairs = ("jointlang_kernel.session", "jointlang_kernel.kernel", "jointlang_kernel.viewer", "jointlang_kernel.cli")
+    for path in sorted((package / "robot").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            assert not any(n.startswith(upstairs) for n in names), (path.name, names)
