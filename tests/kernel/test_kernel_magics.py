@@ -104,3 +104,46 @@ def test_jointlang_speed_environment_sets_the_initial_pacing(monkeypatch):
     for raw, expected in (("max", (True, None)), ("2.5", (False, 2.5)), ("", (False, 1.0)), ("fast", (False, 1.0))):
         monkeypatch.setenv("JOINTLANG_SPEED", raw)
         assert _env_speed() == expected, raw
+
+
+def test_queues_lists_what_is_pending_per_joint_and_clear_empties_it(kernel):
+    assert ok(execute(kernel, "%queues")).stdout == "no polynomials are queued\n"
+    pushed = ok(execute(kernel, "PushJointPoly(2, [0, 60, -20], 3);\nPushJointPoly(2, [5], 0.5);\nStopTimerAt(2);"))
+    assert pushed.stderr.count("warning: ") == 1
+    assert ok(execute(kernel, "%queues")).stdout == (
+        "joint 2 (elbow): 2 polynomials, 3.5 s in all\n"
+        "  t = 0 to 3 s (3 s): c = [0, 60, -20]\n"
+        "  t = 3 to 3.5 s (0.5 s): c = [5]\n"
+        "(times are from the next StartTimer(); c is lowest order first; %queues clear discards them)\n"
+        "StopTimerAt(2) is set for the next run\n")
+    assert ok(execute(kernel, "%queues clear")).stdout == "discarded 2 polynomials; the queues are empty\n"
+    assert ok(execute(kernel, "%queues")).stdout == "no polynomials are queued\n"
+    assert ok(execute(kernel, "%queues clear")).stdout == "the queues were already empty\n"
+    result = execute(kernel, "%queues all")
+    assert "%queues takes nothing or 'clear'" in result.error_text and "1:1:" in result.error_text
+
+
+def test_the_never_called_warning_is_one_stderr_line_and_does_not_repeat(kernel):
+    first = ok(execute(kernel, "PushJointPoly(1, [10], 1);"))
+    assert first.stderr == ("warning: polynomials were pushed but StartTimer() was never called, so the arm did not "
+                            "move: StartTimer() (in this cell or a later one) runs them, %queues clear discards them\n")
+    assert ok(execute(kernel, "int later = 1;")).stderr == ""
+    assert ok(execute(kernel, "%queues clear\nint after = 2;")).stderr == ""
+
+
+def test_a_cell_that_fails_before_its_run_leaves_the_queues_as_they_were(kernel):
+    result = execute(kernel, "PushJointPoly(1, [10], 1);\nint x = 1 / 0;\nStartTimer();")
+    assert result.reply["status"] == "error" and result.stderr == ""
+    assert result.error_text.splitlines()[-1] == (
+        "note: the polynomial this cell pushed was discarded: it stopped with this error before its run "
+        "started (%queues lists what is still queued)")
+    assert ok(execute(kernel, "%queues")).stdout == "no polynomials are queued\n"
+
+
+def test_held_back_joints_are_noted_on_stderr_as_warnings(kernel):
+    """90 deg/s for 1 s, limit 180: wanted accelerations 900, 720, 540, 360 are cut, 180 is not (4 ticks),
+    the same braking after t = 1 (4 more): 0.8 s. The ramps lose 22.5 deg and gain it back: it ends at 90."""
+    result = ok(execute(kernel, "PushJointPoly(1, [90], 1);\nStartTimer();\nprintf(\"started\\n\");"))
+    assert result.stdout == "started\n"
+    assert result.stderr == ("warning: joint 1 (shoulder) was held back by its 180°/s² limit for 0.8 s and ended "
+                             "0.0° from where its polynomials lead (90.0°)\n")
