@@ -56,3 +56,36 @@ def test_limit_trip_prints_the_message_exits_1_and_still_writes_outputs(tmp_path
 
 def test_check_knows_the_robot_builtins(tmp_path, capsys):
     assert main(["check", str(EXAMPLES / "assignment2.jc")]) == 0
+
+
+def _jointlang(tmp_path, source):
+    import os
+    import subprocess
+    import sys
+
+    prog = tmp_path / "prog.jc"
+    prog.write_text(source)
+    repo = str(Path(__file__).resolve().parents[2])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (repo, os.environ.get("PYTHONPATH", "")) if p))
+    return subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "prog.jc"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=60)
+
+
+def test_the_cli_notes_held_back_joints_and_short_pushes_on_stderr(tmp_path):
+    proc = _jointlang(tmp_path, "void main() {\n    PushJointPoly(1, [90], 1);\n    PushJointPoly(2, [-5], 0.1);\n"
+                                "    StartTimer();\n    printf(\"done\\n\");\n}\n")
+    assert proc.returncode == 0 and proc.stdout == "done\n"
+    assert proc.stderr.splitlines() == [
+        "warning: prog.jc:3:5: the polynomial for joint 2 lasts 0.1 s, no more than one tick (dt = 0.1 s): the "
+        "simulator asks for its velocity at one tick at most, or at none when it falls between two ticks; "
+        "give a polynomial several ticks",
+        "warning: joint 1 (shoulder) was held back by its 180°/s² limit for 0.8 s and ended 0.0° from where its "
+        "polynomials lead (90.0°)",
+    ]
+
+
+def test_a_cli_program_stopped_before_start_timer_prints_only_its_error(tmp_path):
+    """Issue 12: no 'StartTimer() was never called' warning ahead of the real error."""
+    proc = _jointlang(tmp_path, "void main() {\n    PushJointPoly(1, [10], 1);\n    int x = 1 / 0;\n    StartTimer();\n}\n")
+    assert proc.returncode == 1
+    assert proc.stderr.startswith("prog.jc:3:13: error: integer division by zero") and "warning" not in proc.stderr
