@@ -40,13 +40,19 @@ DOCS = {
         "vector, lowest order first, tau the seconds since the polynomial started) to the queue of joint "
         "`joint` (numbered from 1), valid for `duration` > 0 seconds. The first polynomial pushed before "
         "StartTimer() starts at t = 0, each next one where the previous one ended; one pushed during a run "
-        "starts at the later of that end and now. Between polynomials the motor is asked for velocity 0."
+        "starts at the later of that end and now. Between polynomials the motor is asked for velocity 0. "
+        "A polynomial of one tick (dt) or less is a warning: the simulator samples it once at most. "
+        "%queues lists what is queued; a cell that stops with an error before its run starts takes its "
+        "polynomials with it."
     ),
     "StartTimer": (
         "Start the run: the clock starts at t = 0 and the simulator moves every joint 10 times per "
         "second (every dt of the arm) towards its polynomial's velocity, limited by the joint's maximum "
-        "acceleration. The recording starts with the current pose. When the program ends the run goes on "
-        "until every queue is used up and the arm is at rest, or until the StopTimerAt() time."
+        "acceleration. The recording starts with the current pose. Statements after StartTimer() run at once "
+        "(at t = 0); the arm moves during Wait() and, when the program ends, the run goes on "
+        "until every queue is used up and the arm is at rest, or until the StopTimerAt() time. At the end "
+        "a note names each joint the acceleration limit held back, and how far from where its polynomials "
+        "lead it ended."
     ),
     "StopTimerAt": (
         "End the run at simulated time t seconds (the first tick at or after t), whether or not the "
@@ -77,13 +83,14 @@ DOCS = {
     ),
     "Plot": (
         "Show the plots of the run: for every joint its position (red), velocity (blue) and acceleration "
-        "(green) against time, and the trace of the hand. Called during a run (or before it starts), the "
+        "(green) against time, with the position and velocity the polynomials commanded dashed in the same "
+        "colours, and the trace of the hand. Called during a run (or before it starts), the "
         "plots are made when the run ends."
     ),
     "ExportM": (
-        "Write the run as a MATLAB/Octave script at `path` (inside the working directory): the data t, "
-        "pos, vel, acc and hand, then the same plots in MATLAB code. Called during a run (or before it "
-        "starts), the file is written when the run ends."
+        "Write the run as a MATLAB/Octave script at `path` (inside the working directory; missing folders "
+        "are created): the data t, pos, vel, acc, the commanded cmd_pos and cmd_vel, and hand, then the same "
+        "plots in MATLAB code. Called during a run (or before it starts), the file is written when the run ends."
     ),
 }
 
