@@ -19,6 +19,7 @@ from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.builtins import Builtin, Param
 from jointlang_kernel.lang.types import Type
 from jointlang_kernel.robot.controller import EPS
+from jointlang_kernel.robot.simulator import ticks_within
 
 if TYPE_CHECKING:  # pragma: no cover
     from jointlang_kernel.robot.robot import Robot
@@ -41,7 +42,9 @@ DOCS = {
         "`joint` (numbered from 1), valid for `duration` > 0 seconds. The first polynomial pushed before "
         "StartTimer() starts at t = 0, each next one where the previous one ended; one pushed during a run "
         "starts at the later of that end and now. Between polynomials the motor is asked for velocity 0. "
-        "A polynomial of one tick (dt) or less is a warning: the simulator samples it once at most. "
+        "Pushed before StartTimer(), a polynomial of one tick (dt) or less is a warning (the simulator samples "
+        "it once at most); pushed during a run, one tick is a feedback step, and only one that falls between "
+        "two ticks is a warning. "
         "%queues lists what is queued; a cell that stops with an error before its run starts takes its "
         "polynomials with it."
     ),
@@ -107,13 +110,21 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
     """The interface built-ins bound to ``robot`` and ``host``."""
 
     def push(joint, c, duration):
+        running = robot.running
         segment = robot.push(_int_arg(joint, "the joint number"), c, duration)
         dt = robot.arm.dt
-        if segment.duration <= dt + EPS:
+        if not running and segment.duration <= dt + EPS:
+            # planned before the run: a piece this short is sampled at one tick at most
             host.warn_at_call(
                 f"the polynomial for joint {joint} lasts {segment.duration:g} s, no more than one tick "
                 f"(dt = {dt:g} s): the simulator asks for its velocity at one tick at most, or at none when it "
                 "falls between two ticks; give a polynomial several ticks")
+        elif running and ticks_within(segment.start, segment.end, dt) == 0:
+            # pushed during a run (feedback pushes one tick at a time): only one that no tick sees is lost
+            host.warn_at_call(
+                f"the polynomial for joint {joint} lasts {segment.duration:g} s and falls between two ticks "
+                f"(dt = {dt:g} s), so the simulator never asks for its velocity: it does nothing; give it at "
+                "least one tick")
 
     def set_joint(j, q):
         robot.set_joint(_int_arg(j, "the joint number"), q)

@@ -79,6 +79,22 @@ def first_tick_at_or_after(time: float, dt: float) -> int:
     return k
 
 
+def ticks_within(start: float, end: float, dt: float) -> int:
+    """How many ticks t_k the controller samples inside a polynomial's (start, end] (1e-9 tolerance)."""
+    low, high = start + EPS, end + EPS
+    first = max(1, math.floor(low / dt) + 1)       # the smallest k with k·dt > low
+    while first > 1 and (first - 1) * dt > low:
+        first -= 1
+    while first * dt <= low:
+        first += 1
+    last = math.floor(high / dt)                   # the largest k with k·dt <= high
+    while (last + 1) * dt <= high:
+        last += 1
+    while last > 0 and last * dt > high:
+        last -= 1
+    return max(0, last - first + 1)
+
+
 def ticks_for(seconds: float, dt: float) -> int:
     """Whole ticks in a wait of ``seconds``: ceil(seconds/dt) with a 1e-9 tolerance (0.3 s -> 3 at dt 0.1)."""
     return first_tick_at_or_after(seconds, dt)

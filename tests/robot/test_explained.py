@@ -198,3 +198,32 @@ def test_a_loop_of_short_pushes_warns_once_for_its_line(session, sink):
     assert [w for w in sink.warnings if "one tick" in w] == ["warning: In[2]:2:5: " + SHORT.format(j=1, d=0.1)]
     session.execute("PushJointPoly(1, [45], 0.1);", "In[3]", cell=True)   # a new run of code warns again
     assert sum("one tick" in w for w in sink.warnings) == 2
+
+
+def test_one_tick_feedback_pushes_during_a_run_are_not_warned(session, sink):
+    """Notebook 06's servo: push for one tick, Wait one tick. Each push is sampled once and steers the arm."""
+    session.execute("StartTimer();\nfor (int i = 1; i <= 5; i++) {\n    PushJointPoly(1, [10], 0.1);\n    Wait(0.1);\n}",
+                    "In[1]", cell=True)
+    assert sink.warnings == [] and session.robot.recording.pos[-1, 0] > 4
+
+
+def test_a_push_during_a_run_that_no_tick_sees_is_warned(session, sink):
+    """Pushed at t = 0.1 for 0.05 s: (0.1, 0.15] holds no tick (the next is 0.2), so it does nothing."""
+    session.execute("StartTimer();\nWait(0.1);\n  PushJointPoly(1, [10], 0.05);", "In[1]", cell=True)
+    assert sink.warnings == [
+        "warning: In[1]:3:3: the polynomial for joint 1 lasts 0.05 s and falls between two ticks (dt = 0.1 s), so "
+        "the simulator never asks for its velocity: it does nothing; give it at least one tick"]
+    assert (session.robot.recording.pos[:, 0] == 0).all()
+
+
+@pytest.mark.parametrize("start, end, ticks", [
+    (0.0, 0.1, 1), (0.0, 0.05, 0), (0.1, 0.15, 0), (0.1, 0.2, 1), (0.0, 0.3, 3), (0.25, 0.45, 2),
+    (0.3, 0.30000000000000004 + 0.1, 1), (0.05, 0.1 - 5e-10, 1),
+])
+def test_ticks_within_counts_the_ticks_the_controller_samples(start, end, ticks):
+    from jointlang_kernel.robot.simulator import ticks_within
+
+    c = Controller(1)
+    c.push(0, [1.0], end - start, now=start)
+    sampled = int((c.commanded(np.arange(1, 8) / 10, 0.0)[0][:, 0] != 0).sum())
+    assert ticks_within(start, end, 0.1) == sampled == ticks
