@@ -41,8 +41,8 @@ class Segment:
 
     def distance(self, tau: np.ndarray) -> np.ndarray:
         """The integral of the polynomial from its start to ``tau`` (clipped to [0, duration])."""
-        tau = np.clip(np.asarray(tau, dtype=float), 0.0, self.duration)
-        out = np.zeros_like(tau)
+        tau = np.minimum(np.maximum(tau, 0.0), self.duration)
+        out = np.zeros(tau.shape)
         for power in range(len(self.coeffs), 0, -1):
             out = (out + self.coeffs[power - 1] / power) * tau
         return out
@@ -105,7 +105,6 @@ class Controller:
         travel = np.zeros((t.shape[0], self.n))
         if t.shape[0] == 0:
             return vel, travel
-        before = np.concatenate([[t_before], t[:-1]])
         last = t[-1]
         for j, queue in enumerate(self.queues):
             while queue and t_before >= queue[0].end:
@@ -113,13 +112,15 @@ class Controller:
             for seg in queue:
                 if last <= seg.start:
                     break
-                i0 = int(np.searchsorted(t, seg.start + EPS, side="right"))
-                i1 = int(np.searchsorted(t, seg.end + EPS, side="right"))
+                i0, i1, k0 = np.searchsorted(t, (seg.start + EPS, seg.end + EPS, seg.start), side="right").tolist()
                 if i1 > i0:
                     vel[i0:i1, j] = seg.velocity(t[i0:i1] - seg.start)
-                # the ticks whose interval overlaps the polynomial's (start, end]
-                k0 = int(np.searchsorted(t, seg.start, side="right"))
-                k1 = min(t.shape[0], int(np.searchsorted(before, seg.end, side="left")))
+                # the ticks whose interval (previous tick, tick] overlaps the polynomial's (start, end]
+                k1 = min(t.shape[0], int(np.searchsorted(t, seg.end, side="left")) + 1)
                 if k1 > k0:
-                    travel[k0:k1, j] += seg.distance(t[k0:k1] - seg.start) - seg.distance(before[k0:k1] - seg.start)
+                    edges = np.empty(k1 - k0 + 1)
+                    edges[0] = t_before if k0 == 0 else t[k0 - 1]
+                    edges[1:] = t[k0:k1]
+                    area = seg.distance(edges - seg.start)
+                    travel[k0:k1, j] += area[1:] - area[:-1]
         return vel, travel
