@@ -212,7 +212,8 @@ def _shown_path(path, workdir) -> str:
         return str(path)
 
 
-@magic("%queues [clear]", "List the velocity polynomials waiting for the next StartTimer(), per joint; 'clear' discards them.")
+@magic("%queues [clear]",
+       "List the velocity polynomials waiting for the next StartTimer(), per joint; 'clear' discards them.")
 def _queues(host: MagicHost, args: str) -> None:
     words = _words("queues", args)
     session = host.jl_session

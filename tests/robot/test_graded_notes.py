@@ -32,7 +32,8 @@ def _run(tmp_path, cells):
         "kernelspec": {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}})
     env = dict(os.environ, JOINTLANG_SPEED="max",
                PYTHONPATH=os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p))
-    client = NotebookClient(nb, timeout=60, kernel_name="jointlang", allow_errors=True, resources={"metadata": {"path": str(tmp_path)}})
+    client = NotebookClient(nb, timeout=60, kernel_name="jointlang", allow_errors=True,
+                            resources={"metadata": {"path": str(tmp_path)}})
     client.km = client.create_kernel_manager()
     client.start_new_kernel(env=env, cwd=str(tmp_path))   # the kernel imports this checkout
     client.start_new_kernel_client()

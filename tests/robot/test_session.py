@@ -237,7 +237,8 @@ void moveTo(double q1, double q2) {
 def test_a_cell_that_fails_before_its_run_discards_its_polynomials_and_says_so(session, sink):
     """Notebook 04's trap: main queued its first move, then stopped; the fixed main must run 9 s, not 12."""
     session.execute(MOVE_TO, "In[1]", cell=True)
-    broken = "void main() {\n    moveTo(30, -30);\n    double k = 1 / 0.0;\n    moveTo(0, -30);\n    moveTo(-30, 0);\n    StartTimer();\n}"
+    broken = ("void main() {\n    moveTo(30, -30);\n    double k = 1 / 0.0;\n    moveTo(0, -30);\n"
+              "    moveTo(-30, 0);\n    StartTimer();\n}")
     with pytest.raises(JointLangError) as info:
         session.execute(broken, "In[2]", cell=True)
     text = info.value.render()
