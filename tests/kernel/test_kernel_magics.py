@@ -147,3 +147,11 @@ def test_held_back_joints_are_noted_on_stderr_as_warnings(kernel):
     assert result.stdout == "started\n"
     assert result.stderr == ("warning: joint 1 (shoulder) was held back by its 180°/s² limit for 0.8 s and ended "
                              "0.0° from where its polynomials lead (90.0°)\n")
+
+
+def test_export_m_magic_creates_missing_folders(kernel, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    kernel._session = None                      # a session whose working directory is tmp_path
+    ok(execute(kernel, "PushJointPoly(1, [10], 0.2);\nStartTimer();"))
+    assert ok(execute(kernel, "%export m results/run.m")).stdout == "wrote results/run.m\n"
+    assert "cmd_vel = [" in (tmp_path / "results" / "run.m").read_text()
