@@ -12,6 +12,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span
+from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin, Param, signature
 from jointlang_kernel.lang.checker import Checker, Environment
@@ -74,9 +75,10 @@ class Interpreter:
     """Runs JointLang sources; globals and functions persist between execute() calls."""
 
     def __init__(self, builtins: Mapping[str, Builtin] = {}, *, write: Callable[[str], None] | None = None,
-                 limits: Limits = Limits()) -> None:
+                 warn: Callable[[str], None] | None = None, limits: Limits = Limits()) -> None:
         self.builtins: dict[str, Builtin] = {**STANDARD_BUILTINS, **builtins}
         self._write = write
+        self._warn = warn
         self.limits = limits
         self.reset()
 
@@ -100,6 +102,19 @@ class Interpreter:
 
     def _emit(self, text: str) -> None:
         (self._write or sys.stdout.write)(text)
+
+    def _runtime_warning(self, message: str) -> None:
+        """A run-time warning (rt.warn) shown with the LINE:COL and caret of the JointLang call
+        running now; the program goes on."""
+        note = JointLangWarning(message)
+        found = self.call_site()
+        if found:
+            note.located(*found)
+        text = note.render()
+        if self._warn is not None:
+            self._warn(text)
+        else:
+            print(text, file=sys.stderr)
 
     def _disp(self, value, type_name: str) -> None:
         self._emit(format_value(value, Type(type_name)) + "\n")
@@ -169,6 +184,7 @@ class Interpreter:
         for var in unit.new_globals:
             g[var.py] = _ZERO[var.type]()
         token = CURRENT.set(self.limits)
+        warn_token = rt.WARN.set(self._runtime_warning)
         old_limit = sys.getrecursionlimit()
         depth = _stack_depth()
         sys.setrecursionlimit(max(old_limit, depth + self.limits.max_depth + 60))
@@ -196,6 +212,7 @@ class Interpreter:
             errstate.__exit__(None, None, None)
             sys.setrecursionlimit(old_limit)
             CURRENT.reset(token)
+            rt.WARN.reset(warn_token)
         if program.final is None:
             return ExecResult()
         t = program.final.ty

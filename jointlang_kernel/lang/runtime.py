@@ -7,12 +7,35 @@ span; the interpreter adds the position of the construct that failed.
 
 from __future__ import annotations
 
+import contextvars
 import math
+import sys
+import weakref
+from typing import Callable
 
 import numpy as np
 
-from jointlang_kernel.errors import JointLangRuntimeError
-from jointlang_kernel.lang.limits import check_elements
+from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
+from jointlang_kernel.lang.limits import CURRENT, check_elements
+
+
+class JointLangWarning(JointLangError):
+    """Not raised: rendered like an error (LINE:COL, caret) while the program goes on."""
+
+    kind = "warning"
+
+
+def _print_warning(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+# where run-time warnings go; the interpreter points it at a function that adds LINE:COL
+WARN: contextvars.ContextVar[Callable[[str], None]] = contextvars.ContextVar("jointlang_warn",
+                                                                             default=_print_warning)
+
+
+def warn(message: str) -> None:
+    WARN.get()(message)
 
 
 def size(a: np.ndarray) -> str:
