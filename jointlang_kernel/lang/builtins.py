@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang.degrees import cosd, sind, tand
 from jointlang_kernel.lang.limits import check_elements
 from jointlang_kernel.lang.runtime import inverse, size
 from jointlang_kernel.lang.types import Type
@@ -116,12 +117,12 @@ def _whole(f):
     return lambda x: float(f(x)) if math.isfinite(x) else x
 
 
-def _angle(name: str, f, scale: float = 1.0):
+def _angle(name: str, f):
     """A trigonometric function; the angle must be finite (sin(Inf) has no value)."""
     def checked(x: float) -> float:
         if not math.isfinite(x):
             raise JointLangRuntimeError(f"{name}({_num(x)}) is undefined: the angle must be a finite number")
-        return f(x * scale)
+        return f(x)
     return checked
 
 
@@ -187,9 +188,9 @@ _TABLE = [
     _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan),
     _fn("atan2", "double y, double x", D,
         "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2),
-    _fn("sind", "double x", D, "Sine of x, with x in degrees.", _angle("sind", math.sin, _RAD)),
-    _fn("cosd", "double x", D, "Cosine of x, with x in degrees.", _angle("cosd", math.cos, _RAD)),
-    _fn("tand", "double x", D, "Tangent of x, with x in degrees.", _angle("tand", math.tan, _RAD)),
+    _fn("sind", "double x", D, "Sine of x, with x in degrees; exact at multiples of 90 (sind(180) == 0).", sind),
+    _fn("cosd", "double x", D, "Cosine of x, with x in degrees; exact at multiples of 90 (cosd(90) == 0).", cosd),
+    _fn("tand", "double x", D, "Tangent of x, with x in degrees; 0 at multiples of 180, Inf at 90 + k*180.", tand),
     _fn("asind", "double x", D, "Arc sine of x in degrees, for x between -1 and 1.",
         _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1")),
     _fn("acosd", "double x", D, "Arc cosine of x in degrees, for x between -1 and 1.",
