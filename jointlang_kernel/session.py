@@ -75,7 +75,7 @@ class Session:
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
         self.robot.observers.append(self)
-        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write,
+        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write, warn=self.warn,
                                        limits=limits_from_env(self.warn))
 
     # ---- robot observer ----------------------------------------------------------------------

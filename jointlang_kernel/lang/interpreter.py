@@ -105,10 +105,15 @@ class Interpreter:
 
     def _runtime_warning(self, message: str) -> None:
         """A run-time warning (rt.warn) shown with the LINE:COL and caret of the JointLang call
-        running now; the program goes on."""
+        running now; the program goes on.  Each place warns once per execute(), so a loop does
+        not bury the output under copies."""
         note = JointLangWarning(message)
         found = self.call_site()
         if found:
+            place = (found[0], found[2])
+            if place in self._warned:
+                return
+            self._warned.add(place)
             note.located(*found)
         text = note.render()
         if self._warn is not None:
@@ -180,6 +185,7 @@ class Interpreter:
         program, env, unit, code, code_name = self._compile(source, filename, cell)
         self._env = env
         self._units[code_name] = (source, filename)
+        self._warned: set[tuple[Span, str]] = set()
         g = self._globals
         for var in unit.new_globals:
             g[var.py] = _ZERO[var.type]()

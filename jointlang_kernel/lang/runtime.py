@@ -174,27 +174,57 @@ def _singular(a: np.ndarray) -> JointLangRuntimeError:
                                  hint="a row (or column) is a combination of the others; check the matrix")
 
 
+_EPS = float(np.finfo(np.float64).eps)
+
+
+_EYE: dict[int, np.ndarray] = {}
+
+
+def _norm1(a: np.ndarray) -> float:
+    """The 1-norm (largest column sum of magnitudes); in Python, which for the small matrices of
+    a course is several times faster than numpy's per-call overhead."""
+    return max(sum(map(abs, column)) for column in a.T.tolist())
+
+
+def _check_conditioning(a: np.ndarray, a_inv: np.ndarray) -> None:
+    """MATLAB's warning when the reciprocal condition number 1/(|A|_1 |A^-1|_1) is below eps."""
+    rcond = 1.0 / (_norm1(a) * _norm1(a_inv))
+    if rcond < _EPS:
+        warn(f"the {size(a)} matrix is close to singular or badly scaled, so the result may be inaccurate "
+             f"(RCOND = {rcond:e})")
+
+
 def inverse(a: np.ndarray) -> np.ndarray:
-    """A^-1; a matrix that is singular in floating point (LAPACK finds a zero pivot) is an error."""
+    """A^-1; a matrix that is singular in floating point (LAPACK finds a zero pivot) is an error,
+    a nearly singular one a warning."""
     _square(a, "A^-1")
     if a.size == 0:
         return a.copy()
     try:
-        return np.linalg.inv(a)
+        a_inv = np.linalg.inv(a)
     except np.linalg.LinAlgError:
         raise _singular(a) from None
+    _check_conditioning(a, a_inv)
+    return a_inv
 
 
 def solve(a: np.ndarray, b) -> np.ndarray:
-    """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate."""
+    """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate.  The
+    identity solved alongside B gives A^-1 for the conditioning check at almost no cost."""
     if b.__class__ is not _ND:
         return mmul(inverse(a), b)
     n, m = a.shape
     if n == m == b.shape[0] and n:
+        k = b.shape[1]
         try:
-            return np.linalg.solve(a, b)
+            eye = _EYE.get(n)
+            if eye is None:
+                eye = _EYE[n] = np.eye(n)
+            both = np.linalg.solve(a, np.concatenate((b, eye), axis=1))
         except np.linalg.LinAlgError:
             raise _singular(a) from None
+        _check_conditioning(a, both[:, k:])
+        return both[:, :k]
     _square(a, "A^-1")
     if m != b.shape[0]:
         raise _product_mismatch(a, b)
@@ -302,6 +332,37 @@ def _grow(a: np.ndarray, r: int, c: int) -> np.ndarray:
     return g
 
 
+# Vectors grown one element at a time live in a buffer with room to spare (doubling, as a list
+# does), so n appends cost O(n), not O(n^2).  The variable holds a view of the buffer's first
+# elements; every other use of the value copies it, so the view is the buffer's only user.
+_SPARE: dict[int, weakref.ref] = {}   # id(buffer) -> the buffer, dropped when the buffer is freed
+
+
+def _spare_room(a: np.ndarray) -> np.ndarray | None:
+    """The growth buffer a is the leading part of, if it is one of ours (only _grow_vector makes
+    views of one, and always of its leading elements)."""
+    base = a.base
+    if base is None:
+        return None
+    ref = _SPARE.get(id(base))
+    return base if ref is not None and ref() is base else None
+
+
+def _grow_vector(a: np.ndarray, k: int, along_rows: bool) -> np.ndarray:
+    """a (a row, a column or empty) grown to k elements, zeros in between, in amortised O(1) per element."""
+    buffer = _spare_room(a)
+    capacity = 0 if buffer is None else buffer.size
+    if k > capacity:
+        check_elements(*((k, 1) if along_rows else (1, k)))
+        capacity = max(k, min(2 * a.size, CURRENT.get().max_elements))
+        fresh = np.zeros((capacity, 1) if along_rows else (1, capacity))
+        fresh.ravel()[: a.size] = a.ravel()
+        key = id(fresh)
+        _SPARE[key] = weakref.ref(fresh, lambda _, key=key: _SPARE.pop(key, None))
+        buffer = fresh
+    return buffer[:k] if along_rows else buffer[:, :k]
+
+
 def set1(a: np.ndarray, k, value) -> np.ndarray:
     """v[k] = x; a vector (or an empty matrix) grows as in MATLAB; returns the matrix to keep."""
     k = _whole(k, "an index")
@@ -310,9 +371,9 @@ def set1(a: np.ndarray, k, value) -> np.ndarray:
     r, c = a.shape
     if k > a.size:
         if r <= 1 or c == 0:
-            a = _grow(a, 1, k)
+            a = _grow_vector(a, k, along_rows=False)
         elif c == 1:
-            a = _grow(a, k, 1)
+            a = _grow_vector(a, k, along_rows=True)
         else:
             raise JointLangRuntimeError(f"index {k} is out of range for a {size(a)} matrix (valid: 1 to {a.size})",
                                         hint="only a row or column vector grows through a single index; use A[i,j]")
@@ -329,7 +390,13 @@ def set2(a: np.ndarray, i, j, value) -> np.ndarray:
         raise JointLangRuntimeError(f"index [{i},{j}] is out of range: indices start at 1")
     r, c = a.shape
     if i > r or j > c:
-        a = _grow(a, max(i, r), max(j, c))
+        empty = r == c == 0
+        if i == 1 and (r == 1 or empty):
+            a = _grow_vector(a, j, along_rows=False)
+        elif j == 1 and (c == 1 or empty):
+            a = _grow_vector(a, i, along_rows=True)
+        else:
+            a = _grow(a, max(i, r), max(j, c))
     a[i - 1, j - 1] = value
     return a
 

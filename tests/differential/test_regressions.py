@@ -1,0 +1,203 @@
+"""Where JointLang deliberately differs from gcc or Octave it says so (a clear error, or a warning
+with LINE:COL); and the run-time fixes the differential cases cannot show by output alone."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from peers import require
+
+from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.lang import runtime as rt
+from jointlang_kernel.lang.degrees import cosd, sind, tand
+from jointlang_kernel.lang.interpreter import Interpreter, Limits
+
+
+def run(source: str, **kwargs) -> tuple[str, list[str]]:
+    out: list[str] = []
+    warnings: list[str] = []
+    Interpreter(write=out.append, warn=warnings.append, **kwargs).execute(source, "prog.jc")
+    return "".join(out), warnings
+
+
+def error_of(source: str, **kwargs) -> JointLangError:
+    with pytest.raises(JointLangError) as info:
+        run(source, **kwargs)
+    assert "problem in JointLang itself" not in (info.value.hint or ""), info.value.render()
+    return info.value
+
+
+# ---- printf: no C output exists, so a clear error -------------------------------------------
+
+@pytest.mark.parametrize("source, words", [
+    ('printf("%u\\n", 3000000000);', ["'%u'", "-2147483648 to 2147483647", "3000000000", "%lu"]),
+    ('printf("%x\\n", -2147483649);', ["'%x'", "-2147483649"]),
+    ('printf("%o\\n", 2147483648);', ["'%o'", "2147483648"]),
+    ('printf("%hhd\\n", 2147483648);', ["'%hhd'", "char"]),
+    ('int big = 1; for (int i = 0; i < 64; i++) big = big * 2; printf("%lx\\n", big);', ["'%lx'", "64-bit"]),
+])
+def test_unsigned_and_narrowed_conversions_outside_cs_int_range_are_errors(source, words):
+    err = error_of(source)
+    text = err.render()
+    assert err.span is not None and all(w in text for w in words), text
+
+
+@pytest.mark.parametrize("fmt, words", [
+    ("%Lf", ["'%Lf'", "write '%f'"]), ("%lc", ["'%lc'", "write '%c'"]), ("%hs", ["'%hs'", "write '%s'"]),
+    ("%zd", ["'%zd'", "hh (char), h (short), l (long) or ll (long long)"]), ("%hf", ["'%hf'"]),
+    ("%lld%", ["lone '%'"]),
+])
+def test_length_modifiers_c_does_not_have_for_the_value_are_clear_errors_before_running(fmt, words):
+    err = error_of(f'printf("never printed\\n"); printf("{fmt}", 1);')
+    assert type(err).__name__ == "JointLangCompileError", err.render()
+    assert all(w in err.render() for w in words), err.render()
+
+
+def test_a_plain_d_still_prints_any_int_exactly():
+    out, _ = run('int big = 1; for (int i = 0; i < 40; i++) big = big * 2; printf("%d\\n", big);')
+    assert out == f"{2**40}\n"
+
+
+# ---- degree trigonometry ------------------------------------------------------------------------
+
+def test_degree_trigonometry_is_exact_at_multiples_of_90():
+    for k in range(-8, 9):
+        assert sind(90.0 * k) == [0.0, 1.0, 0.0, -1.0][k % 4]
+        assert cosd(90.0 * k) == [1.0, 0.0, -1.0, 0.0][k % 4]
+        assert tand(90.0 * k) == (0.0 if k % 2 == 0 else math.inf)
+    assert abs(sind(30) - 0.5) < 1e-15 and abs(cosd(60) - 0.5) < 1e-15 and abs(tand(45) - 1) < 1e-15
+
+
+def test_degree_trigonometry_of_a_non_finite_angle_is_an_error():
+    err = error_of("double x = 1e308 * 10; double y = cosd(x);")
+    assert "cosd(Inf) is undefined" in err.message, err.render()
+
+
+# ---- nearly singular matrices: MATLAB's warning with RCOND ----------------------------------
+
+NEARLY_SINGULAR = "matrix C = [1 1; 1 1 + 2^-52];\n"   # Octave: rcond(C) = 5.551115e-17
+
+
+@pytest.mark.parametrize("line, col", [("matrix x = C^-1 * [1; 2];", 12), ("matrix x = inv(C);", 12),
+                                        ("matrix x = C^-1;", 12), ("matrix x = C^-3;", 12)])
+def test_a_nearly_singular_inverse_or_solve_warns_with_rcond_at_the_call(line, col):
+    out, warnings = run(NEARLY_SINGULAR + line + '\nprintf("still running %d\\n", rows(x));')
+    assert out == "still running 2\n"
+    assert len(warnings) == 1, warnings
+    first, source_line, caret = warnings[0].splitlines()
+    assert first == (f"prog.jc:2:{col}: warning: the 2x2 matrix is close to singular or badly scaled, "
+                     "so the result may be inaccurate (RCOND = 5.551115e-17)")
+    assert line in source_line and caret.index("^") == source_line.index(line[col - 1:]), warnings[0]
+
+
+def test_a_well_conditioned_or_merely_large_matrix_does_not_warn():
+    out, warnings = run("matrix A = [4 -2 1; 3 6 -4; 2 1 8] * 1e10;\nmatrix x = A^-1 * [1; 2; 3];\n"
+                        "matrix y = inv(eye(5) * 1e-8);\nprintf(\"%g\\n\", det(A));")
+    assert warnings == [] and out
+
+
+def test_a_warning_in_a_loop_is_shown_once_per_place():
+    _, warnings = run(NEARLY_SINGULAR + "for (int k = 0; k < 50; k++) {\n    matrix x = inv(C);\n"
+                      "    matrix y = C^-1 * [1; k];\n}")
+    assert [w.split(": warning")[0] for w in warnings] == ["prog.jc:3:16", "prog.jc:4:16"], warnings
+
+
+def test_an_exactly_singular_matrix_is_still_an_error():
+    err = error_of("matrix x = inv([1 2; 2 4]);")
+    assert "singular" in err.message and err.span is not None
+
+
+def test_the_cli_prints_the_warning_on_stderr_and_the_output_on_stdout(tmp_path):
+    prog = tmp_path / "near.jc"
+    prog.write_text(NEARLY_SINGULAR + 'matrix x = C^-1 * [1; 2];\nprintf("x has %d rows\\n", rows(x));\n')
+    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)], capture_output=True,
+                          text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "x has 2 rows\n"
+    assert proc.stderr.startswith(f"{prog}:2:12: warning: the 2x2 matrix is close to singular"), proc.stderr
+    assert "RCOND = 5.551115e-17" in proc.stderr
+
+
+def test_octave_reports_the_same_rcond():
+    if require("octave-cli") is None:
+        pytest.skip("GNU Octave is not installed")
+    proc = subprocess.run(["octave-cli", "--no-gui", "--norc", "--eval",
+                           'printf("%e\\n", rcond([1 1; 1 1 + 2^-52]))'], capture_output=True, text=True, timeout=120)
+    assert proc.stdout == "5.551115e-17\n", proc.stdout + proc.stderr
+
+
+# ---- growth by element assignment -----------------------------------------------------------
+
+def test_appending_reallocates_only_logarithmically_often():
+    """Amortised growth: 10^4 appends allocate a new buffer about log2(10^4) times, not 10^4."""
+    v = np.zeros((0, 0))
+    buffers = set()
+    for k in range(1, 10_001):
+        v = rt.set1(v, k, float(k))
+        buffers.add(id(v.base))
+    assert v.shape == (1, 10_000) and v[0, -1] == 10_000.0 and v[0, 0] == 1.0
+    assert len(buffers) <= 16, len(buffers)
+
+
+def test_a_grown_vector_is_never_shared_with_its_copies():
+    src = ("matrix grow(matrix m) {\n    m[cols(m) + 1] = 99;\n    return m;\n}\n"
+           "matrix v;\nfor (int k = 1; k <= 5; k++) v[k] = k;\nmatrix w = v;\nw[6] = 60;\nv[6] = -6;\n"
+           "v[8] = 8;\nmatrix g = grow(v);\nv[9] = 9;\n"
+           'printf("%g %g %d %d %g %g %d %d\\n", w[6], v[6], cols(w), cols(v), v[7], g[9], cols(g), cols(v));')
+    out, _ = run(src)
+    assert out == "60 -6 6 9 0 99 9 9\n"
+
+
+def test_growth_stays_within_the_element_limit():
+    out, _ = run("matrix v;\nfor (int k = 1; k <= 100; k++) v[k] = k;\nprintf(\"%d\\n\", cols(v));",
+                 limits=Limits(max_elements=100))
+    assert out == "100\n"
+    err = error_of("matrix v;\nfor (int k = 1; k <= 101; k++) v[k] = k;", limits=Limits(max_elements=100))
+    assert "more than the limit of 100" in err.message
+
+
+def test_a_row_grown_by_two_indices_and_a_column_by_one_agree_with_matlab_shapes():
+    out, _ = run("matrix r, c, e;\nfor (int k = 1; k <= 4; k++) {\n    r[1,k] = k;\n    c[k,1] = k;\n}\n"
+                 "e = zeros(0, 3);\ne[1,2] = 5;\n"
+                 'printf("%dx%d %dx%d %dx%d %g\\n", rows(r), cols(r), rows(c), cols(c), rows(e), cols(e), e[1,2]);')
+    assert out == "1x4 4x1 1x3 5\n"
+
+
+# ---- fixes other parts of the language wait for (strict: they turn red when the fix lands) ----
+
+@pytest.mark.xfail(strict=True, reason="C's octal literal or a clear error, a parser fix")
+def test_a_leading_zero_literal_is_octal_or_a_clear_error():
+    try:
+        out, _ = run('printf("%d\\n", 010);')
+    except JointLangError as err:
+        assert "8" in err.render() and "10" in err.render(), err.render()
+    else:
+        assert out == "8\n"
+
+
+@pytest.mark.xfail(strict=True, reason="re-checking callers when a function's signature changes in a later cell")
+def test_a_caller_of_a_function_redefined_with_a_new_signature_gets_a_clear_error():
+    interp = Interpreter(write=lambda text: None)
+    cells = ["double f(double x) { return x + 1; }", "double g() { return f(1); }",
+             "matrix f(int a, int b) { return zeros(a, b); }", "g();"]
+    with pytest.raises(JointLangError) as info:
+        for k, cell in enumerate(cells, 1):
+            interp.execute(cell, f"cell{k}", cell=True)
+    text = info.value.render()
+    assert "problem in JointLang itself" not in text
+    assert "'g'" in text and "matrix f(int a, int b)" in text, text
+
+
+@pytest.mark.xfail(strict=True, reason="the StartTimer() warning after a program stopped by an error")
+def test_an_error_before_start_timer_is_the_first_line_of_stderr(tmp_path):
+    prog = tmp_path / "stopped.jc"
+    prog.write_text("PushJointPoly(1, [0 1], 1.0);\nint zero = 0;\nint z = 1 / zero;\nStartTimer();\n")
+    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)], capture_output=True,
+                          text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stderr.startswith(f"{prog}:3:"), proc.stderr
+    assert "integer division by zero" in proc.stderr.splitlines()[0]
