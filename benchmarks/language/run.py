@@ -30,6 +30,7 @@ PROGRAMS = [
     ("scalar loop, 10^6 iterations", "scalar_loop"),
     ("recursive fib(25)", "fib"),
     ("10^5 3x3 matrix products + solves", "matrix3x3"),
+    ("10^5 appends to a growing vector", "vector_growth"),
 ]
 
 

@@ -224,9 +224,10 @@ _TABLE = [
     _fn("cols", "matrix A", I, "The number of columns of A.", lambda a: int(a.shape[1])),
     _fn("norm", "matrix A", D, "The length of a vector A (2-norm); for a matrix its largest singular value.", _norm),
     _fn("printf", "string format", V,
-        "printf(format, ...) prints text, replacing each conversion in the format by the next value: "
-        "%d or %i an int, %f %e %g a number, %s a string, %c a character code, %% a percent sign; "
-        "flags, width and precision work as in C (\"%8.3f\").", lambda *a: None),
+        "printf(format, ...) prints text as C's printf does, replacing each conversion in the format by the "
+        "next value: %d or %i an int, %u %x %X %o an int as C's unsigned int, %f %F %e %E %g %G a number, "
+        "%s a string, %c an ASCII code, %% a percent sign; flags (- + space # 0), width, precision and the "
+        "length modifiers hh h l ll work as in C (\"%8.3f\", \"%#06x\").", lambda *a: None),
     _fn("disp", "double value", V,
         "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", lambda v: None),
     _fn("assert", "int condition, string message", V,

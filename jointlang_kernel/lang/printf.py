@@ -153,8 +153,9 @@ def format_one(conv: Conversion, v) -> str:
         return _pad(conv, "", text, zeros=False)
     v = int(v)
     if c == "c":
-        if not 0 <= v < 0x110000:
-            raise JointLangRuntimeError(f"'%c' needs a character code between 0 and 1114111, not {v}")
+        if not 0 <= v <= 127:   # above ASCII C prints one byte of a multi-byte character: no text
+            raise JointLangRuntimeError(f"'%c' prints an ASCII character code between 0 and 127, not {v}",
+                                        hint='print other characters inside a string with %s, e.g. printf("%s", "é")')
         return _pad(conv, "", chr(v), zeros=False)
     return _integer(conv, v)
 

@@ -177,9 +177,6 @@ def _singular(a: np.ndarray) -> JointLangRuntimeError:
 _EPS = float(np.finfo(np.float64).eps)
 
 
-_EYE: dict[int, np.ndarray] = {}
-
-
 def _norm1(a: np.ndarray) -> float:
     """The 1-norm (largest column sum of magnitudes); in Python, which for the small matrices of
     a course is several times faster than numpy's per-call overhead."""
@@ -209,26 +206,10 @@ def inverse(a: np.ndarray) -> np.ndarray:
 
 
 def solve(a: np.ndarray, b) -> np.ndarray:
-    """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate.  The
-    identity solved alongside B gives A^-1 for the conditioning check at almost no cost."""
-    if b.__class__ is not _ND:
-        return mmul(inverse(a), b)
-    n, m = a.shape
-    if n == m == b.shape[0] and n:
-        k = b.shape[1]
-        try:
-            eye = _EYE.get(n)
-            if eye is None:
-                eye = _EYE[n] = np.eye(n)
-            both = np.linalg.solve(a, np.concatenate((b, eye), axis=1))
-        except np.linalg.LinAlgError:
-            raise _singular(a) from None
-        _check_conditioning(a, both[:, k:])
-        return both[:, :k]
-    _square(a, "A^-1")
-    if m != b.shape[0]:
-        raise _product_mismatch(a, b)
-    return np.zeros((0, b.shape[1]))
+    """``A^-1 * B`` as MATLAB and Octave compute it: the inverse (with its conditioning check),
+    then the product.  The inverse costs no more than a linear solve for the small matrices of
+    a course, and it gives the reciprocal condition number for free."""
+    return mmul(inverse(a), b)
 
 
 def mpow(a: np.ndarray, n) -> np.ndarray:

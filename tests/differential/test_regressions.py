@@ -3,9 +3,12 @@ with LINE:COL); and the run-time fixes the differential cases cannot show by out
 
 from __future__ import annotations
 
+import io
 import math
 import subprocess
 import sys
+from contextlib import redirect_stdout
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -55,6 +58,11 @@ def test_length_modifiers_c_does_not_have_for_the_value_are_clear_errors_before_
     err = error_of(f'printf("never printed\\n"); printf("{fmt}", 1);')
     assert type(err).__name__ == "JointLangCompileError", err.render()
     assert all(w in err.render() for w in words), err.render()
+
+
+def test_c_of_a_code_beyond_ascii_is_an_error():
+    err = error_of('printf("%c", 233);')
+    assert "'%c' prints an ASCII character code between 0 and 127, not 233" in err.message, err.render()
 
 
 def test_a_plain_d_still_prints_any_int_exactly():
@@ -201,3 +209,12 @@ def test_an_error_before_start_timer_is_the_first_line_of_stderr(tmp_path):
     assert proc.returncode == 1, proc.stderr
     assert proc.stderr.startswith(f"{prog}:3:"), proc.stderr
     assert "integer division by zero" in proc.stderr.splitlines()[0]
+
+
+def test_the_vector_growth_benchmark_agrees_with_its_python_twin():
+    bench = Path(__file__).resolve().parents[2] / "benchmarks" / "language"
+    out, _ = run((bench / "vector_growth.jc").read_text())
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        exec(compile((bench / "vector_growth.py").read_text(), "vector_growth.py", "exec"), {"__name__": "__main__"})
+    assert out == buf.getvalue() == "50000.000000\n"
