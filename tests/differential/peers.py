@@ -80,16 +80,27 @@ def c_symbol(case: Case) -> str:
     return "jl_case_" + re.sub(r"\W", "_", case.name) + "_main"
 
 
+_ONLY_MAIN = re.compile(r"\A(?:\s*#include <\w+\.h>)*\s*int main\(void\)\s*\{")
+
+
 def build_c(cases: list[Case], workdir: Path) -> Path:
-    """One executable holding every case's main; ``exe NAME`` runs case NAME."""
-    units = []
-    for case in cases:
+    """One executable holding every case's main; ``exe NAME`` runs case NAME.
+
+    Cases that define nothing but main share one translation unit (the headers are parsed once);
+    each other case is a unit of its own whose globals objcopy makes local, so two cases may
+    both define f()."""
+    shared = [c for c in cases if _ONLY_MAIN.match(c.reference)]
+    alone = [c for c in cases if c not in shared]
+    together = [f"#define main {c_symbol(c)}\n#line 1 \"{c.name}.c\"\n{c.reference}\n#undef main\n" for c in shared]
+    (workdir / "jl_shared.c").write_text("".join(together), encoding="utf-8")
+    units = ["jl_shared.c"]
+    for case in alone:
         unit = workdir / f"{c_symbol(case)}.c"
         unit.write_text(f"#define main {c_symbol(case)}\n#line 1 \"{case.name}.c\"\n{case.reference}",
                         encoding="utf-8")
         units.append(unit.name)
-    _run(["gcc", "-std=gnu11", "-O0", "-w", "-c", *units], workdir)
-    for case in cases:
+    _run(["gcc", "-std=gnu11", "-O0", "-w", "-pipe", "-c", *units], workdir)
+    for case in alone:
         _run(["objcopy", f"--keep-global-symbol={c_symbol(case)}", f"{c_symbol(case)}.o"], workdir)
     dispatch = ["#include <string.h>", "#include <stdio.h>"]
     dispatch += [f"int {c_symbol(c)}(void);" for c in cases]
@@ -99,7 +110,8 @@ def build_c(cases: list[Case], workdir: Path) -> Path:
         dispatch.append(f'    if (!strcmp(argv[1], "{c.name}")) return {c_symbol(c)}();')
     dispatch += ['    fprintf(stderr, "no case %s\\n", argv[1]);', "    return 2;", "}"]
     (workdir / "dispatch.c").write_text("\n".join(dispatch) + "\n", encoding="utf-8")
-    _run(["gcc", "-O0", "-w", "-o", "cases", "dispatch.c", *(f"{c_symbol(c)}.o" for c in cases), "-lm"], workdir)
+    objects = [Path(u).with_suffix(".o").name for u in units]
+    _run(["gcc", "-O0", "-w", "-o", "cases", "dispatch.c", *objects, "-lm"], workdir)
     return workdir / "cases"
 
 
