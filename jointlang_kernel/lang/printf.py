@@ -74,7 +74,7 @@ def parse_format(fmt: str) -> Format:
         elif conv == "" and not (flags or width or prec or length):
             raise FormatError("the format string ends with a lone '%'; write '%%' to print a percent sign")
         elif conv not in CONVERSIONS or conv in "p%" or conv == "":
-            shown = m.group(0) if (length or conv == "") else "%" + conv
+            shown = m.group(0) if (length or conv in ("", "%")) else "%" + conv
             raise FormatError(f"'{shown}' is not a printf conversion; use %d %i %f %e %g %s %c or %%")
         elif length not in _LENGTHS[conv]:
             raise FormatError(_length_problem(m.group(0), length, conv))
