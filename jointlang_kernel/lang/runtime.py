@@ -206,9 +206,8 @@ def inverse(a: np.ndarray) -> np.ndarray:
 
 
 def solve(a: np.ndarray, b) -> np.ndarray:
-    """``A^-1 * B`` as MATLAB and Octave compute it: the inverse (with its conditioning check),
-    then the product.  The inverse costs no more than a linear solve for the small matrices of
-    a course, and it gives the reciprocal condition number for free."""
+    """``A^-1 * B`` as MATLAB and Octave compute it: the inverse, then the product.  The inverse
+    is what the reciprocal condition number of the nearly-singular warning is computed from."""
     return mmul(inverse(a), b)
 
 
