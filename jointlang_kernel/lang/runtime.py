@@ -205,10 +205,31 @@ def inverse(a: np.ndarray) -> np.ndarray:
     return a_inv
 
 
+_IDENTITY: dict[int, np.ndarray] = {}
+
+
 def solve(a: np.ndarray, b) -> np.ndarray:
-    """``A^-1 * B`` as MATLAB and Octave compute it: the inverse, then the product.  The inverse
-    is what the reciprocal condition number of the nearly-singular warning is computed from."""
-    return mmul(inverse(a), b)
+    """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate.  The
+    identity is solved for alongside B, so the one factorisation also gives the A^-1 that the
+    nearly-singular check needs."""
+    if b.__class__ is not _ND:
+        return mmul(inverse(a), b)
+    n, m = a.shape
+    if n == m == b.shape[0] and n:
+        identity = _IDENTITY.get(n)
+        if identity is None:
+            identity = _IDENTITY[n] = np.eye(n)
+        k = b.shape[1]
+        try:
+            both = np.linalg.solve(a, np.concatenate((b, identity), axis=1))
+        except np.linalg.LinAlgError:
+            raise _singular(a) from None
+        _check_conditioning(a, both[:, k:])
+        return both[:, :k]
+    _square(a, "A^-1")
+    if m != b.shape[0]:
+        raise _product_mismatch(a, b)
+    return np.zeros((0, b.shape[1]))
 
 
 def mpow(a: np.ndarray, n) -> np.ndarray:
