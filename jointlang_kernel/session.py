@@ -92,7 +92,7 @@ class Session:
         self._stop_before: float | None = None                  # and the StopTimerAt() time with them
         self._warned_unstarted = self._queued_before            # the queues last warned about
         self.robot.observers.append(self)
-        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write,
+        self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write, warn=self.warn,
                                        limits=limits_from_env(self.warn))
 
     # ---- robot observer ----------------------------------------------------------------------

@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang.degrees import cosd, sind, tand
 from jointlang_kernel.lang.limits import check_elements
 from jointlang_kernel.lang.runtime import inverse, size
 from jointlang_kernel.lang.types import Type
@@ -116,12 +117,12 @@ def _whole(f):
     return lambda x: float(f(x)) if math.isfinite(x) else x
 
 
-def _angle(name: str, f, scale: float = 1.0):
+def _angle(name: str, f):
     """A trigonometric function; the angle must be finite (sin(Inf) has no value)."""
     def checked(x: float) -> float:
         if not math.isfinite(x):
             raise JointLangRuntimeError(f"{name}({_num(x)}) is undefined: the angle must be a finite number")
-        return f(x * scale)
+        return f(x)
     return checked
 
 
@@ -187,9 +188,9 @@ _TABLE = [
     _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan),
     _fn("atan2", "double y, double x", D,
         "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2),
-    _fn("sind", "double x", D, "Sine of x, with x in degrees.", _angle("sind", math.sin, _RAD)),
-    _fn("cosd", "double x", D, "Cosine of x, with x in degrees.", _angle("cosd", math.cos, _RAD)),
-    _fn("tand", "double x", D, "Tangent of x, with x in degrees.", _angle("tand", math.tan, _RAD)),
+    _fn("sind", "double x", D, "Sine of x, with x in degrees; exact at multiples of 90 (sind(180) == 0).", sind),
+    _fn("cosd", "double x", D, "Cosine of x, with x in degrees; exact at multiples of 90 (cosd(90) == 0).", cosd),
+    _fn("tand", "double x", D, "Tangent of x, with x in degrees; 0 at multiples of 180, Inf at 90 + k*180.", tand),
     _fn("asind", "double x", D, "Arc sine of x in degrees, for x between -1 and 1.",
         _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1")),
     _fn("acosd", "double x", D, "Arc cosine of x in degrees, for x between -1 and 1.",
@@ -223,9 +224,10 @@ _TABLE = [
     _fn("cols", "matrix A", I, "The number of columns of A.", lambda a: int(a.shape[1])),
     _fn("norm", "matrix A", D, "The length of a vector A (2-norm); for a matrix its largest singular value.", _norm),
     _fn("printf", "string format", V,
-        "printf(format, ...) prints text, replacing each conversion in the format by the next value: "
-        "%d or %i an int, %f %e %g a number, %s a string, %c a character code, %% a percent sign; "
-        "flags, width and precision work as in C (\"%8.3f\").", lambda *a: None),
+        "printf(format, ...) prints text as C's printf does, replacing each conversion in the format by the "
+        "next value: %d or %i an int, %u %x %X %o an int as C's unsigned int, %f %F %e %E %g %G a number, "
+        "%s a string, %c an ASCII code, %% a percent sign; flags (- + space # 0), width, precision and the "
+        "length modifiers hh h l ll work as in C (\"%8.3f\", \"%#06x\").", lambda *a: None),
     _fn("disp", "double value", V,
         "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", lambda v: None),
     _fn("assert", "int condition, string message", V,
