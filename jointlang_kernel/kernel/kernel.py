@@ -35,9 +35,10 @@ from ipykernel.ipkernel import IPythonKernel
 from jointlang_kernel import __version__
 from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.kernel.cells import code_only, split_cell
-from jointlang_kernel.kernel.magics import parse_speed, run_magic
+from jointlang_kernel.kernel.magics import run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
 from jointlang_kernel.kernel.tracebacks import colour_traceback
+from jointlang_kernel.pacing import Pacing
 
 __all__ = ["JointLangKernel", "LANGUAGE_INFO"]
 
@@ -53,19 +54,6 @@ LANGUAGE_INFO = {
 
 WARM_UP_DELAY = 0.1     # seconds after the first kernel_info reply
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
-
-
-def _env_speed() -> tuple[bool, float | None]:
-    """``(forced_max, initial_factor)`` from ``JOINTLANG_SPEED``."""
-    raw = os.environ.get("JOINTLANG_SPEED", "").strip().lower()
-    if raw == "max":
-        return True, None
-    if raw:
-        try:
-            return False, parse_speed(raw)
-        except JointLangError:
-            pass
-    return False, 1.0
 
 
 def _is_figure(obj: Any) -> bool:
@@ -86,8 +74,7 @@ class JointLangKernel(IPythonKernel):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.help_links = []        # the help is in the kernel: %help, %lsmagic, Shift-Tab
-        self._speed_forced_max, self.speed = _env_speed()
-        self._live_view = False
+        self.pacing = Pacing()      # %speed, JOINTLANG_SPEED and the live view -> robot.pace
         self._session = None
         self._session_lock = threading.Lock()
         self._building: threading.Event | None = None
@@ -126,7 +113,7 @@ class JointLangKernel(IPythonKernel):
                 warn=lambda m: self.warn(m + "\n"),
             )
             self._build_error = None
-            self.apply_pacing()
+            self.pacing.apply(self._session.robot)
         except BaseException as exc:    # reported by the request that needs the session
             self._build_error = exc
             self.log.warning("building the JointLang session failed", exc_info=True)
@@ -177,24 +164,6 @@ class JointLangKernel(IPythonKernel):
 
         display(obj)
 
-    def view_shown(self) -> None:
-        self._live_view = True
-        self.apply_pacing()
-
-    def speed_changed(self, factor: float | None) -> None:
-        """The live view's speed control, the same setting as %speed."""
-        self.speed = factor
-        self.apply_pacing()
-
-    def apply_pacing(self) -> None:
-        """robot.pace from %speed, only while a live view is shown and the speed is not forced to max."""
-        if self._session is None:
-            return
-        pace = None
-        if self._live_view and not self._speed_forced_max and self.speed is not None:
-            pace = 1.0 / self.speed
-        self._session.robot.pace = pace
-
     # -------------------------------------------------------------- protocol
 
     @property
@@ -239,7 +208,6 @@ class JointLangKernel(IPythonKernel):
                     run_magic(self, segment.text, lineno=segment.line, col=segment.col, source=code)
                     continue
                 session = self.jl_session
-                self.apply_pacing()
                 result = session.execute(segment.padded(), filename, cell=True)
                 if not silent:
                     self._publish_result(result, count)

@@ -12,28 +12,25 @@ with a hint; :func:`run_magic` adds the cell location.
 
 from __future__ import annotations
 
-import os
 import shlex
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
+from jointlang_kernel.pacing import ENV_VAR, Pacing, parse_speed
 
-__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "parse_speed", "lsmagic_text", "help_text"]
+__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "lsmagic_text", "help_text"]
 
 
 class MagicHost(Protocol):
     """What a magic handler may use."""
 
     jl_session: Any                 # the JointLang Session (the kernel's `session` is the messaging one)
-    speed: float | None             # the %speed factor, None = full speed
+    pacing: Pacing                  # %speed, JOINTLANG_SPEED and the live view -> robot.pace
 
     def display(self, obj: Any) -> None: ...
     def write(self, text: str) -> None: ...
     def warn(self, text: str) -> None: ...
-    def view_shown(self) -> None: ...          # a live view is on screen: pace runs
-    def speed_changed(self, factor: float | None) -> None: ...   # the view's speed control moved
-    def apply_pacing(self) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -92,7 +89,6 @@ def _arm(host: MagicHost, args: str) -> None:
     if len(words) > 1:
         raise _usage_error("arm", "%arm takes one arm name or file path")
     arm = host.jl_session.load_arm(words[0])
-    host.apply_pacing()
     kinds = ", ".join(j.type for j in arm.joints)
     host.write(f"arm '{arm.name}' loaded: {len(arm.joints)} joints ({kinds}), at home\n")
 
@@ -103,8 +99,9 @@ def _view(host: MagicHost, args: str) -> None:
         raise _usage_error("view", "%view takes no arguments")
     from jointlang_kernel import viewer
 
-    host.display(viewer.view_panel(host.jl_session, speed=host.speed, on_speed=host.speed_changed))
-    host.view_shown()
+    session = host.jl_session
+    host.display(viewer.view_panel(session, pacing=host.pacing))
+    host.pacing.view_shown(session.robot)
 
 
 @magic("%dh", "Show the DH parameter editor for the current arm.")
@@ -127,40 +124,34 @@ def _pose(host: MagicHost, args: str) -> None:
     host.write("pose: " + "  ".join(f"{j.name}={v:g}" for j, v in zip(robot.arm.joints, values)) + "\n")
 
 
-@magic("%trace on|off", "Draw (on) or stop drawing (off) the path of the hand in the view and the recording.")
+@magic("%trace on|off|keep|fresh",
+       "Draw (on) or stop drawing (off) the path of the hand in the view and the recording; each run draws "
+       "a fresh trace unless you keep earlier runs' traces (keep, back with fresh).")
 def _trace(host: MagicHost, args: str) -> None:
     words = _words("trace", args)
-    if len(words) != 1 or words[0].lower() not in ("on", "off"):
-        raise _usage_error("trace", "%trace takes 'on' or 'off'")
-    host.jl_session.robot.set_trace(words[0].lower() == "on")
-
-
-def parse_speed(text: str) -> float | None:
-    """``'max'`` -> None (full speed); a positive number -> that factor."""
-    text = text.strip().lower()
-    if text == "max":
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        raise _usage_error("speed", f"%speed takes a positive number or 'max', not '{text}'") from None
-    if not value > 0 or value == float("inf"):
-        raise _usage_error("speed", f"%speed takes a positive number or 'max', not '{text}'")
-    return value
+    choice = words[0].lower() if len(words) == 1 else ""
+    if choice not in ("on", "off", "keep", "fresh"):
+        raise _usage_error("trace", "%trace takes 'on', 'off', 'keep' or 'fresh'")
+    robot = host.jl_session.robot
+    if choice in ("keep", "fresh"):
+        robot.keep_traces = choice == "keep"
+        robot.set_trace(robot.trace or choice == "keep")  # keeping traces means drawing them; views hear of it
+    else:
+        robot.set_trace(choice == "on")
 
 
 @magic("%speed FACTOR|max", "Pace runs shown in a live view at FACTOR times real time, or as fast as possible (max).")
 def _speed(host: MagicHost, args: str) -> None:
     words = _words("speed", args)
+    pacing = host.pacing
     if not words:
-        host.write(f"speed: {'max' if host.speed is None else f'{host.speed:g}x'}\n")
+        host.write(f"speed: {pacing.label}\n")
         return
     if len(words) != 1:
         raise _usage_error("speed", "%speed takes one value")
-    host.speed = parse_speed(words[0])
-    host.apply_pacing()
-    if os.environ.get("JOINTLANG_SPEED", "").strip().lower() == "max" and host.speed is not None:
-        host.warn("warning: JOINTLANG_SPEED=max is set, so runs are not paced\n")
+    pacing.set_factor(parse_speed(words[0]), host.jl_session.robot)
+    if pacing.forced_max and pacing.factor is not None:
+        host.warn(f"warning: {ENV_VAR}=max is set, so runs are not paced\n")
 
 
 def _last_recording(host: MagicHost, what: str):
@@ -244,7 +235,6 @@ def _reset(host: MagicHost, args: str) -> None:
     if args.strip():
         raise _usage_error("reset", "%reset takes no arguments")
     host.jl_session.reset()
-    host.apply_pacing()
     host.write("session reset\n")
 
 

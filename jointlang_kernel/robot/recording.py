@@ -120,9 +120,14 @@ class Recording:
     @property
     def ink(self) -> np.ndarray:
         """Samples where the pen touched the paper while the trace was on (all False without paper)."""
-        if self.paper is None or self._n == 0:
-            return np.zeros(self._n, dtype=bool)
-        return self.traced & self.paper.contact(self.hand)
+        return self.ink_between(0, self._n)
+
+    def ink_between(self, start: int, stop: int) -> np.ndarray:
+        """:attr:`ink` of the samples in [start, stop) only (a live view's chunk of dots)."""
+        start, stop = max(0, start), min(stop, self._n)
+        if self.paper is None or stop <= start:
+            return np.zeros(max(0, stop - start), dtype=bool)
+        return self.traced[start:stop] & self.paper.contact(self.hand[start:stop])
 
     @property
     def duration(self) -> float:

@@ -42,6 +42,7 @@ class Robot:
         self.observers: list[object] = []
         self.pace: float | None = None
         self.trace = False
+        self.keep_traces = False  # views keep earlier runs' trace dots (%trace keep); else each run starts fresh
         self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)
 
     # ---- arm and pose ----------------------------------------------------------------------
@@ -126,6 +127,10 @@ class Robot:
     def _clear_trip_if_in_range(self) -> None:
         if self.trip is not None and self._outside() is None:
             self.trip = None
+
+    def in_range(self) -> bool:
+        """Whether every joint is inside its range (within the simulator's tolerance)."""
+        return self._outside() is None
 
     def _outside(self) -> int | None:
         # the simulator's tolerance: a run that ended without a trip can always start again

@@ -1,15 +1,18 @@
 """``%view``: the 3D arm beside its controls (the paper's Figure 4).
 
-One slider per joint bounded by its range (disabled during a run, moving the
-arm when dragged), Home and Reset, trace on/off, frame axes, the %speed factor,
-a readout of the joint values and the hand position, and -- after a run -- a
-replay slider with a play button to scrub through the recorded motion.
+One slider per joint bounded by its range (disabled during a run and following
+the arm frame by frame, moving the arm when dragged), Home and Reset, trace
+on/off and "keep earlier traces" (else each run draws a fresh trace), frame
+axes, the %speed factor, a readout of the joint values and the hand position,
+and -- after a run -- a replay slider with a play button and a clock to scrub
+through the recorded motion.
 Everything a student can do wrong here ends as a one-line message in the
 panel, never as a traceback.
 """
 
 from __future__ import annotations
 
+import math
 import weakref
 from contextlib import contextmanager
 from typing import Callable
@@ -17,6 +20,7 @@ from typing import Callable
 import ipywidgets as W
 
 from ..errors import JointLangError
+from ..pacing import Pacing
 from .view import WidgetView
 from .widget import ArmViewWidget
 
@@ -63,16 +67,16 @@ def _message_html(message: str, hint: str | None) -> str:
 class ViewPanel:
     """The widgets of one ``%view`` and the robot observer that keeps them in step."""
 
-    def __init__(self, session, *, speed: float | None = 1.0,
-                 on_speed: Callable[[float | None], None] | None = None, height: int = 440) -> None:
+    def __init__(self, session, *, pacing: Pacing | None = None, height: int = 440) -> None:
         self.session = session
         self.robot = session.robot
-        self.on_speed = on_speed
+        self.pacing = pacing if pacing is not None else Pacing(live_view=True)
         self.widget = ArmViewWidget(height=height)
         self.view = WidgetView(self.robot, self.widget)
         self.status = W.HTML("")
         self._guard = guarded(self.status)
         self._syncing = False
+        self._pushed: list[set[int]] = []  # per slider: the steps the kernel showed during the last run
         self.sliders: list[W.FloatSlider] = []
         self.joint_box = W.VBox()
         self.title = W.HTML()
@@ -82,7 +86,10 @@ class ViewPanel:
                                      tooltip="home, clear the trace and the limit message")
         self.trace_box = W.Checkbox(value=bool(getattr(self.robot, "trace", False)), description="trace",
                                     indent=False)
+        self.keep_box = W.Checkbox(value=bool(getattr(self.robot, "keep_traces", False)),
+                                   description="keep earlier traces", indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
+        speed = self.pacing.factor
         self.speeds = dict(SPEEDS)
         current = next((label for label, value in SPEEDS if value == speed), None)
         if current is None:  # a %speed factor not in the menu
@@ -99,6 +106,7 @@ class ViewPanel:
         self.home_button.on_click(self._guard(lambda _b: self._home()))
         self.reset_button.on_click(self._guard(lambda _b: self._reset()))
         self.trace_box.observe(self._guard(self._trace_toggled), names="value")
+        self.keep_box.observe(self._guard(self._keep_toggled), names="value")
         self.axes_box.observe(self._guard(lambda ch: self.view.set_axes(ch["new"])), names="value")
         self.speed.observe(self._guard(self._speed_changed), names="value")
         self.replay.observe(self._guard(self._replay_moved), names="value")
@@ -108,7 +116,7 @@ class ViewPanel:
                 self.title,
                 self.joint_box,
                 W.HBox([self.home_button, self.reset_button]),
-                W.HBox([self.trace_box, self.axes_box]),
+                W.HBox([self.trace_box, self.keep_box, self.axes_box]),
                 self.speed,
                 self.readout,
                 self.replay_label,
@@ -182,7 +190,7 @@ class ViewPanel:
         self.replay_play.disabled = not usable
         if usable:
             self.replay_play.interval = max(10, int(round(1000 * float(rec.dt))))
-            self.replay_label.value = f"replay: last run, {rec.duration:.2f} s"
+            self._show_replay_clock(n - 1)
         else:
             self.replay_label.value = "<i>replay: run a program first</i>"
 
@@ -195,10 +203,21 @@ class ViewPanel:
         finally:
             self._syncing = False
 
-    def _set_sliders(self, q) -> None:
+    def _show_replay_clock(self, k: int) -> None:
+        """The replay's clock: the time of sample ``k`` since the run began (the run's end time at the end)."""
+        rec = self.robot.recording
+        start, end = float(rec.t[0]), float(rec.t[-1])
+        t = float(rec.t[min(max(k, 0), len(rec) - 1)])
+        self.replay_label.value = f"replay: t = {t - start:.2f} s of {end - start:.2f} s"
+
+    def _set_sliders(self, q, *, remember: bool = False) -> None:
         with self._hold():
-            for slider, value in zip(self.sliders, q):
-                slider.value = float(min(max(value, slider.min), slider.max))
+            for i, (slider, value) in enumerate(zip(self.sliders, q)):
+                shown = float(min(max(value, slider.min), slider.max))
+                slider.value = shown
+                if remember and i < len(self._pushed):
+                    steps = (shown - slider.min) / slider.step
+                    self._pushed[i].update((math.floor(steps), math.ceil(steps)))
 
     # -- widget callbacks -------------------------------------------------------------
     def _slider_moved(self, change) -> None:
@@ -207,7 +226,27 @@ class ViewPanel:
         q = [float(s.value) for s in self.sliders]
         if self._is_echo(q):
             return
+        moved = change.get("owner")
+        if moved in self.sliders and self._is_late_echo(self.sliders.index(moved), float(change["new"])):
+            self._set_sliders(self.robot.q)  # a frame of the last run came back: show where the arm is
+            return
+        self._pushed = []  # the student has taken over: the run's echoes came before this
         self.robot.set_pose(q)
+
+    def _is_late_echo(self, i: int, value: float) -> bool:
+        """Whether ``value`` is slider ``i`` sent back at a step the kernel showed during the last run.
+
+        The browser's messages wait until the cell's run is over, so a frame's value snapped to
+        the slider's step arrives after the run; taken as a drag it would pull the arm back.
+        """
+        if i >= len(self._pushed):
+            return False
+        slider = self.sliders[i]
+        step = round((value - slider.min) / slider.step)
+        if step not in self._pushed[i]:
+            return False
+        self._pushed[i].discard(step)  # each frame comes back at most once
+        return True
 
     def _is_echo(self, values) -> bool:
         """Whether slider values are only the robot's pose snapped to the sliders' steps.
@@ -234,24 +273,26 @@ class ViewPanel:
             return
         self.robot.set_trace(bool(change["new"]))
 
+    def _keep_toggled(self, change) -> None:
+        if self._syncing:
+            return
+        self.robot.keep_traces = bool(change["new"])
+        self.robot.set_trace(self.robot.trace)  # every view and panel hears of it
+
     def _speed_changed(self, change) -> None:
-        value = self.speeds[change["new"]]
-        if self.on_speed is not None:
-            self.on_speed(value)
-        else:
-            self.robot.pace = None if value is None else 1.0 / value
+        self.pacing.set_factor(self.speeds[change["new"]], self.robot)
 
     def _replay_moved(self, change) -> None:
         if self._syncing or self.view.running:
             return
         self.view.show_sample(int(change["new"]))
+        if self.robot.recording is not None and len(self.robot.recording):
+            self._show_replay_clock(int(change["new"]))
 
     def _frame_shown(self, q, t: float) -> None:
-        """Follow a live run in the readout (twice per simulated second, to keep messages few).
-
-        The sliders are not moved during a run: the browser snaps a value to the slider's
-        step and sends it back, and that late echo would pull the arm back after the run.
-        """
+        """Follow a live run: the sliders at every frame the view sends (the stream's throttle),
+        the readout twice per simulated second (its table is larger)."""
+        self._set_sliders(q, remember=True)
         if t - self._readout_time >= READOUT_INTERVAL - 1e-9:
             self._readout_time = t
             self._update_readout(q, t)
@@ -269,9 +310,11 @@ class ViewPanel:
     def trace_changed(self, robot) -> None:
         with self._hold():
             self.trace_box.value = bool(getattr(robot, "trace", self.trace_box.value))
+            self.keep_box.value = bool(getattr(robot, "keep_traces", self.keep_box.value))
 
     def run_started(self, robot) -> None:
         self._readout_time = -1.0
+        self._pushed = [set() for _ in self.sliders]
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
 
@@ -292,14 +335,13 @@ class ViewPanel:
                 views.remove(observer)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
-                       self.trace_box, self.axes_box, self.speed):
+                       self.trace_box, self.keep_box, self.axes_box, self.speed):
             widget.disabled = True
 
 
-def view_panel(session, *, speed: float | None = 1.0,
-               on_speed: Callable[[float | None], None] | None = None) -> W.Box:
-    """The ``%view`` panel for ``session``; ``on_speed(factor|None)`` receives the speed control's changes."""
-    panel = ViewPanel(session, speed=speed, on_speed=on_speed)
+def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:
+    """The ``%view`` panel for ``session``; its speed control changes ``pacing`` (the kernel's, or its own)."""
+    panel = ViewPanel(session, pacing=pacing)
     live = _panels.setdefault(session.robot, [])
     live.append(panel)
     while len(live) > LIVE_PANELS_PER_SESSION:

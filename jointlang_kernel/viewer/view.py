@@ -3,14 +3,12 @@
 The same :class:`ArmView` drives the notebook widget and the headless stand-in
 used in tests; only the window's sink and the overlay differ.  It builds the
 scene when the arm changes, sends transforms only when the pose changes, streams
-live runs frame by frame (see :mod:`.stream`), draws the trace, and shows the
+live runs frame by frame (see :mod:`.stream`), draws the trace (a fresh one for each
+run unless ``robot.keep_traces``: ``%trace keep``), and shows the
 limit-switch message over the arm until the arm is moved back into its range.
 """
 
 from __future__ import annotations
-
-import meshcat
-import numpy as np
 
 from .scene import ArmScene, SceneOptions
 from .stream import FrameClock, StreamStats
@@ -23,18 +21,12 @@ from .window import MeshcatWindow, decode
 TRACE_FLUSH_INTERVAL = 0.25
 
 
-def in_range(arm, q) -> bool:
-    q = np.asarray(q, dtype=float)
-    return bool(np.all(q >= arm.lower()) and np.all(q <= arm.upper()))
-
-
 class ArmView:
     """A robot observer drawing the robot's arm through a :class:`MeshcatWindow`."""
 
     def __init__(self, robot, window: MeshcatWindow, *, axes: bool = False) -> None:
         self.robot = robot
         self.window = window
-        self.visualizer = meshcat.Visualizer(window=window)  # for scene additions with meshcat's API
         self.options = SceneOptions(axes=axes)
         self.scene = ArmScene(robot.arm, self.options)
         self.trace = TraceLayer(self.scene)
@@ -45,6 +37,7 @@ class ArmView:
         self._dots_sent = 0
         self._dots_time = 0.0
         self._running = False
+        self._trace_on = bool(getattr(robot, "trace", False))
         self.frame_listeners: list = []  # called with (q, t) for every frame of a live run
         self.rebuild()
 
@@ -110,16 +103,20 @@ class ArmView:
 
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)
-        if self.overlay_text and in_range(robot.arm, robot.q):
+        if self.overlay_text and robot.in_range():
             self.set_overlay("")
 
     def trace_changed(self, robot) -> None:
-        if getattr(robot, "trace", False):
+        on = bool(getattr(robot, "trace", False))
+        if on and not self._trace_on and not getattr(robot, "keep_traces", False):
             self.clear_trace()
+        self._trace_on = on
 
     def run_started(self, robot) -> None:
         self._running = True
         self.set_overlay("")
+        if not getattr(robot, "keep_traces", False):
+            self.clear_trace()  # each run draws a fresh trace unless the student keeps earlier ones
         self._clock = FrameClock(robot.arm.dt, getattr(robot, "pace", None))
         self._dots_sent = 0
         self.stats = StreamStats()

@@ -1,0 +1,75 @@
+"""How fast a run plays, decided in one place.
+
+Three things decide ``robot.pace`` (wall seconds per simulated second, None = as
+fast as possible): the ``%speed`` factor (also the live view's speed control),
+``JOINTLANG_SPEED`` in the environment (``max`` forces full speed, e.g. in CI and
+graders; a number is the initial factor), and whether a live view is on screen
+(without one nobody watches, so runs go at full speed).  The kernel, the magics
+and the view panel read and change them through one :class:`Pacing`.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Mapping
+
+from jointlang_kernel.errors import JointLangError
+
+__all__ = ["ENV_VAR", "SPEED_USAGE", "Pacing", "parse_speed"]
+
+ENV_VAR = "JOINTLANG_SPEED"
+SPEED_USAGE = "%speed FACTOR|max"
+
+
+def parse_speed(text: str) -> float | None:
+    """``'max'`` -> None (full speed); a positive finite number -> that factor."""
+    text = text.strip().lower()
+    if text == "max":
+        return None
+    problem = JointLangError(f"%speed takes a positive number or 'max', not '{text}'",
+                             hint=f"usage: {SPEED_USAGE}")
+    try:
+        value = float(text)
+    except ValueError:
+        raise problem from None
+    if not value > 0 or value == float("inf"):
+        raise problem
+    return value
+
+
+class Pacing:
+    """The %speed factor, the environment's override and the live view -> ``robot.pace``."""
+
+    def __init__(self, environ: Mapping[str, str] | None = None, *, live_view: bool = False) -> None:
+        raw = (os.environ if environ is None else environ).get(ENV_VAR, "").strip().lower()
+        self.forced_max = raw == "max"
+        self.factor: float | None = 1.0
+        if raw and not self.forced_max:
+            try:
+                self.factor = parse_speed(raw)
+            except JointLangError:
+                pass  # an unreadable setting leaves real time
+        self.live_view = live_view
+
+    @property
+    def pace(self) -> float | None:
+        """Wall seconds per simulated second, or None for full speed."""
+        if not self.live_view or self.forced_max or self.factor is None:
+            return None
+        return 1.0 / self.factor
+
+    @property
+    def label(self) -> str:
+        return "max" if self.factor is None else f"{self.factor:g}x"
+
+    def apply(self, robot) -> None:
+        if robot is not None:
+            robot.pace = self.pace
+
+    def set_factor(self, factor: float | None, robot=None) -> None:
+        self.factor = factor
+        self.apply(robot)
+
+    def view_shown(self, robot=None) -> None:
+        self.live_view = True
+        self.apply(robot)
