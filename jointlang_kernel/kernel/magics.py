@@ -12,6 +12,7 @@ with a hint; :func:`run_magic` adds the cell location.
 
 from __future__ import annotations
 
+import re
 import shlex
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
@@ -294,16 +295,15 @@ def _columns(names: list[str], width: int = 78) -> str:
 
 
 def run_magic(host: MagicHost, line: str, *, lineno: int = 1, col: int = 1, source: str | None = None) -> None:
-    """Run one magic line; errors carry the line's location in the cell."""
+    """Run one magic line; its errors point into the cell, with the caret under the argument at fault."""
     stripped = line.strip()
     parts = stripped[1:].split(None, 1)
     name, args = parts[0], (parts[1] if len(parts) > 1 else "")
-    span = Span(lineno, col, lineno, col + len(stripped))
     entry = MAGICS.get(name)
     if entry is None:
         raise JointLangError(
             f"unknown magic '%{name}'",
-            span,
+            Span(lineno, col, lineno, col + 1 + len(name)),
             hint="the magics are: " + ", ".join(f"%{m}" for m in MAGICS),
             source=source,
             filename="<cell>",
@@ -311,4 +311,28 @@ def run_magic(host: MagicHost, line: str, *, lineno: int = 1, col: int = 1, sour
     try:
         entry.handler(host, args)
     except JointLangError as err:
-        raise err.located(span, source, "<cell>") from None
+        raise _at_cell(err, stripped, name, args, lineno, col, source) from None
+
+
+QUOTES = "\"'"
+
+
+def _at_cell(err: JointLangError, stripped: str, name: str, args: str, lineno: int, col: int,
+             source: str | None) -> JointLangError:
+    """Place a magic's error in the cell: under the word the message quotes, else under all the
+    arguments, else under the magic's name.  A location elsewhere (an arm file) joins the message."""
+    args_col = col + len(stripped) - len(args)
+    span = Span(lineno, col, lineno, col + 1 + len(name))
+    if args:
+        span = Span(lineno, args_col, lineno, args_col + len(args))
+        for word in re.finditer(r"\S+", args):
+            if f"'{word.group().strip(QUOTES)}'" in err.message:
+                span = Span(lineno, args_col + word.start(), lineno, args_col + word.end())
+                break
+    elsewhere = err.filename not in (None, "<cell>") and err.filename.strip() not in args
+    if elsewhere:
+        where = err.filename + (f":{err.span.line}:{err.span.col}" if err.span is not None else "")
+        err.message = f"{where}: {err.message}"
+        err.args = (err.message,)
+    err.span, err.source, err.filename = span, source, "<cell>"
+    return err

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 from jupyter_client.session import Session
 from traitlets.config import Config
 
+from jointlang_kernel.pacing import Pacing
+
 os.environ["JOINTLANG_SPEED"] = "max"
 
 LOG = io.StringIO()
@@ -88,8 +90,7 @@ def fresh_kernel():
     """The kernel with a new session and default settings."""
     kernel = get_kernel()
     kernel._session = None
-    kernel._live_view = False
-    kernel._speed_forced_max, kernel.speed = True, None
+    kernel.pacing = Pacing({"JOINTLANG_SPEED": "max"})  # headless tests run at full speed
     kernel.iopub_socket.take()
     return kernel
 

@@ -276,7 +276,9 @@ def test_interrupt_during_a_paced_run_is_the_emergency_stop():
         msg_id = start_running(kc, "while (1) { }", settle=0.1)
         km.interrupt_kernel()
         reply = kc.get_shell_msg(timeout=10)
-        assert reply["parent_header"]["msg_id"] == msg_id and reply["content"]["ename"] == "Interrupted"
+        while reply["parent_header"].get("msg_id") != msg_id:  # start-up's kernel_info replies may still wait
+            reply = kc.get_shell_msg(timeout=10)
+        assert reply["content"]["ename"] == "Interrupted"
         wait_idle(kc, msg_id)
         assert run(kc, "int usable = 1;")[0]["content"]["status"] == "ok"
         run(kc, "%view")

@@ -42,7 +42,29 @@ def test_arm_magic_with_an_unknown_name_lists_the_shipped_arms(kernel):
     result = execute(kernel, "%arm no_such_arm")
     assert result.reply["status"] == "error"
     assert "there is no arm called 'no_such_arm'" in result.error_text
-    assert "1:1:" in result.error_text and "two_link_planar" in result.error_text
+    assert "two_link_planar" in result.error_text
+
+
+def test_a_magic_error_points_at_the_argument_in_the_cell(kernel):
+    result = execute(kernel, "int a = 1;\n  %arm nope\nint b = 2;")
+    lines = result.error_text.split("\n")
+    assert lines[0].startswith(f"In[{result.reply['execution_count']}]:2:8: error: there is no arm called 'nope'")
+    assert lines[1:3] == ["    2 |   %arm nope", "      |        ^^^^"]
+
+
+def test_a_magic_error_puts_the_caret_under_the_word_it_names(kernel):
+    lines = execute(kernel, "%pose 10 ten").error_text.split("\n")
+    assert ":1:10: error: %pose: 'ten' is not a number" in lines[0]
+    assert lines[2] == "      |          ^^^"
+
+
+def test_an_arm_file_error_points_at_the_file_argument(kernel, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "x"\nlength_unit = "cm"\ndt = 0.1\nfoo = 1\n')
+    result = execute(kernel, f"%arm {bad}")
+    lines = result.error_text.split("\n")
+    assert ":1:6: error: unknown key 'foo'" in lines[0]
+    assert lines[2] == "      |      " + "^" * len(str(bad))
 
 
 def test_pose_magic_checks_the_joint_count(kernel):
@@ -52,9 +74,25 @@ def test_pose_magic_checks_the_joint_count(kernel):
     assert "is not a number" in execute(kernel, "%pose ten").error_text
 
 
-def test_trace_magic_takes_on_or_off(kernel):
+def test_trace_magic_takes_on_off_keep_or_fresh(kernel):
     result = execute(kernel, "%trace maybe")
-    assert result.reply["status"] == "error" and "%trace takes 'on' or 'off'" in result.error_text
+    assert result.reply["status"] == "error"
+    assert "%trace takes 'on', 'off', 'keep' or 'fresh'" in result.error_text
+
+
+def test_trace_keep_draws_and_keeps_earlier_traces_until_fresh(kernel):
+    robot = kernel.jl_session.robot
+    ok(execute(kernel, "%trace keep"))
+    assert robot.trace and robot.keep_traces
+    ok(execute(kernel, "%trace fresh"))
+    assert robot.trace and not robot.keep_traces
+    ok(execute(kernel, "%trace off\n%trace fresh"))
+    assert not robot.trace and not robot.keep_traces
+
+
+def test_help_of_trace_says_how_to_keep_earlier_traces(kernel):
+    out = ok(execute(kernel, "%help trace")).stdout
+    assert "keep" in out and "fresh" in out
 
 
 def test_export_magic_checks_its_arguments(kernel):
@@ -82,25 +120,33 @@ def test_magics_that_take_no_arguments_reject_them(kernel):
 
 
 def test_speed_paces_runs_only_while_a_live_view_is_shown(kernel):
-    kernel._speed_forced_max = False
+    from jointlang_kernel.pacing import Pacing
+
+    kernel.pacing = Pacing({})
     ok(execute(kernel, "%speed 4"))
     robot = kernel.jl_session.robot
     assert robot.pace is None                      # headless: full speed
-    kernel.view_shown()
+    ok(execute(kernel, "%view"))
     assert robot.pace == 0.25
     ok(execute(kernel, "%speed max"))
     assert robot.pace is None
 
 
 def test_environment_max_speed_overrides_a_live_view(kernel):
-    ok(execute(kernel, "%speed 2"))
-    kernel.view_shown()
+    ok(execute(kernel, "%speed 2\n%view"))
     assert kernel.jl_session.robot.pace is None
 
 
-def test_jointlang_speed_environment_sets_the_initial_pacing(monkeypatch):
-    from jointlang_kernel.kernel.kernel import _env_speed
+def test_the_view_speed_control_and_percent_speed_are_one_setting(kernel):
+    from jointlang_kernel.pacing import Pacing
 
-    for raw, expected in (("max", (True, None)), ("2.5", (False, 2.5)), ("", (False, 1.0)), ("fast", (False, 1.0))):
-        monkeypatch.setenv("JOINTLANG_SPEED", raw)
-        assert _env_speed() == expected, raw
+    kernel.pacing = Pacing({})
+    ok(execute(kernel, "%speed 3\n%view"))
+    from jointlang_kernel.viewer.panel import _panels
+
+    panel = _panels[kernel.jl_session.robot][-1]
+    assert panel.speed.value == "3x"
+    panel.speed.value = "0.5x"          # as the browser would set it
+    kernel.iopub_socket.take()          # the widget's own update, outside any request
+    assert kernel.jl_session.robot.pace == 2.0
+    assert ok(execute(kernel, "%speed")).stdout == "speed: 0.5x\n"

@@ -60,7 +60,7 @@ def test_speed_magic_warns_on_stderr_when_the_environment_forces_max(kernel):
     result = execute(kernel, "%speed 2")
     assert result.reply["status"] == "ok"
     assert "JOINTLANG_SPEED=max" in result.stderr
-    assert kernel.speed == 2.0
+    assert kernel.pacing.factor == 2.0
 
 
 def test_execution_count_follows_store_history(kernel):

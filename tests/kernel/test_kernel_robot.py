@@ -66,9 +66,10 @@ def test_robot_builtins_complete_and_inspect(kernel):
 
 
 def test_interrupt_during_a_run_is_the_emergency_stop(kernel):
-    kernel._speed_forced_max = False
-    kernel.speed = 1.0
-    kernel.view_shown()                                   # paced in real time, as with a live view
+    from jointlang_kernel.pacing import Pacing
+
+    kernel.pacing = Pacing({}, live_view=True)            # paced in real time, as with a live view
+    kernel.pacing.apply(kernel.jl_session.robot)
     assert kernel.jl_session.robot.pace == 1.0
     result, latency = execute_interrupted(kernel, "matrix c = [10];\nPushJointPoly(1, c, 100.0);\nStopTimerAt(100.0);\nStartTimer();", after=0.4)
     assert result.reply["status"] == "error"
