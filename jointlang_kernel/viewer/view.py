@@ -38,6 +38,7 @@ class ArmView:
         self._dots_time = 0.0
         self._running = False
         self._trace_on = bool(getattr(robot, "trace", False))
+        self._clear_pending = False
         self.frame_listeners: list = []  # called with (q, t) for every frame of a live run
         self.rebuild()
 
@@ -86,6 +87,12 @@ class ArmView:
         for command in self.scene.pose_commands(q):
             self.window.send(command)
 
+    def _send_pending_clear(self) -> None:
+        if self._clear_pending:
+            self._clear_pending = False
+            for command in self.trace.clear_commands():
+                self.window.send(command)
+
     def _send_dots(self, rec, stop: int) -> None:
         start = self._dots_sent
         if stop <= start:
@@ -115,8 +122,9 @@ class ArmView:
     def run_started(self, robot) -> None:
         self._running = True
         self.set_overlay("")
-        if not getattr(robot, "keep_traces", False):
-            self.clear_trace()  # each run draws a fresh trace unless the student keeps earlier ones
+        # each run draws a fresh trace unless the student keeps earlier ones; the old dots go
+        # with the run's first frame, so the clearing costs no message of its own
+        self._clear_pending = self.trace.chunks > 0 and not getattr(robot, "keep_traces", False)
         self._clock = FrameClock(robot.arm.dt, getattr(robot, "pace", None))
         self._dots_sent = 0
         self.stats = StreamStats()
@@ -135,6 +143,7 @@ class ArmView:
         t = float(rec.t[k])
         if self._clock.due(t):
             with self.window.batch():
+                self._send_pending_clear()
                 self._send_pose(rec.pos[k])
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
                     self._dots_time = t
@@ -145,6 +154,7 @@ class ArmView:
     def run_ended(self, robot) -> None:
         rec = robot.recording
         with self.window.batch():
+            self._send_pending_clear()
             self._send_pose(robot.q)
             if rec is not None:
                 self._send_dots(rec, len(rec))

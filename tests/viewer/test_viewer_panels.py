@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from jointlang_kernel.pacing import Pacing
 from jointlang_kernel.robot.models import parse_arm
 from jointlang_kernel.robot.robot import Robot
-from jointlang_kernel.viewer import dh_editor, view_panel
+from jointlang_kernel.viewer import HeadlessView, dh_editor, view_panel
 from jointlang_kernel.viewer.dh_table import BAD_CLASS
 from jointlang_kernel.viewer.scene import frame_path
+from jointlang_kernel.viewer.trace import TraceLayer
 
 from viewer_helpers import move, session_for
 
@@ -44,7 +46,7 @@ def test_dragging_a_slider_moves_the_arm_and_the_view(session):
     assert "60" in panel.readout.value
 
 
-def test_sliders_are_disabled_during_a_run_and_follow_it_afterwards(session):
+def test_sliders_are_disabled_during_a_run_and_end_at_its_final_pose(session):
     panel = view_panel(session).panel
     seen = []
 
@@ -58,6 +60,45 @@ def test_sliders_are_disabled_during_a_run_and_follow_it_afterwards(session):
     assert not any(s.disabled for s in panel.sliders)
     assert [s.value for s in panel.sliders] == pytest.approx(list(session.robot.q))
     assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
+
+
+def test_sliders_follow_the_arm_at_every_frame_of_a_run(session):
+    panel = view_panel(session).panel
+    frames, shown = [], []
+    panel.view.frame_listeners.insert(0, lambda q, t: frames.append(list(q)))
+    panel.view.frame_listeners.append(lambda q, t: shown.append([s.value for s in panel.sliders]))
+    session.robot.pace = 0.1  # ten times real time: the stream's throttle makes a frame every 0.4 s
+    move(session.robot, [90.0, -60.0], 3.0)
+    assert len(frames) >= 5 and panel.view.last_stats.messages == len(frames) + 1  # + the final pose
+    np.testing.assert_allclose(shown, frames)
+    assert 10.0 < shown[len(shown) // 2][0] < 80.0  # mid-run, part of the way
+
+
+def test_sliders_follow_a_full_speed_run_only_at_its_few_frames(session):
+    panel = view_panel(session).panel
+    changes = []
+    panel.sliders[0].observe(lambda change: changes.append(change["new"]), names="value")
+    session.robot.pace = None  # full speed: the stream's frame every simulated second
+    move(session.robot, [90.0, 0.0], 3.0)
+    assert len(changes) == 3  # t = 1, 2 and 3 s; the final pose is the last frame's
+    assert changes[-1] == session.robot.q[0]
+
+
+def test_late_browser_echoes_of_a_run_do_not_pull_the_arm_back(session):
+    panel = view_panel(session).panel
+    frames = []
+    panel.view.frame_listeners.append(lambda q, t: frames.append(float(q[0])))
+    session.robot.pace = 0.1
+    move(session.robot, [90.0, 0.0], 3.0)
+    after = session.robot.q.copy()
+    slider = panel.sliders[0]
+    assert len(frames) >= 5
+    for value in frames[1:5]:  # frames the browser snapped to the step and sent back after the run
+        slider.value = round(value / slider.step) * slider.step
+    np.testing.assert_array_equal(session.robot.q, after)
+    assert slider.value == pytest.approx(after[0])
+    slider.value = 10.0  # then a real drag
+    assert session.robot.q[0] == 10.0
 
 
 def test_readout_follows_a_live_run_a_few_times_per_simulated_second(session):
@@ -109,22 +150,78 @@ def test_trace_checkbox_turns_the_robot_trace_on(session):
     assert session.robot.trace is True
 
 
-def test_speed_control_reports_the_factor_or_sets_the_pace(session):
-    chosen = []
-    panel = view_panel(session, on_speed=chosen.append).panel
+def test_speed_control_changes_the_shared_pacing(session):
+    pacing = Pacing({}, live_view=True)
+    panel = view_panel(session, pacing=pacing).panel
     panel.speed.value = "2x"
+    assert pacing.factor == 2.0 and session.robot.pace == 0.5
     panel.speed.value = "max"
-    assert chosen == [2.0, None]
-    alone = view_panel(session).panel
+    assert pacing.factor is None and session.robot.pace is None
+    alone = view_panel(session).panel  # without a kernel the panel paces by itself
     alone.speed.value = "0.5x"
-    assert session.robot.pace == 2.0
+    assert session.robot.pace == 2.0 or alone.pacing.forced_max
 
 
 def test_speed_control_shows_a_factor_set_with_percent_speed(session):
-    panel = view_panel(session, speed=3.0).panel
+    pacing = Pacing({})
+    pacing.set_factor(3.0)
+    panel = view_panel(session, pacing=pacing).panel
     assert panel.speed.value == "3x"
     assert list(panel.speed.options).index("3x") == list(panel.speed.options).index("2x") + 1
-    assert view_panel(session, speed=None).panel.speed.value == "max"
+    pacing.set_factor(None)
+    assert view_panel(session, pacing=pacing).panel.speed.value == "max"
+
+
+def _trace_dots(view) -> int:
+    """Dots a viewer opened now would draw."""
+    return sum(len(c["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]) // 3
+               for c in view.replayed() if c["type"] == "set_object" and c["path"].startswith(TraceLayer.PATH))
+
+
+def test_each_run_draws_a_fresh_trace(robot):
+    view = HeadlessView(robot)
+    robot.observers.append(view)
+    robot.set_trace(True)
+    move(robot, [90.0, 0.0], 2.0)
+    first = _trace_dots(view)
+    assert first == len(robot.recording)
+    move(robot, [45.0, 30.0], 1.0)
+    assert _trace_dots(view) == len(robot.recording) < first
+
+
+def test_keeping_earlier_traces_adds_each_run_to_the_last(session):
+    panel = view_panel(session).panel
+    headless = HeadlessView(session.robot)
+    session.robot.observers.append(headless)
+    panel.trace_box.value = True
+    panel.keep_box.value = True
+    assert session.robot.keep_traces
+    move(session.robot, [90.0, 0.0], 2.0)
+    first = len(session.robot.recording)
+    move(session.robot, [45.0, 30.0], 1.0)
+    assert _trace_dots(headless) == first + len(session.robot.recording)
+    panel.keep_box.value = False
+    move(session.robot, [0.0, 0.0], 1.0)
+    assert _trace_dots(headless) == len(session.robot.recording)
+
+
+def test_keep_checkboxes_of_every_panel_agree(session):
+    first, second = view_panel(session).panel, view_panel(session).panel
+    first.keep_box.value = True
+    assert second.keep_box.value is True
+    session.robot.keep_traces = False
+    session.robot.set_trace(session.robot.trace)
+    assert first.keep_box.value is False
+
+
+def test_the_replay_clock_ends_at_the_run_end_time(session):
+    panel = view_panel(session).panel
+    move(session.robot, [90.0, 0.0], 3.0)
+    assert panel.replay_label.value == "replay: t = 3.00 s of 3.00 s"
+    panel.replay.value = 0
+    assert panel.replay_label.value == "replay: t = 0.00 s of 3.00 s"
+    panel.replay.value = panel.replay.max
+    assert panel.replay_label.value == "replay: t = 3.00 s of 3.00 s"
 
 
 def test_replay_slider_scrubs_the_last_run_without_moving_the_robot(session):
