@@ -4,11 +4,15 @@ Every cell is editable.  Apply validates the table, marks the cells that are
 wrong (red, with the reason beside the table) and, when all is well, loads the
 edited arm into the session -- the robot's observers, the live views among
 them, rebuild the arm.  Save writes the arm as TOML into the working
-directory.  Mistakes are marked in the table; they never raise a traceback.
+directory, under a name of its own (``two_link_planar_edited.toml``, never a
+shipped arm's name, which ``%arm`` would load instead) and with a description
+that says what was edited.  Mistakes are marked in the table; they never raise
+a traceback.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import math
 import re
@@ -18,7 +22,7 @@ from pathlib import Path
 import ipywidgets as W
 
 from ..errors import JointLangError
-from ..robot.models import arm_from_dict, arm_to_toml
+from ..robot.models import arm_from_dict, arm_to_toml, available_arms
 
 COLUMNS = [
     ("name", "name", "110px"),
@@ -42,6 +46,59 @@ STYLE = f"""<style>
 
 def _text(x: float) -> str:
     return repr(float(x)) if not float(x).is_integer() else f"{float(x):.1f}"
+
+
+EDITED_SUFFIX = "_edited"
+MAX_LISTED_CHANGES = 6
+_JOINT_FIELDS = ("name", "type", "theta", "d", "a", "alpha", "range", "max_accel", "home")
+
+
+def proposed_name(arm_name: str, workdir: Path | None = None) -> str:
+    """The arm name Save proposes: the arm's own, unless that is a shipped arm's (then
+    ``<name>_edited``, numbered when such a file is already in the working directory)."""
+    shipped = set(available_arms())
+    if arm_name not in shipped:
+        return arm_name
+    name, number = f"{arm_name}{EDITED_SUFFIX}", 2
+    while name in shipped or (workdir is not None and (Path(workdir) / f"{name}.toml").exists()):
+        name, number = f"{arm_name}{EDITED_SUFFIX}_{number}", number + 1
+    return name
+
+
+def _shown(value) -> str:
+    if isinstance(value, tuple):
+        return "[" + ", ".join(_shown(v) for v in value) + "]"
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
+
+
+def edit_changes(origin, arm) -> list[str]:
+    """What the table changed in ``origin``, one short phrase per change (``elbow a 35 -> 20``)."""
+    changes = []
+    for i, (old, new) in enumerate(zip(origin.joints, arm.joints)):
+        label = f"joint {i + 1} ({old.name})"
+        for key in _JOINT_FIELDS:
+            before, after = getattr(old, key), getattr(new, key)
+            if before != after:
+                changes.append(f"{label} {key} {_shown(before)} -> {_shown(after)}")
+    for i in range(len(origin.joints), len(arm.joints)):
+        changes.append(f"joint {i + 1} ({arm.joints[i].name}) added")
+    for i in range(len(arm.joints), len(origin.joints)):
+        changes.append(f"joint {i + 1} ({origin.joints[i].name}) removed")
+    return changes
+
+
+def edit_description(origin, arm) -> str:
+    """The description of an edited arm: which arm it came from and what changed (the shipped
+    description would describe an arm this no longer is)."""
+    changes = edit_changes(origin, arm)
+    if not changes:
+        return origin.description
+    listed = changes[:MAX_LISTED_CHANGES]
+    more = len(changes) - len(listed)
+    return (f"{origin.name} edited with %dh: " + "; ".join(listed)
+            + (f"; and {more} more change{'s' if more != 1 else ''}" if more else ""))
 
 
 @dataclass
@@ -145,8 +202,10 @@ class DHEditor:
     def load_from_arm(self) -> None:
         """Show the session's current arm (discarding edits not applied)."""
         arm = self.session.robot.arm
-        self.arm_name.value = arm.name
-        self.file_name.value = f"{arm.name}.toml"
+        self.origin = arm
+        self.proposal = proposed_name(arm.name, getattr(self.session, "workdir", None))
+        self.arm_name.value = self.proposal
+        self.file_name.value = f"{self.proposal}.toml"
         self.cells = [self._row(j.name, j.type, j.theta, j.d, j.a, j.alpha, j.range[0], j.range[1], j.max_accel, j.home)
                       for j in arm.joints]
         self._layout()
@@ -185,9 +244,7 @@ class DHEditor:
     def base(self) -> dict:
         """The arm's fields that the table does not show (unit, dt, description, paper)."""
         arm = self.session.robot.arm
-        data = {"name": self.arm_name.value.strip() or arm.name, "length_unit": arm.length_unit, "dt": arm.dt}
-        if arm.description:
-            data["description"] = arm.description
+        data = {"name": self.arm_name.value.strip() or self.proposal, "length_unit": arm.length_unit, "dt": arm.dt}
         if arm.paper is not None:
             p = arm.paper
             data["paper"] = {
@@ -227,13 +284,15 @@ class DHEditor:
                 self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}</div>"
             return None
         self.mark({})
-        return arm
+        return dataclasses.replace(arm, description=edit_description(self.origin, arm))
 
     # -- buttons ----------------------------------------------------------------------
     def apply(self) -> None:
         arm = self.edited_arm()
         if arm is None:
             return
+        if arm.name == self.proposal and not edit_changes(self.origin, arm):
+            arm = self.origin  # nothing edited: the arm keeps its own name
         set_arm(self.session, arm)
         self.status.value = f"<div style='color:#1b5e20'>applied: '{html.escape(arm.name)}' rebuilt</div>"
 
@@ -241,7 +300,7 @@ class DHEditor:
         arm = self.edited_arm()
         if arm is None:
             return None
-        name = self.file_name.value.strip() or f"{arm.name}.toml"
+        name = self.file_name.value.strip() or f"{proposed_name(arm.name)}.toml"
         if "/" in name or "\\" in name or name in (".", ".."):
             self.status.value = "<div style='color:#b00020'>give a plain file name like 'my_arm.toml'</div>"
             return None

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -303,6 +305,50 @@ def test_save_writes_a_toml_that_loads_back_to_the_edited_arm(session, tmp_path)
     arm = parse_arm(saved.read_text())
     assert arm.joints[0].max_accel == 90.0 and arm.joints[1].a == 35.0
     assert "saved my_arm.toml" in editor.status.value
+
+
+def test_save_proposes_a_name_of_its_own_not_the_shipped_arms(session, tmp_path):
+    from jointlang_kernel.robot.models import available_arms
+
+    editor = dh_editor(session).editor
+    assert editor.file_name.value == "two_link_planar_edited.toml"
+    assert editor.arm_name.value == "two_link_planar_edited"
+    _cell(editor, 1, "a").value = "20"
+    editor.save_button.click()
+    saved = tmp_path / "two_link_planar_edited.toml"
+    assert parse_arm(saved.read_text()).name == "two_link_planar_edited"
+    again = dh_editor(session).editor  # that file exists now: the next proposal does not overwrite it
+    assert again.file_name.value == "two_link_planar_edited_2.toml"
+    assert Path(again.file_name.value).stem not in available_arms()
+
+
+def test_a_saved_description_says_what_was_edited(session, tmp_path):
+    shipped = session.robot.arm.description
+    editor = dh_editor(session).editor
+    _cell(editor, 1, "a").value = "20"
+    _cell(editor, 0, "max_accel").value = "90"
+    editor.save_button.click()
+    arm = parse_arm((tmp_path / "two_link_planar_edited.toml").read_text())
+    assert shipped and arm.description != shipped
+    assert arm.description == ("two_link_planar edited with %dh: joint 1 (shoulder) max_accel "
+                               f"{session.robot.arm.joints[0].max_accel:g} -> 90; joint 2 (elbow) a 35 -> 20")
+
+
+def test_a_description_lists_added_and_removed_joints(session):
+    from jointlang_kernel.viewer.dh_table import edit_description
+
+    editor = dh_editor(session).editor
+    editor.add_button.click()
+    grown = editor.edited_arm()
+    assert grown.description.endswith("joint 3 (joint3) added")
+    assert edit_description(grown, session.robot.arm).endswith("joint 3 (joint3) removed")
+
+
+def test_apply_without_edits_keeps_the_arm_and_its_name(session):
+    before = session.robot.arm
+    editor = dh_editor(session).editor
+    editor.apply_button.click()
+    assert session.robot.arm is before and session.robot.arm.name == "two_link_planar"
 
 
 def test_save_refuses_a_path_outside_the_working_directory(session, tmp_path):
