@@ -51,7 +51,7 @@ def _magic_argument(name: str, before: str, session: Any, workdir: Path) -> list
     if name == "arm":
         return _arm_names(before, workdir)
     if name == "trace":
-        return [(w, "keyword") for w in ("on", "off", "keep", "fresh") if w.startswith(before)]
+        return [(w, "keyword") for w in ("on", "off", "keep") if w.startswith(before)]
     if name == "speed":
         return [(w, "keyword") for w in ("max",) if w.startswith(before)]
     if name == "export":

@@ -125,20 +125,17 @@ def _pose(host: MagicHost, args: str) -> None:
     host.write("pose: " + "  ".join(f"{j.name}={v:g}" for j, v in zip(robot.arm.joints, values)) + "\n")
 
 
-@magic("%trace on|off|keep|fresh",
-       "Draw (on) or stop drawing (off) the path of the hand in the view and the recording; each run draws "
-       "a fresh trace unless you keep earlier runs' traces (keep, back with fresh).")
+@magic("%trace on|off|keep",
+       "Draw (on) or stop drawing (off) the path of the hand in the view and the recording; each run draws a "
+       "fresh trace, keep also keeps the dots of earlier runs.")
 def _trace(host: MagicHost, args: str) -> None:
     words = _words("trace", args)
     choice = words[0].lower() if len(words) == 1 else ""
-    if choice not in ("on", "off", "keep", "fresh"):
-        raise _usage_error("trace", "%trace takes 'on', 'off', 'keep' or 'fresh'")
+    if choice not in ("on", "off", "keep"):
+        raise _usage_error("trace", "%trace takes 'on', 'off' or 'keep'")
     robot = host.jl_session.robot
-    if choice in ("keep", "fresh"):
-        robot.keep_traces = choice == "keep"
-        robot.set_trace(robot.trace or choice == "keep")  # keeping traces means drawing them; views hear of it
-    else:
-        robot.set_trace(choice == "on")
+    robot.keep_traces = choice == "keep"
+    robot.set_trace(choice != "off")  # the views and panels hear of both settings
 
 
 @magic("%speed FACTOR|max", "Pace runs shown in a live view at FACTOR times real time, or as fast as possible (max).")

@@ -74,25 +74,25 @@ def test_pose_magic_checks_the_joint_count(kernel):
     assert "is not a number" in execute(kernel, "%pose ten").error_text
 
 
-def test_trace_magic_takes_on_off_keep_or_fresh(kernel):
+def test_trace_magic_takes_on_off_or_keep(kernel):
     result = execute(kernel, "%trace maybe")
     assert result.reply["status"] == "error"
-    assert "%trace takes 'on', 'off', 'keep' or 'fresh'" in result.error_text
+    assert "%trace takes 'on', 'off' or 'keep'" in result.error_text
 
 
-def test_trace_keep_draws_and_keeps_earlier_traces_until_fresh(kernel):
+def test_trace_keep_draws_and_keeps_earlier_traces_until_trace_on(kernel):
     robot = kernel.jl_session.robot
     ok(execute(kernel, "%trace keep"))
     assert robot.trace and robot.keep_traces
-    ok(execute(kernel, "%trace fresh"))
+    ok(execute(kernel, "%trace on"))
     assert robot.trace and not robot.keep_traces
-    ok(execute(kernel, "%trace off\n%trace fresh"))
+    ok(execute(kernel, "%trace keep\n%trace off"))
     assert not robot.trace and not robot.keep_traces
 
 
 def test_help_of_trace_says_how_to_keep_earlier_traces(kernel):
     out = ok(execute(kernel, "%help trace")).stdout
-    assert "keep" in out and "fresh" in out
+    assert "%trace on|off|keep" in out and "fresh trace" in out and "earlier runs" in out
 
 
 def test_export_magic_checks_its_arguments(kernel):
