@@ -53,8 +53,10 @@
     const label = () => {
       play.textContent = animator.playing ? "Pause" : "Play";
     };
+    let following = false; // the clock follows a play that the end of the run, not a click, stops
     play.addEventListener("click", () => {
       if (animator.playing) {
+        following = false;
         seek(Math.min(duration, animator.time || 0));
       } else {
         seek(Number(scrub.value) >= duration - 1e-9 ? 0 : Number(scrub.value));
@@ -72,6 +74,11 @@
         const t = Math.min(duration, animator.time || 0);
         scrub.value = String(t);
         show(t);
+        following = true;
+      } else if (following) {
+        following = false; // the animation reached its end between two frames: so does the clock
+        scrub.value = String(duration);
+        show(duration);
       }
       label();
       requestAnimationFrame(follow);
