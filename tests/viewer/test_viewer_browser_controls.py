@@ -1,0 +1,69 @@
+"""The view's controls in Debian's Chromium: the joint sliders follow a paced run in JupyterLab and
+end at its final pose without pulling the arm back; the exported replay page's clock, played to the
+end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run)."""
+
+from __future__ import annotations
+
+import pytest
+
+from lab_harness import chromium_page, jupyterlab, notebook_json
+from test_viewer_browser import CHECK, PROGRAM, _chromium, _expected_pose_text, _run_cell, _wait_for_kernel
+
+pytestmark = pytest.mark.timeout(300)
+
+RECORD_SLIDERS = """() => {
+    window.jointlangSliders = [];
+    const read = () => [...document.querySelectorAll('.jointlang-joint-slider .widget-readout')]
+        .map(e => e.textContent || e.value);
+    const tick = () => {
+        const now = read(), seen = window.jointlangSliders;
+        if (!seen.length || seen[seen.length - 1].join() !== now.join()) seen.push(now);
+        if (!window.jointlangSlidersDone) setTimeout(tick, 40);
+    };
+    tick();
+}"""
+
+
+def test_sliders_follow_a_paced_run_and_end_at_its_final_pose():
+    chromium = _chromium()
+    with jupyterlab() as lab, chromium_page(chromium) as page:
+        cells = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, CHECK]
+        (lab.root / "sliders.ipynb").write_text(notebook_json(cells, "jointlang", "jointlang"))
+        page.goto(lab.url("lab/tree/sliders.ipynb"))
+        _wait_for_kernel(page)
+        _run_cell(page, 0)
+        page.wait_for_selector(".jointlang-joint-slider .widget-readout", timeout=60_000)
+        page.evaluate(RECORD_SLIDERS)
+        _run_cell(page, 1)
+        page.wait_for_timeout(1500)  # the browser's late messages reach the kernel after the run
+        page.evaluate("() => { window.jointlangSlidersDone = true; }")
+        seen = [[float(v) for v in values] for values in page.evaluate("window.jointlangSliders")]
+        assert seen[0] == [0.0, 180.0] and seen[-1] == [90.0, 0.0]
+        between = [values for values in seen if 5.0 < values[0] < 85.0]
+        assert len(between) >= 5, f"the sliders did not follow the run: {seen}"
+        assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:])), seen  # never pulled back
+        _run_cell(page, 2)
+        page.wait_for_function(
+            "(text) => [...document.querySelectorAll('.jp-OutputArea-output')].some(o => o.innerText.includes(text))",
+            arg=_expected_pose_text(), timeout=30_000)
+
+
+def test_the_replay_clock_ends_at_the_run_end_time(tmp_path):
+    from jointlang_kernel.session import Session
+    from jointlang_kernel.viewer import export_html
+
+    session = Session("two_link_planar", write=lambda text: None, workdir=tmp_path)
+    session.execute(PROGRAM, cell=True)
+    duration = session.robot.recording.duration - float(session.robot.recording.t[0])
+    assert f"{duration:.2f}" == "3.00"
+    page_path = export_html(session, "replay.html")
+    with chromium_page(_chromium()) as page:
+        page.context.set_offline(True)
+        page.goto(page_path.as_uri())
+        page.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
+        page.click("#jointlang-play")
+        page.wait_for_function("document.getElementById('jointlang-play').textContent === 'Play'"
+                               " && document.getElementById('jointlang-time').textContent !== 't = 0.00 s'",
+                               timeout=30_000)
+        assert page.inner_text("#jointlang-time") == "t = 3.00 s"
+        assert float(page.eval_on_selector("#jointlang-scrub", "s => s.value")) == pytest.approx(duration)
