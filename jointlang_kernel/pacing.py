@@ -11,7 +11,7 @@ and the view panel read and change them through one :class:`Pacing`.
 from __future__ import annotations
 
 import os
-from typing import Mapping
+from typing import Callable, Mapping
 
 from jointlang_kernel.errors import JointLangError
 
@@ -50,6 +50,7 @@ class Pacing:
             except JointLangError:
                 pass  # an unreadable setting leaves real time
         self.live_view = live_view
+        self.listeners: list[Callable[[], None]] = []  # told when the factor changes (the views' speed controls)
 
     @property
     def pace(self) -> float | None:
@@ -69,6 +70,8 @@ class Pacing:
     def set_factor(self, factor: float | None, robot=None) -> None:
         self.factor = factor
         self.apply(robot)
+        for listener in list(self.listeners):
+            listener()
 
     def view_shown(self, robot=None) -> None:
         self.live_view = True

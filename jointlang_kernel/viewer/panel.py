@@ -89,14 +89,11 @@ class ViewPanel:
         self.keep_box = W.Checkbox(value=bool(getattr(self.robot, "keep_traces", False)),
                                    description="keep earlier traces", indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
-        speed = self.pacing.factor
         self.speeds = dict(SPEEDS)
-        current = next((label for label, value in SPEEDS if value == speed), None)
-        if current is None:  # a %speed factor not in the menu
-            current = f"{speed:g}x"
-            self.speeds = dict(sorted([*SPEEDS, (current, speed)], key=lambda kv: float("inf") if kv[1] is None else kv[1]))
+        current = self._speed_label(self.pacing.factor)  # may add the factor to the menu
         self.speed = W.Dropdown(options=list(self.speeds), value=current, description="speed",
                                 layout=W.Layout(width="220px"))
+        self.pacing.listeners.append(self._pacing_changed)
         self.replay = W.IntSlider(value=0, min=0, max=0, description="replay", disabled=True,
                                   continuous_update=True, readout=False, layout=W.Layout(width="95%"))
         self.replay_play = W.Play(value=0, min=0, max=0, interval=100, disabled=True, show_repeat=False)
@@ -280,8 +277,29 @@ class ViewPanel:
         self.robot.keep_traces = bool(change["new"])
         self.robot.set_trace(self.robot.trace)  # every view and panel hears of it
 
+    def _speed_label(self, factor: float | None) -> str:
+        """The menu entry of ``factor``, added to the menu when %speed set one it lacks."""
+        label = next((label for label, value in self.speeds.items() if value == factor), None)
+        if label is None:
+            label = f"{factor:g}x"
+            self.speeds = dict(sorted([*self.speeds.items(), (label, factor)],
+                                      key=lambda kv: float("inf") if kv[1] is None else kv[1]))
+            if hasattr(self, "speed"):
+                with self._hold():
+                    self.speed.options = list(self.speeds)
+        return label
+
     def _speed_changed(self, change) -> None:
+        if self._syncing:
+            return
         self.pacing.set_factor(self.speeds[change["new"]], self.robot)
+
+    def _pacing_changed(self) -> None:
+        """%speed (or another view's control) changed the factor: show it."""
+        label = self._speed_label(self.pacing.factor)
+        if self.speed.value != label:
+            with self._hold():
+                self.speed.value = label
 
     def _replay_moved(self, change) -> None:
         if self._syncing or self.view.running:
@@ -334,6 +352,8 @@ class ViewPanel:
                 self.robot.observers.remove(observer)
             if isinstance(views, list) and observer in views:
                 views.remove(observer)
+        if self._pacing_changed in self.pacing.listeners:
+            self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
                        self.trace_box, self.keep_box, self.axes_box, self.speed):

@@ -150,3 +150,5 @@ def test_the_view_speed_control_and_percent_speed_are_one_setting(kernel):
     kernel.iopub_socket.take()          # the widget's own update, outside any request
     assert kernel.jl_session.robot.pace == 2.0
     assert ok(execute(kernel, "%speed")).stdout == "speed: 0.5x\n"
+    ok(execute(kernel, "%speed 4"))
+    assert panel.speed.value == "4x" and kernel.jl_session.robot.pace == 0.25

@@ -174,6 +174,16 @@ def test_speed_control_shows_a_factor_set_with_percent_speed(session):
     assert view_panel(session, pacing=pacing).panel.speed.value == "max"
 
 
+def test_speed_controls_show_a_factor_changed_elsewhere(session):
+    pacing = Pacing({}, live_view=True)
+    first, second = view_panel(session, pacing=pacing).panel, view_panel(session, pacing=pacing).panel
+    pacing.set_factor(3.0, session.robot)  # %speed 3 after the views were shown
+    assert first.speed.value == second.speed.value == "3x"
+    assert session.robot.pace == pytest.approx(1 / 3)
+    second.speed.value = "0.5x"
+    assert first.speed.value == "0.5x" and session.robot.pace == 2.0
+
+
 def _trace_dots(view) -> int:
     """Dots a viewer opened now would draw."""
     return sum(len(c["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]) // 3
