@@ -12,28 +12,26 @@ with a hint; :func:`run_magic` adds the cell location.
 
 from __future__ import annotations
 
-import os
+import re
 import shlex
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
+from jointlang_kernel.pacing import ENV_VAR, Pacing, parse_speed
 
-__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "parse_speed", "lsmagic_text", "help_text", "queues_text"]
+__all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "lsmagic_text", "help_text", "queues_text"]
 
 
 class MagicHost(Protocol):
     """What a magic handler may use."""
 
     jl_session: Any                 # the JointLang Session (the kernel's `session` is the messaging one)
-    speed: float | None             # the %speed factor, None = full speed
+    pacing: Pacing                  # %speed, JOINTLANG_SPEED and the live view -> robot.pace
 
     def display(self, obj: Any) -> None: ...
     def write(self, text: str) -> None: ...
     def warn(self, text: str) -> None: ...
-    def view_shown(self) -> None: ...          # a live view is on screen: pace runs
-    def speed_changed(self, factor: float | None) -> None: ...   # the view's speed control moved
-    def apply_pacing(self) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -92,7 +90,6 @@ def _arm(host: MagicHost, args: str) -> None:
     if len(words) > 1:
         raise _usage_error("arm", "%arm takes one arm name or file path")
     arm = host.jl_session.load_arm(words[0])
-    host.apply_pacing()
     kinds = ", ".join(j.type for j in arm.joints)
     host.write(f"arm '{arm.name}' loaded: {len(arm.joints)} joints ({kinds}), at home\n")
 
@@ -103,8 +100,9 @@ def _view(host: MagicHost, args: str) -> None:
         raise _usage_error("view", "%view takes no arguments")
     from jointlang_kernel import viewer
 
-    host.display(viewer.view_panel(host.jl_session, speed=host.speed, on_speed=host.speed_changed))
-    host.view_shown()
+    session = host.jl_session
+    host.display(viewer.view_panel(session, pacing=host.pacing))
+    host.pacing.view_shown(session.robot)
 
 
 @magic("%dh", "Show the DH parameter editor for the current arm.")
@@ -127,40 +125,31 @@ def _pose(host: MagicHost, args: str) -> None:
     host.write("pose: " + "  ".join(f"{j.name}={v:g}" for j, v in zip(robot.arm.joints, values)) + "\n")
 
 
-@magic("%trace on|off", "Draw (on) or stop drawing (off) the path of the hand in the view and the recording.")
+@magic("%trace on|off|keep",
+       "Draw (on) or stop drawing (off) the path of the hand in the view and the recording; each run draws a "
+       "fresh trace, keep also keeps the dots of earlier runs.")
 def _trace(host: MagicHost, args: str) -> None:
     words = _words("trace", args)
-    if len(words) != 1 or words[0].lower() not in ("on", "off"):
-        raise _usage_error("trace", "%trace takes 'on' or 'off'")
-    host.jl_session.robot.set_trace(words[0].lower() == "on")
-
-
-def parse_speed(text: str) -> float | None:
-    """``'max'`` -> None (full speed); a positive number -> that factor."""
-    text = text.strip().lower()
-    if text == "max":
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        raise _usage_error("speed", f"%speed takes a positive number or 'max', not '{text}'") from None
-    if not value > 0 or value == float("inf"):
-        raise _usage_error("speed", f"%speed takes a positive number or 'max', not '{text}'")
-    return value
+    choice = words[0].lower() if len(words) == 1 else ""
+    if choice not in ("on", "off", "keep"):
+        raise _usage_error("trace", "%trace takes 'on', 'off' or 'keep'")
+    robot = host.jl_session.robot
+    robot.keep_traces = choice == "keep"
+    robot.set_trace(choice != "off")  # the views and panels hear of both settings
 
 
 @magic("%speed FACTOR|max", "Pace runs shown in a live view at FACTOR times real time, or as fast as possible (max).")
 def _speed(host: MagicHost, args: str) -> None:
     words = _words("speed", args)
+    pacing = host.pacing
     if not words:
-        host.write(f"speed: {'max' if host.speed is None else f'{host.speed:g}x'}\n")
+        host.write(f"speed: {pacing.label}\n")
         return
     if len(words) != 1:
         raise _usage_error("speed", "%speed takes one value")
-    host.speed = parse_speed(words[0])
-    host.apply_pacing()
-    if os.environ.get("JOINTLANG_SPEED", "").strip().lower() == "max" and host.speed is not None:
-        host.warn("warning: JOINTLANG_SPEED=max is set, so runs are not paced\n")
+    pacing.set_factor(parse_speed(words[0]), host.jl_session.robot)
+    if pacing.forced_max and pacing.factor is not None:
+        host.warn(f"warning: {ENV_VAR}=max is set, so runs are not paced\n")
 
 
 def _last_recording(host: MagicHost, what: str):
@@ -283,7 +272,6 @@ def _reset(host: MagicHost, args: str) -> None:
     if args.strip():
         raise _usage_error("reset", "%reset takes no arguments")
     host.jl_session.reset()
-    host.apply_pacing()
     host.write("session reset\n")
 
 
@@ -343,16 +331,15 @@ def _columns(names: list[str], width: int = 78) -> str:
 
 
 def run_magic(host: MagicHost, line: str, *, lineno: int = 1, col: int = 1, source: str | None = None) -> None:
-    """Run one magic line; errors carry the line's location in the cell."""
+    """Run one magic line; its errors point into the cell, with the caret under the argument at fault."""
     stripped = line.strip()
     parts = stripped[1:].split(None, 1)
     name, args = parts[0], (parts[1] if len(parts) > 1 else "")
-    span = Span(lineno, col, lineno, col + len(stripped))
     entry = MAGICS.get(name)
     if entry is None:
         raise JointLangError(
             f"unknown magic '%{name}'",
-            span,
+            Span(lineno, col, lineno, col + 1 + len(name)),
             hint="the magics are: " + ", ".join(f"%{m}" for m in MAGICS),
             source=source,
             filename="<cell>",
@@ -360,4 +347,28 @@ def run_magic(host: MagicHost, line: str, *, lineno: int = 1, col: int = 1, sour
     try:
         entry.handler(host, args)
     except JointLangError as err:
-        raise err.located(span, source, "<cell>") from None
+        raise _at_cell(err, stripped, name, args, lineno, col, source) from None
+
+
+QUOTES = "\"'"
+
+
+def _at_cell(err: JointLangError, stripped: str, name: str, args: str, lineno: int, col: int,
+             source: str | None) -> JointLangError:
+    """Place a magic's error in the cell: under the word the message quotes, else under all the
+    arguments, else under the magic's name.  A location elsewhere (an arm file) joins the message."""
+    args_col = col + len(stripped) - len(args)
+    span = Span(lineno, col, lineno, col + 1 + len(name))
+    if args:
+        span = Span(lineno, args_col, lineno, args_col + len(args))
+        for word in re.finditer(r"\S+", args):
+            if f"'{word.group().strip(QUOTES)}'" in err.message:
+                span = Span(lineno, args_col + word.start(), lineno, args_col + word.end())
+                break
+    elsewhere = err.filename not in (None, "<cell>") and err.filename.strip() not in args
+    if elsewhere:
+        where = err.filename + (f":{err.span.line}:{err.span.col}" if err.span is not None else "")
+        err.message = f"{where}: {err.message}"
+        err.args = (err.message,)
+    err.span, err.source, err.filename = span, source, "<cell>"
+    return err

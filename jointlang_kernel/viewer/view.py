@@ -3,14 +3,12 @@
 The same :class:`ArmView` drives the notebook widget and the headless stand-in
 used in tests; only the window's sink and the overlay differ.  It builds the
 scene when the arm changes, sends transforms only when the pose changes, streams
-live runs frame by frame (see :mod:`.stream`), draws the trace, and shows the
+live runs frame by frame (see :mod:`.stream`), draws the trace (a fresh one for each
+run unless ``robot.keep_traces``: ``%trace keep``), and shows the
 limit-switch message over the arm until the arm is moved back into its range.
 """
 
 from __future__ import annotations
-
-import meshcat
-import numpy as np
 
 from .scene import ArmScene, SceneOptions
 from .stream import FrameClock, StreamStats
@@ -23,18 +21,12 @@ from .window import MeshcatWindow, decode
 TRACE_FLUSH_INTERVAL = 0.25
 
 
-def in_range(arm, q) -> bool:
-    q = np.asarray(q, dtype=float)
-    return bool(np.all(q >= arm.lower()) and np.all(q <= arm.upper()))
-
-
 class ArmView:
     """A robot observer drawing the robot's arm through a :class:`MeshcatWindow`."""
 
     def __init__(self, robot, window: MeshcatWindow, *, axes: bool = False) -> None:
         self.robot = robot
         self.window = window
-        self.visualizer = meshcat.Visualizer(window=window)  # for scene additions with meshcat's API
         self.options = SceneOptions(axes=axes)
         self.scene = ArmScene(robot.arm, self.options)
         self.trace = TraceLayer(self.scene)
@@ -45,6 +37,8 @@ class ArmView:
         self._dots_sent = 0
         self._dots_time = 0.0
         self._running = False
+        self._trace_on = bool(getattr(robot, "trace", False))
+        self._clear_pending = False
         self.frame_listeners: list = []  # called with (q, t) for every frame of a live run
         self.rebuild()
 
@@ -93,6 +87,12 @@ class ArmView:
         for command in self.scene.pose_commands(q):
             self.window.send(command)
 
+    def _send_pending_clear(self) -> None:
+        if self._clear_pending:
+            self._clear_pending = False
+            for command in self.trace.clear_commands():
+                self.window.send(command)
+
     def _send_dots(self, rec, stop: int) -> None:
         start = self._dots_sent
         if stop <= start:
@@ -110,16 +110,21 @@ class ArmView:
 
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)
-        if self.overlay_text and in_range(robot.arm, robot.q):
+        if self.overlay_text and robot.in_range():
             self.set_overlay("")
 
     def trace_changed(self, robot) -> None:
-        if getattr(robot, "trace", False):
+        on = bool(getattr(robot, "trace", False))
+        if on and not self._trace_on and not getattr(robot, "keep_traces", False):
             self.clear_trace()
+        self._trace_on = on
 
     def run_started(self, robot) -> None:
         self._running = True
         self.set_overlay("")
+        # each run draws a fresh trace unless the student keeps earlier ones; the old dots go
+        # with the run's first frame, so the clearing costs no message of its own
+        self._clear_pending = self.trace.chunks > 0 and not getattr(robot, "keep_traces", False)
         self._clock = FrameClock(robot.arm.dt, getattr(robot, "pace", None))
         self._dots_sent = 0
         self.stats = StreamStats()
@@ -138,6 +143,7 @@ class ArmView:
         t = float(rec.t[k])
         if self._clock.due(t):
             with self.window.batch():
+                self._send_pending_clear()
                 self._send_pose(rec.pos[k])
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
                     self._dots_time = t
@@ -148,6 +154,7 @@ class ArmView:
     def run_ended(self, robot) -> None:
         rec = robot.recording
         with self.window.batch():
+            self._send_pending_clear()
             self._send_pose(robot.q)
             if rec is not None:
                 self._send_dots(rec, len(rec))
