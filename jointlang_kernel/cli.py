@@ -28,11 +28,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _make_runner(args: argparse.Namespace):
-    """The object that runs a program for `jointlang run` (anything with execute(source, filename))."""
-    return _RobotRunner(args)
-
-
 class _RobotRunner:
     """A Session on the chosen arm; after the run (even one a limit switch stopped) it writes
     --plot, --trace and --export-m, and saves each Plot() figure as PROGRAM-figN.png."""
@@ -57,9 +52,7 @@ class _RobotRunner:
             self._write_outputs()
 
     def _write_outputs(self) -> None:
-        from jointlang_kernel.robot import plots
-        from jointlang_kernel.robot.mfile import write_m
-
+        """Imports matplotlib only when a plot is asked for: a plain run starts in a fraction of the time."""
         rec = self.session.robot.recording
         wanted = [self.args.plot, self.args.trace, self.args.export_m]
         if rec is None:
@@ -67,11 +60,15 @@ class _RobotRunner:
                 print("jointlang: warning: the program never called StartTimer(), so there is no run to "
                       "plot or export", file=sys.stderr)
             return
+        if self.args.plot or self.args.trace:
+            from jointlang_kernel.robot import plots
         if self.args.plot:
             plots.joints_figure(rec).savefig(self.args.plot)
         if self.args.trace:
             plots.trace_figure(rec).savefig(self.args.trace)
         if self.args.export_m:
+            from jointlang_kernel.robot.mfile import write_m
+
             write_m(rec, self.args.export_m)
 
 
@@ -95,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
 
             Session().interpreter.check(source, args.program)  # knows the robot built-ins
         else:
-            _make_runner(args).execute(source, args.program)
+            _RobotRunner(args).execute(source, args.program)
     except JointLangError as err:
         sys.stdout.flush()
         if err.filename is None:

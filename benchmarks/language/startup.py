@@ -1,0 +1,124 @@
+"""Whole-process start-up, as a grader calls it: `jointlang run` beside CPython, side by side.
+
+Each row runs both commands as fresh processes, alternating them (so both see the same machine
+load), and reports the median wall time of each and their ratio.  The rows:
+
+* a trivial program (`int x = 1; printf(...)`) against ``python3 -c "import numpy"``;
+* recursive fib(32) against the same program in CPython (`fib32.py`);
+* a 5*10^6-iteration scalar loop against the same loop in CPython (`loop5e6.py`).
+
+Every pair prints the same result (checked).  Bytecode is written and used, as for an installed
+package (the first, untimed run writes it).  Prints a markdown table.
+
+    python benchmarks/language/startup.py [--runs N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+
+TRIVIAL = 'int x = 1;\nprintf("%d\\n", x);\n'
+
+FIB_JC = """int fib(int n) {
+    if (n < 2)
+        return n;
+    return fib(n - 1) + fib(n - 2);
+}
+
+void main() {
+    printf("%d\\n", fib(32));
+}
+"""
+FIB_PY = """def fib(n):
+    if n < 2:
+        return n
+    return fib(n - 1) + fib(n - 2)
+
+
+print("%d" % fib(32))
+"""
+LOOP_JC = """void main() {
+    double s = 0;
+    for (int i = 0; i < 5000000; i++) {
+        s = s + i * 0.5 - s / 1000.0;
+    }
+    printf("%.6f\\n", s);
+}
+"""
+LOOP_PY = """def main():
+    s = 0.0
+    for i in range(5000000):
+        s = s + i * 0.5 - s / 1000.0
+    print("%.6f" % s)
+
+
+main()
+"""
+
+
+def run_once(argv: list[str], env: dict[str, str]) -> tuple[float, str]:
+    t0 = time.perf_counter()
+    done = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
+    return time.perf_counter() - t0, done.stdout.strip()
+
+
+def side_by_side(ours: list[str], theirs: list[str], runs: int, env: dict[str, str], same_output: bool):
+    """(median seconds of ours, of theirs), the two run alternately."""
+    mine, peer = [], []
+    for k in range(runs):
+        pair = [(ours, mine), (theirs, peer)]
+        if k % 2:
+            pair.reverse()
+        outputs = []
+        for argv, times in pair:
+            seconds, out = run_once(argv, env)
+            times.append(seconds)
+            outputs.append(out)
+        if same_output and outputs[0] != outputs[1]:
+            raise SystemExit(f"outputs differ: {outputs}")
+    return statistics.median(mine), statistics.median(peer)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--runs", type=int, default=7)
+    args = ap.parse_args()
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)   # an installed package has its bytecode compiled
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
+    jointlang = [sys.executable, "-m", "jointlang_kernel.cli", "run"]
+    with tempfile.TemporaryDirectory() as tmp:
+        files = {}
+        for name, text in [("trivial.jc", TRIVIAL), ("fib32.jc", FIB_JC), ("fib32.py", FIB_PY),
+                           ("loop5e6.jc", LOOP_JC), ("loop5e6.py", LOOP_PY)]:
+            files[name] = Path(tmp, name)
+            files[name].write_text(text)
+        rows = [
+            ("trivial program", "`python3 -c \"import numpy\"`",
+             jointlang + [str(files["trivial.jc"])], [sys.executable, "-c", "import numpy"], False, 2.0),
+            ("recursive fib(32)", "`python3 fib32.py`",
+             jointlang + [str(files["fib32.jc"])], [sys.executable, str(files["fib32.py"])], True, 1.4),
+            ("scalar loop, 5*10^6 iterations", "`python3 loop5e6.py`",
+             jointlang + [str(files["loop5e6.jc"])], [sys.executable, str(files["loop5e6.py"])], True, 1.4),
+        ]
+        run_once(jointlang + [str(files["trivial.jc"])], env)      # writes the bytecode and the parser cache
+        print(f"Whole processes, median of {args.runs} alternating runs each:\n")
+        print("| program | `jointlang run` (s) | CPython peer | peer (s) | ratio | target |")
+        print("|---|---:|---|---:|---:|---:|")
+        for label, peer_label, ours, theirs, same, target in rows:
+            a, b = side_by_side(ours, theirs, args.runs, env, same)
+            print(f"| {label} | {a:.3f} | {peer_label} | {b:.3f} | {a / b:.2f}x | <= {target}x |")
+
+
+if __name__ == "__main__":
+    main()
