@@ -1,13 +1,12 @@
-"""The front end's machinery: spans built while lark parses, the lean LALR loop, error order."""
+"""The front end's machinery: spans built while lark parses, a builder method for every rule, error order."""
 
 import gc
 
 import pytest
-from lark.exceptions import UnexpectedInput
 
 from jointlang_kernel.errors import JointLangError
-from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang import parser as P
+from jointlang_kernel.lang.builder import Builder, missing_rules
 from jointlang_kernel.lang.interpreter import Interpreter
 from jointlang_kernel.lang.parser import completeness, parse
 
@@ -56,39 +55,14 @@ def test_completeness_of_a_reserved_word_used_as_a_name():
     assert completeness("int y = 2;") == ("complete", "")
 
 
-PROGRAMS = [
-    "", ";", "int x = 1;", "matrix A = [1 -2; 3 4]'; A[1,2] += 2^-1;", "x++; --y; !z;",
-    'void main() { printf("%d\\n", f(1, 2)); }', "for (;;) { break; }", "if (a) b; else { c = [ ]; }",
-    "x = 1 +", "x = ;", "int 3x;", "y = x &", "a = 'b';", "f(1,);", "x = (1", "double if = 2;",
-]
+def test_every_grammar_rule_that_makes_a_node_has_a_builder_method():
+    rules = P._lark().rules
+    assert missing_rules(Builder(), rules) == []
 
+    class WithoutBinop(Builder):
+        binop = None
 
-def dump(x):
-    if isinstance(x, N.Node):
-        return type(x).__name__, {k: dump(v) for k, v in vars(x).items()}
-    if isinstance(x, list):
-        return [dump(v) for v in x]
-    return x
-
-
-def outcome(run, src):
-    prep = P.prepare(src)
-    P._BUILDER._positions = P.Positions(src)
-    try:
-        return "ok", dump(run(prep.text))
-    except UnexpectedInput as exc:
-        token = getattr(exc, "token", None)
-        return (type(exc).__name__, exc.pos_in_stream, sorted(getattr(exc, "expected", None) or ()),
-                token and (token.type, str(token), token.start_pos, token.line, token.column))
-    finally:
-        P._BUILDER._positions = None
-
-
-@pytest.mark.parametrize("src", PROGRAMS)
-def test_the_lean_loop_gives_what_lark_gives(src):
-    lark = P._lark()
-    assert P._lean_setup(lark) is not None
-    assert outcome(lambda text: P._run_lark(lark, text), src) == outcome(lark.parse, src)
+    assert missing_rules(WithoutBinop(), rules) == ["binop"]
 
 
 def test_the_collector_is_back_on_after_compiling_even_after_an_error():

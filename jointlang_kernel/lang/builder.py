@@ -1,0 +1,255 @@
+"""Builds the syntax tree while lark parses: the transformer run inside the LALR parser.
+
+Each grammar rule is a method named after it (or a rule bound to its node class by the small
+factories below); lark calls it when it reduces that rule, so no parse tree is ever made.  The
+parser keeps every token (``keep_all_tokens``), so each callback sees its rule's first and last
+token and every node gets the Span of its text.  A callback returns ``(node, start, end)``: the node
+and the character offsets its rule covers, parentheses around it included; a parent's text runs
+from its first child's start to its last child's end.  A node's own span leaves the parentheses out
+(``(a + b)`` keeps the span of ``a + b``); its parent's span takes them in.
+
+(lark's ``propagate_positions`` fills in ``meta`` on Tree results only, and passes no meta to a
+transformer run inside the parser, so the spans come from the tokens.)
+"""
+
+from __future__ import annotations
+
+from lark import Token, Transformer
+
+from jointlang_kernel.errors import JointLangSyntaxError, Span
+from jointlang_kernel.lang import nodes as N
+from jointlang_kernel.lang.keywords import KEYWORDS
+from jointlang_kernel.lang.source import Positions, unescape
+from jointlang_kernel.lang.types import TYPE_NAMES
+
+
+def _prefix(cls, op: str, *flags):
+    """``OP operand`` -> cls(span, op, [*flags,] operand): unary minus, plus, not, ++x, --x."""
+    def build(self, children):
+        tok, (operand, _, e) = children
+        return cls(self._range(tok.start_pos, e), op, *flags, operand), tok.start_pos, e
+    return build
+
+
+def _postfix(cls, op: str, *flags):
+    """``operand OP`` -> cls(span, op, [*flags,] operand): x++ and x--."""
+    def build(self, children):
+        (operand, s, _), tok = children
+        return cls(self._range(s, tok.end_pos), op, *flags, operand), s, tok.end_pos
+    return build
+
+
+def _tokens_only(cls):
+    """A statement of keywords and punctuation only: ``break;``, ``continue;``, ``;``."""
+    def build(self, children):
+        s, e = children[0].start_pos, children[-1].end_pos
+        return cls(self._range(s, e)), s, e
+    return build
+
+
+class Builder(Transformer):
+    """One instance serves the process (lark keeps it in its parse table callbacks); the parser
+    gives it the Positions of the text being parsed, under a lock, with :meth:`parsing`.
+
+    A reserved word used as a name is remembered, not raised, so that a syntax error anywhere in the
+    source is reported first (the tree is only valid once lark has read all of it).
+    """
+
+    def __init__(self) -> None:
+        super().__init__(visit_tokens=False)
+        self._positions: Positions | None = None
+        self.keyword_error: JointLangSyntaxError | None = None
+
+    def parsing(self, positions: Positions | None) -> None:
+        """Start (or, with None, end) the build of one text's tree."""
+        self._positions = positions
+        self.keyword_error = None
+
+    def _range(self, start: int, end: int) -> Span:
+        return self._positions.span(start, end)
+
+    def _tok(self, tok: Token) -> Span:
+        return self._positions.span(tok.start_pos, tok.end_pos)
+
+    def _not_keyword(self, tok: Token) -> None:
+        if self.keyword_error is None and tok in KEYWORDS:
+            self.keyword_error = JointLangSyntaxError(
+                f"'{tok}' is a reserved word and cannot be used as a name", self._tok(tok), hint="choose another name")
+
+    # program structure
+    def start(self, children):
+        span = self._range(children[0][1], children[-1][2]) if children else Span(1, 1, 1, 1)
+        final = children.pop()[0].expr if children and type(children[-1][0]) is _Final else None
+        return N.Program(span, [c[0] for c in children], final)
+
+    def final_expr(self, children):
+        expr, s, e = children[0]
+        return _Final(expr), s, e
+
+    def funcdef(self, children):
+        tok, name = children[0], children[1]
+        self._not_keyword(name)
+        params = children[3] if len(children) == 6 else []
+        body, _, end = children[-1]
+        return (N.FuncDef(self._range(tok.start_pos, end), TYPE_NAMES[tok], str(name), self._tok(name), params, body),
+                tok.start_pos, end)
+
+    def params(self, children):
+        return children[::2]
+
+    def param(self, children):
+        tok, name = children
+        self._not_keyword(name)
+        return N.Param(self._range(tok.start_pos, name.end_pos), TYPE_NAMES[tok], str(name))
+
+    def type_(self, children):
+        return children[0]
+
+    def decl_stmt(self, children):
+        decl, semi = children
+        return decl[0], decl[1], semi.end_pos
+
+    def decl(self, children):
+        tok = children[0]
+        end = children[-1][2]
+        return (N.VarDecl(self._range(tok.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
+                          [c[0] for c in children[1::2]]), tok.start_pos, end)
+
+    def declarator(self, children):
+        name = children[0]
+        self._not_keyword(name)
+        if len(children) == 1:
+            return N.Declarator(self._tok(name), str(name), None), name.start_pos, name.end_pos
+        init, _, end = children[2]
+        return N.Declarator(self._tok(name), str(name), init), name.start_pos, end
+
+    def block(self, children):
+        lb, rb = children[0], children[-1]
+        return (N.Block(self._range(lb.start_pos, rb.end_pos), [c[0] for c in children[1:-1]]),
+                lb.start_pos, rb.end_pos)
+
+    def if_stmt(self, children):
+        tok = children[0]
+        then, _, end = children[4]
+        orelse = None
+        if len(children) > 5:
+            orelse, _, end = children[6]
+        return N.If(self._range(tok.start_pos, end), children[2][0], then, orelse), tok.start_pos, end
+
+    def while_stmt(self, children):
+        tok = children[0]
+        body, _, end = children[4]
+        return N.While(self._range(tok.start_pos, end), children[2][0], body), tok.start_pos, end
+
+    def for_stmt(self, children):
+        tok = children[0]
+        body, _, end = children[8]
+        return (N.For(self._range(tok.start_pos, end), children[2], children[4], children[6], body),
+                tok.start_pos, end)
+
+    def for_init(self, children):
+        if not children:
+            return None
+        c = children[0][0]
+        return c if type(c) is N.VarDecl else N.ExprStmt(c.span, c)
+
+    def for_cond(self, children):
+        return children[0][0] if children else None
+
+    for_step = for_cond
+
+    def return_stmt(self, children):
+        s, e = children[0].start_pos, children[-1].end_pos
+        return N.Return(self._range(s, e), children[1][0] if len(children) == 3 else None), s, e
+
+    def expr_stmt(self, children):
+        (expr, s, _), semi = children
+        return N.ExprStmt(self._range(s, semi.end_pos), expr), s, semi.end_pos
+
+    # expressions
+    def assign(self, children):
+        (target, s, _), op, (value, _, e) = children
+        return N.Assign(self._range(s, e), op, target, value), s, e
+
+    def assign_op(self, children):
+        return str(children[0])
+
+    def _op(self, children):
+        tok = children[0]
+        return str(tok), self._tok(tok)
+
+    or_op = and_op = eq_op = rel_op = add_op = mul_op = pow_op = _op
+
+    neg, pos, not_ = _prefix(N.Unary, "-"), _prefix(N.Unary, "+"), _prefix(N.Unary, "!")
+    preinc, predec = _prefix(N.IncDec, "++", True), _prefix(N.IncDec, "--", True)
+    postinc, postdec = _postfix(N.IncDec, "++", False), _postfix(N.IncDec, "--", False)
+    break_stmt, continue_stmt, empty_stmt = _tokens_only(N.Break), _tokens_only(N.Continue), _tokens_only(N.Empty)
+
+    def binop(self, children):
+        (left, s, _), (op, opspan), (right, _, e) = children
+        return N.Binary(self._range(s, e), op, left, right, opspan), s, e
+
+    def index(self, children):
+        (target, s, _), _, args, close = children
+        return N.Index(self._range(s, close.end_pos), target, args), s, close.end_pos
+
+    def transpose(self, children):
+        (operand, s, _), tok = children
+        return N.Transpose(self._range(s, tok.end_pos), operand), s, tok.end_pos
+
+    def number(self, children):
+        tok = children[0]
+        value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
+        return N.Num(self._tok(tok), value), tok.start_pos, tok.end_pos
+
+    def string(self, children):
+        tok = children[0]
+        return N.Str(self._tok(tok), unescape(tok[1:-1])), tok.start_pos, tok.end_pos
+
+    def name(self, children):
+        tok = children[0]
+        self._not_keyword(tok)
+        return N.Name(self._tok(tok), str(tok)), tok.start_pos, tok.end_pos
+
+    def call(self, children):
+        name, close = children[0], children[-1]
+        self._not_keyword(name)
+        args = children[2] if len(children) == 4 else []
+        return (N.Call(self._range(name.start_pos, close.end_pos), str(name), self._tok(name), args),
+                name.start_pos, close.end_pos)
+
+    def primary(self, children):
+        """( expr ): the inner node, with the parentheses in its extent."""
+        return children[1][0], children[0].start_pos, children[2].end_pos
+
+    def matrix(self, children):
+        lb, rb = children[0], children[-1]
+        return (N.MatrixLit(self._range(lb.start_pos, rb.end_pos), [r for r in children if type(r) is list]),
+                lb.start_pos, rb.end_pos)
+
+    def args(self, children):
+        return [c[0] for c in children[::2]]
+
+    row = args
+
+
+class _Final:
+    """A cell's last bare expression, on its way to the Program."""
+
+    __slots__ = ("expr",)
+
+    def __init__(self, expr: N.Expr) -> None:
+        self.expr = expr
+
+
+def missing_rules(builder: Builder, rules) -> list[str]:
+    """Grammar rules that would build a lark Tree because the builder has no method for them:
+    every rule that is not inlined (``_rule``, or a ``?rule`` alternative of one symbol) needs one."""
+    missing = set()
+    for rule in rules:
+        name = rule.alias or rule.origin.name
+        if name.startswith("_") or (rule.options.expand1 and len(rule.expansion) == 1 and not rule.alias):
+            continue
+        if not callable(getattr(builder, name, None)):
+            missing.add(name)
+    return sorted(missing)

@@ -1,0 +1,183 @@
+"""The student-facing syntax error: lark's UnexpectedInput turned into one clear sentence.
+
+The first problem wins, and the explainer looks for it in the order a student would: a bracket
+that closes the wrong opener; a character that is not JointLang (``#``, ``&``, ``'``...); a
+bracket never closed; a missing ';' at a line's end; C words JointLang does not have (``switch``,
+``do`` ...) and C arrays; then lark's "unexpected X; expected Y", with the expected tokens said in
+words ("an expression", "an operator") and the closers no open bracket could use left out.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from lark import Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from jointlang_kernel.errors import JointLangSyntaxError
+from jointlang_kernel.lang.keywords import C_ONLY_WORDS
+from jointlang_kernel.lang.source import IDENT, Positions, Prepared, prepare
+from jointlang_kernel.lang.types import TYPE_NAMES
+
+
+_WORDS = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string", "$END": "the end of the input"}
+_EXPR_START = {"NAME", "NUMBER", "STRING"}
+_OPERATORS = {"+", "-", "*", "/", "%", "^", "<", "<=", ">", ">=", "==", "!=", "&&", "||", "=", "+=", "-=", "*=", "/=", "%="}
+
+
+def _expected_words(expected: set[str], text_of) -> str:
+    names = set(expected)
+    words: list[str] = []
+    if _EXPR_START <= names:
+        names -= _EXPR_START
+        names -= {t for t in list(names) if text_of(t) in ("(", "[", "-", "+", "!", "++", "--")}
+        words.append("an expression")
+    operators = {t for t in names if text_of(t) in _OPERATORS}
+    if len(operators) > 3:
+        names -= operators
+        names -= {t for t in list(names) if text_of(t) in ("[", "'", "++", "--")}
+        words.append("an operator")
+    types = {t for t in names if text_of(t) in ("int", "double", "string", "matrix", "void")}
+    if len(types) == 5:
+        names -= types
+        words.append("a type")
+    texts = []
+    for t in sorted(names):
+        if t in _WORDS:
+            words.append(_WORDS[t])
+        else:
+            text = text_of(t)
+            texts.append(f"'{text}'" if text is not None else t.lower())
+    order = {"';'": 0, "')'": 1, "']'": 2, "'}'": 3, "','": 4}
+    texts.sort(key=lambda s: (order.get(s, 10), s))
+    words = texts[:6] + words if "';'" in texts or "')'" in texts else words + texts[:6]
+    if len(words) == 1:
+        return words[0]
+    return ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _describe(tok: Token) -> str:
+    if tok.type == "$END":
+        return "end of input"
+    if tok.type == "NAME":
+        return f"name '{tok}'"
+    if tok.type == "NUMBER":
+        return f"number {tok}"
+    if tok.type == "STRING":
+        return f"string {tok}"
+    return f"'{tok}'"
+
+
+def _previous_token_end(text: str, offset: int) -> int | None:
+    """Offset just after the last non-blank character before ``offset`` in the prepared text."""
+    j = offset - 1
+    while j >= 0 and text[j] in " \t\r\n\f\v":
+        j -= 1
+    return j + 1 if j >= 0 else None
+
+
+def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, filename: str,
+            terminals: Mapping[str, str]) -> JointLangSyntaxError:
+    """The JointLangSyntaxError for lark's ``exc`` on ``source``; ``terminals`` maps each terminal
+    of the grammar that is a fixed string (``SEMICOLON`` ...) to its text."""
+    text_of = terminals.get
+
+    def err(message, start, end=None, hint=None):
+        return JointLangSyntaxError(message, pos.span(start, end), hint=hint, source=source, filename=filename)
+
+    at = getattr(exc, "pos_in_stream", None)
+    if isinstance(exc, UnexpectedToken) and exc.token.type == "$END":
+        at = len(source)
+    if at is None:
+        at = len(source)
+    if prep.mismatch is not None and prep.mismatch[0] <= at:
+        off, closer, opener, opener_off = prep.mismatch
+        if opener is None:
+            return err(f"'{closer}' has no matching opening '{ {')': '(', ']': '[', '}': '{'}[closer]}'", off,
+                       hint="remove it, or add the opening bracket it closes")
+        want = {"(": ")", "[": "]", "{": "}"}[opener]
+        ol, oc = pos.line_col(opener_off)
+        return err(f"'{closer}' does not match the '{opener}' opened at line {ol}, column {oc}", off,
+                   hint=f"close the '{opener}' with '{want}' first")
+
+    if isinstance(exc, UnexpectedCharacters):
+        ch = source[exc.pos_in_stream] if exc.pos_in_stream < len(source) else ""
+        hint = {
+            "#": "JointLang has no preprocessor; remove '#include' and '#define' lines",
+            "&": "the logical 'and' is '&&' (JointLang has no pointers or bitwise operators)",
+            "|": "the logical 'or' is '||'",
+            "'": "strings use double quotes: \"text\"",
+        }.get(ch)
+        return err(f"unexpected character '{ch}'", exc.pos_in_stream, hint=hint)
+
+    if isinstance(exc, UnexpectedEOF):
+        expected = set(exc.expected)
+        tok = Token("$END", "")
+        at = len(source)
+    else:
+        expected = set(exc.expected)
+        tok = exc.token
+
+    if tok.type == "$END" and prep.open:
+        ch, off = prep.open[-1]
+        want = {"(": ")", "[": "]", "{": "}"}[ch]
+        what = {"{": "block", "(": "parenthesis", "[": "bracket"}[ch]
+        return err(f"this '{ch}' is never closed", off, hint=f"add '{want}' to close the {what}")
+
+    start = len(source) if tok.type == "$END" else tok.start_pos
+    semi = any(text_of(t) == ";" for t in expected)
+    prev_end = _previous_token_end(prep.text, start)
+    if semi and prev_end is not None:
+        prev_line = pos.line_col(prev_end - 1)[0]
+        tok_line = pos.line_col(start)[0] if start < len(source) else prev_line + 1
+        if tok_line > prev_line or tok.type == "$END" or str(tok) == "}":
+            return err("missing ';' at the end of the statement", prev_end)
+
+    if tok.type != "$END" and any(text_of(t) == ")" for t in expected) and str(tok) in (";", "{", "}"):
+        opens = [off for ch, off in prep.open if ch == "(" and off < start]
+        if opens:
+            ol, oc = pos.line_col(opens[-1])
+            return err(f"missing ')' to close the '(' at line {ol}, column {oc}", start, start + 1)
+
+    if str(tok) == "else" and tok.type != "STRING":
+        return err("'else' without a matching 'if'", start, start + 4,
+                   hint="an 'else' must directly follow the statement or block of an 'if'")
+
+    # the first word of the statement the error is in: 'switch (x) {', 'do {' ...
+    stmt_start = max(prep.text.rfind(ch, 0, start) for ch in ";{}") + 1
+    first = IDENT.match(prep.text[stmt_start:start].lstrip())
+    if first and first.group() in C_ONLY_WORDS:
+        off = stmt_start + (len(prep.text[stmt_start:start]) - len(prep.text[stmt_start:start].lstrip()))
+        return err(f"'{first.group()}' is not part of JointLang", off, off + len(first.group()),
+                   hint=C_ONLY_WORDS[first.group()])
+
+    if str(tok) == "[" and tok.type != "STRING" and first and first.group() in TYPE_NAMES:
+        return err("JointLang has no C arrays", start, start + 1,
+                   hint="use a matrix, e.g. 'matrix a = zeros(3, 1);' and index it as a[k]")
+
+    if tok.type == "NAME" and prev_end is not None:
+        word_start = prev_end
+        while word_start > 0 and (prep.text[word_start - 1].isalnum() or prep.text[word_start - 1] == "_"):
+            word_start -= 1
+        word = prep.text[word_start:prev_end]
+        if word == "else":
+            return err("'else' without a matching 'if'", word_start, prev_end,
+                       hint="an 'else' must directly follow the statement or block of an 'if'")
+        if word in C_ONLY_WORDS:
+            return err(f"'{word}' is not part of JointLang", word_start, prev_end, hint=C_ONLY_WORDS[word])
+    if tok.type == "NAME" and str(tok) in C_ONLY_WORDS:
+        return err(f"'{tok}' is not part of JointLang", tok.start_pos, tok.end_pos, hint=C_ONLY_WORDS[str(tok)])
+
+    end = start + max(1, len(str(tok))) if tok.type != "$END" else None
+    # LALR merges states, so closers can be listed that no bracket open here could use
+    inner = prepare(source[:start]).open
+    innermost = inner[-1][0] if inner else None
+    drop = {")": innermost != "(", "]": innermost != "[", ",": innermost not in ("(", "[")}
+    expected = {t for t in expected if not drop.get(text_of(t) or "", False)} or expected
+    message = f"unexpected {_describe(tok)}; expected {_expected_words(expected, text_of)}"
+    hint = None
+    if str(tok) == "else":
+        hint = "an 'else' must follow the statement or block of an 'if'"
+    elif str(tok) == "=" and any(text_of(t) == "==" for t in expected):
+        hint = "to compare, write '=='"
+    return err(message, start, end, hint=hint)
