@@ -23,6 +23,10 @@ from jointlang_kernel.lang.source import Positions, unescape
 from jointlang_kernel.lang.types import TYPE_NAMES
 
 
+_PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, "<=": 4, ">": 4, ">=": 4,
+               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
+
+
 def _prefix(cls, op: str, *flags):
     """``OP operand`` -> cls(span, op, [*flags,] operand): unary minus, plus, not, ++x, --x."""
     def build(self, children):
@@ -178,12 +182,32 @@ class Builder(Transformer):
         tok = children[0]
         return str(tok), self._tok(tok)
 
-    or_op = and_op = eq_op = rel_op = add_op = mul_op = pow_op = _op
+    binary_op = pow_op = _op
 
     neg, pos, not_ = _prefix(N.Unary, "-"), _prefix(N.Unary, "+"), _prefix(N.Unary, "!")
     preinc, predec = _prefix(N.IncDec, "++", True), _prefix(N.IncDec, "--", True)
     postinc, postdec = _postfix(N.IncDec, "++", False), _postfix(N.IncDec, "--", False)
     break_stmt, continue_stmt, empty_stmt = _tokens_only(N.Break), _tokens_only(N.Continue), _tokens_only(N.Empty)
+
+    def binop_chain(self, children):
+        """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative."""
+        operands, ops = children[0::2], children[1::2]
+        out, pending = [operands[0]], []
+
+        def combine():
+            op, opspan = pending.pop()
+            right, _, e = out.pop()
+            left, s, _ = out.pop()
+            out.append((N.Binary(self._range(s, e), op, left, right, opspan), s, e))
+
+        for (op, opspan), operand in zip(ops, operands[1:]):
+            while pending and _PRECEDENCE[pending[-1][0]] >= _PRECEDENCE[op]:
+                combine()
+            pending.append((op, opspan))
+            out.append(operand)
+        while pending:
+            combine()
+        return out[0]
 
     def binop(self, children):
         (left, s, _), (op, opspan), (right, _, e) = children
