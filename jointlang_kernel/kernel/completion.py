@@ -64,13 +64,11 @@ def _magic_argument(name: str, before: str, session: Any, workdir: Path) -> list
 
 
 def _identifiers(session: Any) -> list[tuple[str, str]]:
-    from jointlang_kernel.kernel.inspection import SPECIAL_FORM_DOCS, all_builtins
+    from jointlang_kernel.kernel.inspection import all_builtins
 
     found: dict[str, str] = {}
     for word in KEYWORDS:
         found[word] = "keyword"
-    for name in SPECIAL_FORM_DOCS:
-        found[name] = "function"
     for name in all_builtins(session):
         found[name] = "function"
     from jointlang_kernel.lang.builtins import CONSTANTS

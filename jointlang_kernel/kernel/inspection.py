@@ -9,9 +9,9 @@ built-ins include the robot interface), so what is shown is what the cell can ca
 from __future__ import annotations
 
 import re
-from typing import Any
+from typing import Any, Mapping
 
-__all__ = ["all_builtins", "describe", "name_at", "inspect_reply", "KEYWORD_DOCS", "SPECIAL_FORM_DOCS"]
+__all__ = ["all_builtins", "describe", "name_at", "inspect_reply", "KEYWORD_DOCS"]
 
 KEYWORD_DOCS = {
     "int": "int: the integer type, e.g. 'int n = 3;'.",
@@ -28,20 +28,11 @@ KEYWORD_DOCS = {
     "return": "return value;: leave the function, giving its result.",
 }
 
-SPECIAL_FORM_DOCS = {
-    "printf": ("void printf(string format, ...)",
-               "Print the values formatted by the C format string (%d, %f, %g, %s, %e, \\n ...) to the cell's output."),
-    "disp": ("void disp(value)",
-             "Print a value on its own line, matrices as a MATLAB-style table."),
-    "assert": ("void assert(int condition)",
-               "Stop with an error if the condition is zero; use it to check your assumptions."),
-}
-
 _IDENT = re.compile(r"[A-Za-z_]\w*")
 
 
 def all_builtins(session: Any) -> dict[str, Any]:
-    """The built-ins a cell can call in this session, by name."""
+    """The built-ins a cell can call in this session, by name (printf, disp and assert included)."""
     builtins = getattr(getattr(session, "interpreter", None), "builtins", None)
     if builtins is None:
         from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
@@ -50,19 +41,14 @@ def all_builtins(session: Any) -> dict[str, Any]:
     return dict(builtins)
 
 
-def _signature(builtin: Any) -> str:
-    from jointlang_kernel.lang.builtins import signature
+def describe(name: str, session: Any, magics: Mapping[str, Any]) -> str | None:
+    """Plain text about ``name`` (no leading ``%`` needed for magics), or None.
 
-    return signature(builtin)
-
-
-def describe(name: str, session: Any) -> str | None:
-    """Plain text about ``name`` (no leading ``%`` needed for magics), or None."""
-    from jointlang_kernel.kernel.magics import MAGICS
-
+    ``magics`` is the magic table (kernel/magics.py's MAGICS, whose %help calls this), passed in
+    so that this module does not import the magics back."""
     bare = name.lstrip("%")
     if name.startswith("%"):
-        entry = MAGICS.get(bare)
+        entry = magics.get(bare)
         return f"{entry.usage}\n\n{entry.doc}" if entry else None
     interpreter = getattr(session, "interpreter", None)
     if interpreter is not None:
@@ -71,14 +57,11 @@ def describe(name: str, session: Any) -> str | None:
                 return f"{fn.signature}\n\nA function defined in this notebook."
     builtin = all_builtins(session).get(name)
     if builtin is not None:
-        return f"{_signature(builtin)}\n\n{builtin.doc}"
-    from jointlang_kernel.lang.builtins import CONSTANT_DOCS, CONSTANTS
+        return f"{builtin.signature}\n\n{builtin.doc}"
+    from jointlang_kernel.lang.builtins import CONSTANTS
 
     if name in CONSTANTS:
-        return f"{CONSTANTS[name][0]} {name}\n\n{CONSTANT_DOCS.get(name, 'A built-in constant.')}"
-    if name in SPECIAL_FORM_DOCS:
-        sig, doc = SPECIAL_FORM_DOCS[name]
-        return f"{sig}\n\n{doc}"
+        return f"{CONSTANTS[name].type} {name}\n\n{CONSTANTS[name].doc}"
     if interpreter is not None:
         for var in interpreter.variables():
             if var.name == name:
@@ -87,7 +70,7 @@ def describe(name: str, session: Any) -> str | None:
                 return f"{var.type} {var.name} =\n{format_value(var.value, var.type)}"
     if name in KEYWORD_DOCS:
         return KEYWORD_DOCS[name]
-    entry = MAGICS.get(bare)
+    entry = magics.get(bare)
     if entry is not None:
         return f"{entry.usage}\n\n{entry.doc}"
     return None
@@ -124,10 +107,10 @@ def name_at(code: str, cursor_pos: int) -> str | None:
     return None
 
 
-def inspect_reply(code: str, cursor_pos: int, session: Any) -> dict:
+def inspect_reply(code: str, cursor_pos: int, session: Any, magics: Mapping[str, Any]) -> dict:
     """The content of an ``inspect_reply``."""
     name = name_at(code, cursor_pos)
-    text = describe(name, session) if name else None
+    text = describe(name, session, magics) if name else None
     if text is None:
         return {"status": "ok", "found": False, "data": {}, "metadata": {}}
     return {"status": "ok", "found": True, "data": {"text/plain": text}, "metadata": {}}

@@ -35,7 +35,7 @@ from ipykernel.ipkernel import IPythonKernel
 from jointlang_kernel import __version__
 from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.kernel.cells import code_only, split_cell
-from jointlang_kernel.kernel.magics import parse_speed, run_magic
+from jointlang_kernel.kernel.magics import MAGICS, parse_speed, run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
 from jointlang_kernel.kernel.tracebacks import colour_traceback
 
@@ -351,7 +351,7 @@ class JointLangKernel(IPythonKernel):
 
         cursor_pos = len(code) if cursor_pos is None else cursor_pos
         try:
-            return inspect_reply(code, cursor_pos, self._session_or_none())
+            return inspect_reply(code, cursor_pos, self._session_or_none(), MAGICS)
         except Exception:
             self.log.error("inspection failed", exc_info=True)
             return {"status": "ok", "found": False, "data": {}, "metadata": {}}

@@ -284,7 +284,7 @@ def help_text(session: Any, name: str | None) -> str:
             + "\n\nBuilt-in functions (%help NAME for one; Shift-Tab in a cell):\n"
             + _columns(builtins)
         )
-    text = inspection.describe(name, session)
+    text = inspection.describe(name, session, MAGICS)
     if text is None:
         raise JointLangError(
             f"'{name}' is not a built-in, magic, function or keyword",

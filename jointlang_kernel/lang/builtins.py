@@ -3,7 +3,8 @@
 Other parts add their own (the robot's PushJointPoly, StartTimer, ...) through
 ``Interpreter(builtins=...)``; the checker treats them exactly like these.  printf, disp and
 assert are special forms the checker handles itself (printf is variadic, disp takes any type);
-their entries here carry the documentation.
+their entries here carry the signature and the documentation.  To add a built-in, add one
+``_fn(...)`` line to the table below: name, parameters, return type, doc and function.
 """
 
 from __future__ import annotations
@@ -25,37 +26,57 @@ I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 @dataclass(frozen=True)
 class Param:
     name: str
-    type: Type
+    type: Type | None          # None: any type (disp's value)
+
+
+def format_signature(returns: Type, name: str, params, required: int | None = None, variadic: bool = False) -> str:
+    """The C-style prototype of a built-in or a user function, e.g. ``double atan2(double y, double x)``;
+    optional parameters (from index ``required`` on) in brackets.  Every signature shown is made here."""
+    parts = []
+    for k, p in enumerate(params):
+        text = p.name if p.type is None else f"{p.type} {p.name}"
+        parts.append(f"[{text}]" if required is not None and k >= required else text)
+    if variadic:
+        parts.append("...")
+    return f"{returns} {name}({', '.join(parts)})"
 
 
 @dataclass(frozen=True)
 class Builtin:
+    """A built-in function, declared once: the checker, the compiler, completion, Shift-Tab and %help
+    all read this.  A special form (printf, disp, assert) is checked and compiled by hand; its
+    entry carries the signature and doc."""
+
     name: str
     params: tuple[Param, ...]
     returns: Type
     doc: str
-    func: Callable[..., object]
+    func: Callable[..., object] | None
     required: int | None = None
+    variadic: bool = False
 
     @property
     def min_args(self) -> int:
         return len(self.params) if self.required is None else self.required
 
-
-SPECIAL_FORMS = frozenset({"printf", "disp", "assert"})
+    @property
+    def signature(self) -> str:
+        return format_signature(self.returns, self.name, self.params, self.required, self.variadic)
 
 
 def signature(b: Builtin) -> str:
     """The C-style prototype, e.g. ``double atan2(double y, double x)``."""
-    if b.name == "printf":
-        return "void printf(string format, ...)"
-    if b.name == "disp":
-        return "void disp(value)"
-    parts = []
-    for k, p in enumerate(b.params):
-        text = f"{p.type} {p.name}"
-        parts.append(f"[{text}]" if k >= b.min_args else text)
-    return f"{b.returns} {b.name}({', '.join(parts)})"
+    return b.signature
+
+
+@dataclass(frozen=True)
+class Constant:
+    """A named constant (``pi``): its type, value and doc, read by the checker, compiler and help."""
+
+    name: str
+    type: Type
+    value: float
+    doc: str
 
 
 # ---- implementations ---------------------------------------------------------------------
@@ -163,14 +184,14 @@ def _norm(a: np.ndarray) -> float:
     return float(np.linalg.norm(a, 2))
 
 
-def _fn(name: str, params: str, returns: Type, doc: str, func, required=None) -> Builtin:
+def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False) -> Builtin:
     ps = []
     for item in params.split(","):
         item = item.strip()
         if item:
-            t, n = item.split()
-            ps.append(Param(n, {"int": I, "double": D, "string": S, "matrix": M}[t]))
-    return Builtin(name, tuple(ps), returns, doc, func, required)
+            *t, n = item.split()
+            ps.append(Param(n, {"int": I, "double": D, "string": S, "matrix": M}[t[0]] if t else None))
+    return Builtin(name, tuple(ps), returns, doc, func, required, variadic)
 
 
 _RAD, _DEG = math.pi / 180.0, 180.0 / math.pi
@@ -225,15 +246,19 @@ _TABLE = [
     _fn("printf", "string format", V,
         "printf(format, ...) prints text, replacing each conversion in the format by the next value: "
         "%d or %i an int, %f %e %g a number, %s a string, %c a character code, %% a percent sign; "
-        "flags, width and precision work as in C (\"%8.3f\").", lambda *a: None),
-    _fn("disp", "double value", V,
-        "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", lambda v: None),
+        "flags, width and precision work as in C (\"%8.3f\").", None, variadic=True),
+    _fn("disp", "value", V,
+        "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", None),
     _fn("assert", "int condition, string message", V,
         "assert(condition, message) stops the program with the message if the condition is false "
-        "(0); instructors use it in check cells.", lambda c, m: None),
+        "(0); instructors use it in check cells.", None, required=1),
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
 
-CONSTANTS: dict[str, tuple[Type, float]] = {"pi": (D, math.pi)}
-CONSTANT_DOCS = {"pi": "The constant pi = 3.14159..., the ratio of a circle's circumference to its diameter."}
+# checked and compiled by hand (printf is variadic, disp takes any type, assert's message is optional)
+SPECIAL_FORMS = frozenset({"printf", "disp", "assert"})
+
+CONSTANTS: dict[str, Constant] = {c.name: c for c in [
+    Constant("pi", D, math.pi, "The constant pi = 3.14159..., the ratio of a circle's circumference to its diameter."),
+]}

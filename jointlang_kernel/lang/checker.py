@@ -14,7 +14,7 @@ from typing import Mapping
 
 from jointlang_kernel.errors import JointLangCompileError, Span
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin
+from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
 from jointlang_kernel.lang.keywords import KEYWORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
 from jointlang_kernel.lang.types import Type, article
@@ -37,6 +37,10 @@ class FuncSig:
     params: list[tuple[Type, str]]
     py: str
     line: int
+
+    @property
+    def signature(self) -> str:
+        return format_signature(self.returns, self.name, [Param(n, t) for t, n in self.params])
 
 
 @dataclass
@@ -86,7 +90,7 @@ def _numeric(t: Type) -> bool:
     return t in (I, D)
 
 
-class Checker:
+class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def __init__(self, env: Environment, builtins: Mapping[str, Builtin], source: str, filename: str,
                  *, cell: bool) -> None:
         self.env = env
@@ -97,6 +101,7 @@ class Checker:
         self.ctx: _Context = _Context(None)
         self.top = self.ctx
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
+        self._statement: N.Expr | None = None       # the expression of the statement being checked
 
     # ---- errors ----------------------------------------------------------------------------
     def error(self, message: str, span: Span, hint: str | None = None) -> JointLangCompileError:
@@ -266,46 +271,63 @@ class Checker:
         self.ctx.scopes.pop()
 
     def _stmt(self, s: N.Node) -> None:
-        if isinstance(s, N.ExprStmt):
-            self._expr(s.expr, allow_void=True)
-        elif isinstance(s, N.Block):
-            self._block(s)
-        elif isinstance(s, N.If):
-            self._cond(s.cond, "if")
-            self._sub(s.then)
-            if s.orelse is not None:
-                self._sub(s.orelse)
-        elif isinstance(s, N.While):
-            self._cond(s.cond, "while")
-            self.ctx.loops += 1
-            self._sub(s.body)
-            self.ctx.loops -= 1
-        elif isinstance(s, N.For):
-            self.ctx.scopes.append({})
-            if isinstance(s.init, N.VarDecl):
-                self._local_decl(s.init)
-            elif s.init is not None:
-                self._expr(s.init.expr, allow_void=True)
-            if s.cond is not None:
-                self._cond(s.cond, "for")
-            if s.step is not None:
-                self._expr(s.step, allow_void=True)
-            self.ctx.loops += 1
-            self._sub(s.body)
-            self.ctx.loops -= 1
-            self.ctx.scopes.pop()
-        elif isinstance(s, N.Break) or isinstance(s, N.Continue):
-            if self.ctx.loops == 0:
-                word = "break" if isinstance(s, N.Break) else "continue"
-                raise self.error(f"'{word}' can only be used inside a loop", s.span)
-        elif isinstance(s, N.Return):
-            self._return(s)
-        elif isinstance(s, N.Empty):
-            pass
-        elif isinstance(s, N.VarDecl):
-            self._local_decl(s)
-        else:  # pragma: no cover - the parser builds nothing else
-            raise self.error("this statement is not supported", s.span)
+        self.visit(s)
+
+    def visit_ExprStmt(self, s: N.ExprStmt) -> None:
+        self._statement_expr(s.expr)
+
+    def visit_Block(self, s: N.Block) -> None:
+        self._block(s)
+
+    def visit_VarDecl(self, s: N.VarDecl) -> None:
+        self._local_decl(s)
+
+    def visit_If(self, s: N.If) -> None:
+        self._cond(s.cond, "if")
+        self._sub(s.then)
+        if s.orelse is not None:
+            self._sub(s.orelse)
+
+    def visit_While(self, s: N.While) -> None:
+        self._cond(s.cond, "while")
+        self._loop_body(s.body)
+
+    def visit_For(self, s: N.For) -> None:
+        self.ctx.scopes.append({})
+        if isinstance(s.init, N.VarDecl):
+            self._local_decl(s.init)
+        elif s.init is not None:
+            self._statement_expr(s.init.expr)
+        if s.cond is not None:
+            self._cond(s.cond, "for")
+        if s.step is not None:
+            self._statement_expr(s.step)
+        self._loop_body(s.body)
+        self.ctx.scopes.pop()
+
+    def _loop_body(self, body: N.Node) -> None:
+        self.ctx.loops += 1
+        self._sub(body)
+        self.ctx.loops -= 1
+
+    def visit_Break(self, s: N.Break) -> None:
+        self._in_loop(s, "break")
+
+    def visit_Continue(self, s: N.Continue) -> None:
+        self._in_loop(s, "continue")
+
+    def _in_loop(self, s: N.Node, word: str) -> None:
+        if self.ctx.loops == 0:
+            raise self.error(f"'{word}' can only be used inside a loop", s.span)
+
+    def visit_Empty(self, s: N.Empty) -> None:
+        pass
+
+    def _statement_expr(self, e: N.Expr) -> None:
+        """An expression whose value is dropped (``x = 1;``, a for's init and step): the one place
+        an element assignment ``A[i] = x`` or ``A[i]++`` may stand."""
+        self._statement = e
+        self._expr(e, allow_void=True)
 
     def _sub(self, s: N.Node) -> None:
         """A statement that is the body of an if/while/for: a declaration gets its own scope."""
@@ -323,7 +345,7 @@ class Checker:
                     "to test a size, use rows(A) or cols(A)") if t is M else None
             raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span, hint=hint)
 
-    def _return(self, s: N.Return) -> None:
+    def visit_Return(self, s: N.Return) -> None:
         f = self.ctx.func
         if f is None:
             raise self.error("'return' can only be used inside a function", s.span)
@@ -398,65 +420,64 @@ class Checker:
             self.ctx.assigned_globals.add(v.py)
 
     def _expr(self, e: N.Expr, allow_void: bool = False) -> Type:
-        t = self._expr_inner(e)
+        t = self.visit(e)
         e.ty = t
         if t is V and not allow_void:
             name = e.name if isinstance(e, N.Call) else "this"
             raise self.error(f"'{name}' returns nothing (void), so its result cannot be used", e.span)
         return t
 
-    def _expr_inner(self, e: N.Expr) -> Type:
-        if isinstance(e, N.Num):
-            return I if isinstance(e.value, int) else D
-        if isinstance(e, N.Str):
-            return S
-        if isinstance(e, N.Name):
-            v = self._lookup(e.name)
-            if v is not None:
-                e.py, e.scope = v.py, v.scope
-                return v.type
-            if e.name in CONSTANTS:
-                e.scope = "const"
-                return CONSTANTS[e.name][0]
-            if e.name in self.env.functions or e.name in self.builtins or e.name in SPECIAL_FORMS:
-                raise self.error(f"'{e.name}' is a function; call it with parentheses, e.g. {e.name}(...)", e.span)
-            raise self._undeclared(e.name, e.span)
-        if isinstance(e, N.MatrixLit):
-            for r in e.rows:
-                for x in r:
-                    t = self._expr(x)
-                    if t is S:
-                        raise self.error("a matrix holds numbers; a string cannot be an element", x.span)
-            return M
-        if isinstance(e, N.Unary):
-            t = self._expr(e.operand)
-            if e.op == "!":
-                if not _numeric(t):
-                    raise self.error(f"'!' needs a number, not {article(t)}", e.span,
-                                     hint="a matrix is not true or false; test its elements or its size" if t is M else None)
-                return I
-            if t is S:
-                raise self.error(f"unary '{e.op}' cannot be used with a string", e.span)
-            return t
-        if isinstance(e, N.Binary):
-            return self._binary(e)
-        if isinstance(e, N.Transpose):
-            t = self._expr(e.operand)
-            if t is S:
-                raise self.error("a string cannot be transposed", e.span, hint="the ' operator transposes a matrix; strings use double quotes")
-            return t
-        if isinstance(e, N.Index):
-            return self._index(e)
-        if isinstance(e, N.Call):
-            return self._call(e)
-        if isinstance(e, N.Assign):
-            return self._assign(e)
-        if isinstance(e, N.IncDec):
-            t = self._target(e.target)
+    def visit_Num(self, e: N.Num) -> Type:
+        return I if isinstance(e.value, int) else D
+
+    def visit_Str(self, e: N.Str) -> Type:
+        return S
+
+    def visit_Name(self, e: N.Name) -> Type:
+        v = self._lookup(e.name)
+        if v is not None:
+            e.py, e.scope = v.py, v.scope
+            return v.type
+        if e.name in CONSTANTS:
+            e.scope = "const"
+            return CONSTANTS[e.name].type
+        if e.name in self.env.functions or e.name in self.builtins or e.name in SPECIAL_FORMS:
+            raise self.error(f"'{e.name}' is a function; call it with parentheses, e.g. {e.name}(...)", e.span)
+        raise self._undeclared(e.name, e.span)
+
+    def visit_MatrixLit(self, e: N.MatrixLit) -> Type:
+        for r in e.rows:
+            for x in r:
+                t = self._expr(x)
+                if t is S:
+                    raise self.error("a matrix holds numbers; a string cannot be an element", x.span)
+        return M
+
+    def visit_Unary(self, e: N.Unary) -> Type:
+        t = self._expr(e.operand)
+        if e.op == "!":
             if not _numeric(t):
-                raise self.error(f"'{e.op}' needs an int or a double, not {article(t)}", e.span)
-            return t
-        raise self.error("this expression is not supported", e.span)  # pragma: no cover
+                raise self.error(f"'!' needs a number, not {article(t)}", e.span,
+                                 hint="a matrix is not true or false; test its elements or its size" if t is M else None)
+            return I
+        if t is S:
+            raise self.error(f"unary '{e.op}' cannot be used with a string", e.span)
+        return t
+
+    def visit_Transpose(self, e: N.Transpose) -> Type:
+        t = self._expr(e.operand)
+        if t is S:
+            raise self.error("a string cannot be transposed", e.span, hint="the ' operator transposes a matrix; strings use double quotes")
+        return t
+
+    def visit_IncDec(self, e: N.IncDec) -> Type:
+        t = self._target(e.target)
+        if not _numeric(t):
+            raise self.error(f"'{e.op}' needs an int or a double, not {article(t)}", e.span)
+        if isinstance(e.target, N.Index) and e is not self._statement:
+            raise self.error(f"'{e.op}' on a matrix element cannot be used inside an expression", e.span,
+                             hint="write it as a statement of its own: A[i,j]++;")
+        return t
 
     def _target(self, target: N.Expr, as_type: Type | None = None) -> Type:
         """An assignable place: a variable or an element of a matrix variable."""
@@ -467,11 +488,11 @@ class Checker:
         if isinstance(target, N.Index) and isinstance(target.target, N.Name):
             v = self._var(target.target)
             self._note_assigned(v)
-            self._index(target)
+            self.visit_Index(target)
             return D
         raise self.error("only a variable or a matrix element A[i,j] can be assigned to", target.span)
 
-    def _assign(self, e: N.Assign) -> Type:
+    def visit_Assign(self, e: N.Assign) -> Type:
         vt = self._expr(e.value)
         t = self._target(e.target, vt)
         what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
@@ -480,15 +501,17 @@ class Checker:
                 raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span,
                                  hint="to place a block of values, build the matrix with [ ... ] instead" if vt is M else None)
             self._assignable(t, e.value, what)
-            return t
-        op = e.op[0]
-        fake = N.Binary(e.span, op, e.target, e.value, e.span)
-        rt = self._binary_types(fake, t, vt)
-        if not (rt is t or (_numeric(rt) and _numeric(t))):
-            raise self.error(f"'{e.op}' would make {what} {article(rt)}, but it is {article(t)}", e.span)
+        else:
+            fake = N.Binary(e.span, e.op[0], e.target, e.value, e.span)
+            e.op_ty = self._binary_types(fake, t, vt)
+            if not (e.op_ty is t or (_numeric(e.op_ty) and _numeric(t))):
+                raise self.error(f"'{e.op}' would make {what} {article(e.op_ty)}, but it is {article(t)}", e.span)
+        if isinstance(e.target, N.Index) and e is not self._statement:
+            raise self.error("an element assignment cannot be used inside an expression", e.span,
+                             hint="write it as a statement of its own: A[i,j] = x;")
         return t
 
-    def _index(self, e: N.Index) -> Type:
+    def visit_Index(self, e: N.Index) -> Type:
         t = self._expr(e.target)
         if t is not M:
             raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
@@ -500,9 +523,7 @@ class Checker:
                 raise self.error(f"an index must be a number, not {article(at)}", a.span)
         return D
 
-    _ARITH = {"+", "-", "*", "/", "%", "^"}
-
-    def _binary(self, e: N.Binary) -> Type:
+    def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)
         rt = self._expr(e.right)
         return self._binary_types(e, lt, rt)
@@ -564,7 +585,7 @@ class Checker:
             return None
         return self.source.split("\n")[first.line - 1][first.col - 1:last.end_col - 1]
 
-    def _call(self, e: N.Call) -> Type:
+    def visit_Call(self, e: N.Call) -> Type:
         name = e.name
         v = self._lookup(name)
         if v is not None:
@@ -594,13 +615,13 @@ class Checker:
             e.kind = "function"
             params = sig.params
             lo = hi = len(params)
-            returns = sig.returns
+            returns, signature = sig.returns, sig.signature
         elif name in self.builtins:
             b = self.builtins[name]
             e.kind = "builtin"
             params = [(p.type, p.name) for p in b.params]
             lo, hi = b.min_args, len(params)
-            returns = b.returns
+            returns, signature = b.returns, b.signature
         else:
             close = difflib.get_close_matches(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS),
                                               n=1, cutoff=0.6)
@@ -610,18 +631,13 @@ class Checker:
             want = f"{lo}" if lo == hi else f"{lo} to {hi}"
             arguments = "argument" if hi == 1 else "arguments"
             raise self.error(f"'{name}' takes {want} {arguments}, but {len(e.args)} were given", e.span,
-                             hint=f"'{name}' is {self._signature(name, params, returns, lo)}")
+                             hint=f"'{name}' is {signature}")
         for k, (a, (pt, pn)) in enumerate(zip(e.args, params), 1):
             at = self._expr(a)
             if not (at is pt or (_numeric(at) and _numeric(pt))):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
-                                 a.span, hint=f"'{name}' is {self._signature(name, params, returns, lo)}")
+                                 a.span, hint=f"'{name}' is {signature}")
         return returns
-
-    @staticmethod
-    def _signature(name, params, returns, lo) -> str:
-        ps = [f"{t} {n}" if k < lo else f"[{t} {n}]" for k, (t, n) in enumerate(params)]
-        return f"{returns} {name}({', '.join(ps)})"
 
     def _printf(self, e: N.Call) -> Type:
         e.kind = "printf"

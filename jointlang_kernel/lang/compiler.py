@@ -12,22 +12,21 @@ from __future__ import annotations
 
 import ast
 import dataclasses
-import math
 import re
 from typing import Mapping
 
-from jointlang_kernel.errors import JointLangCompileError, Span
+from jointlang_kernel.errors import Span
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin
+from jointlang_kernel.lang.builtins import CONSTANTS, STANDARD_BUILTINS, Builtin
 from jointlang_kernel.lang.checker import Unit
+from jointlang_kernel.lang.helpers import TOP, helper
 from jointlang_kernel.lang.types import Type
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
-TOP = "_rt_top"
 
 _CMP = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE, "==": ast.Eq, "!=": ast.NotEq}
 _ARITH = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}
-_MATRIX_OP = {"+": "_rt_madd", "-": "_rt_msub", "*": "_rt_mmul", "/": "_rt_mdiv", "^": "_rt_mpow"}
+_MATRIX_OP = {"+": "madd", "-": "msub", "*": "mmul", "/": "mdiv", "^": "mpow"}
 
 
 def _at(node, span: Span):
@@ -55,19 +54,20 @@ def _simple(e: N.Expr) -> bool:
     return isinstance(e, (N.Name, N.Num))
 
 
-class Compiler:
-    def __init__(self, unit: Unit, functions, builtins: Mapping[str, Builtin], source: str, filename: str) -> None:
+class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
+    """A ``visit_<Stmt>`` gives a list of Python statements, a ``visit_<Expr>`` one Python expression.
+
+    It reads the types the checker left on the nodes and raises nothing: every error a student
+    can make is the checker's.
+    """
+
+    def __init__(self, unit: Unit, functions, builtins: Mapping[str, Builtin]) -> None:
         self.unit = unit
         self.functions = functions           # JointLang name -> checker.FuncSig
         self._current_return = V
         self.builtins = builtins
-        self.source = source
-        self.filename = filename
         self.steps: list[list[ast.stmt] | None] = []    # for-loop steps, for 'continue'
         self.tmp = 0
-
-    def error(self, message: str, span: Span, hint: str | None = None) -> JointLangCompileError:
-        return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
 
     # ---- module ----------------------------------------------------------------------------
     def module(self) -> ast.Module:
@@ -79,10 +79,7 @@ class Compiler:
         if self.unit.top_locals_assigned:
             top_body.append(_at(ast.Global(sorted(self.unit.top_locals_assigned)), top_span))
         for s in self.unit.statements:
-            if isinstance(s, N.VarDecl):
-                top_body.extend(self._decl(s))
-            else:
-                top_body.extend(self._stmt(s))
+            top_body.extend(self.visit(s))
         final = self.unit.program.final
         if final is not None:
             top_body.append(_at(ast.Return(self._value(final)), final.span))
@@ -105,7 +102,7 @@ class Compiler:
         if f.globals_assigned:
             body.append(_at(ast.Global(sorted(f.globals_assigned)), f.span))
         for s in f.body.body:
-            body.extend(self._decl(s) if isinstance(s, N.VarDecl) else self._stmt(s))
+            body.extend(self.visit(s))
         if not body:
             body.append(_at(ast.Pass(), f.body.span))
         self._current_return = V
@@ -119,67 +116,64 @@ class Compiler:
             return _const(0.0, span)
         if t is S:
             return _const("", span)
-        return _call("_rt_empty", [], span)
+        return _call(helper("empty"), [], span)
 
-    def _decl(self, d: N.VarDecl) -> list[ast.stmt]:
+    def visit_VarDecl(self, d: N.VarDecl) -> list[ast.stmt]:
         out = []
         for item in d.items:
             value = self._convert(item.init, d.type) if item.init is not None else self._zero(d.type, item.span)
             out.append(_at(ast.Assign([_name(item.py, item.span, True)], value), item.span))
         return out
 
-    def _stmts(self, s: N.Node) -> list[ast.stmt]:
-        if isinstance(s, N.VarDecl):
-            return self._decl(s)
-        return self._stmt(s)
-
     def _body(self, s: N.Node) -> list[ast.stmt]:
-        out = self._stmts(s)
+        out = self.visit(s)
         return out or [_at(ast.Pass(), s.span)]
 
-    def _stmt(self, s: N.Node) -> list[ast.stmt]:
-        if isinstance(s, N.ExprStmt):
-            return self._expr_stmt(s.expr)
-        if isinstance(s, N.Block):
-            out = []
-            for x in s.body:
-                out.extend(self._stmts(x))
-            return out
-        if isinstance(s, N.If):
-            orelse = self._body(s.orelse) if s.orelse is not None else []
-            return [_at(ast.If(self._cond(s.cond), self._body(s.then), orelse), s.span)]
-        if isinstance(s, N.While):
-            self.steps.append(None)
-            body = self._body(s.body)
-            self.steps.pop()
-            return [_at(ast.While(self._cond(s.cond), body, []), s.span)]
-        if isinstance(s, N.For):
-            return self._for(s)
-        if isinstance(s, N.Break):
-            return [_at(ast.Break(), s.span)]
-        if isinstance(s, N.Continue):
-            step = self.steps[-1] if self.steps else None
-            return [*(step or []), _at(ast.Continue(), s.span)]
-        if isinstance(s, N.Return):
-            f_ret = self._current_return
-            value = self._convert(s.value, f_ret) if s.value is not None else None
-            return [_at(ast.Return(value), s.span)]
-        if isinstance(s, N.Empty):
-            return []
-        raise self.error("this statement is not supported", s.span)  # pragma: no cover
+    def visit_ExprStmt(self, s: N.ExprStmt) -> list[ast.stmt]:
+        return self._expr_stmt(s.expr)
 
-    def _for(self, s: N.For) -> list[ast.stmt]:
+    def visit_Block(self, s: N.Block) -> list[ast.stmt]:
+        out = []
+        for x in s.body:
+            out.extend(self.visit(x))
+        return out
+
+    def visit_If(self, s: N.If) -> list[ast.stmt]:
+        orelse = self._body(s.orelse) if s.orelse is not None else []
+        return [_at(ast.If(self._cond(s.cond), self._body(s.then), orelse), s.span)]
+
+    def visit_While(self, s: N.While) -> list[ast.stmt]:
+        self.steps.append(None)
+        body = self._body(s.body)
+        self.steps.pop()
+        return [_at(ast.While(self._cond(s.cond), body, []), s.span)]
+
+    def visit_Break(self, s: N.Break) -> list[ast.stmt]:
+        return [_at(ast.Break(), s.span)]
+
+    def visit_Continue(self, s: N.Continue) -> list[ast.stmt]:
+        step = self.steps[-1] if self.steps else None
+        return [*(step or []), _at(ast.Continue(), s.span)]
+
+    def visit_Return(self, s: N.Return) -> list[ast.stmt]:
+        value = self._convert(s.value, self._current_return) if s.value is not None else None
+        return [_at(ast.Return(value), s.span)]
+
+    def visit_Empty(self, s: N.Empty) -> list[ast.stmt]:
+        return []
+
+    def visit_For(self, s: N.For) -> list[ast.stmt]:
         fast = self._range_loop(s)
         if fast is not None:
             return fast
         out: list[ast.stmt] = []
         if isinstance(s.init, N.VarDecl):
-            out.extend(self._decl(s.init))
+            out.extend(self.visit_VarDecl(s.init))
         elif s.init is not None:
             out.extend(self._expr_stmt(s.init.expr))
         step = self._expr_stmt(s.step) if s.step is not None else []
         self.steps.append(step)
-        body = self._stmts(s.body)
+        body = self.visit(s.body)
         self.steps.pop()
         cond = self._cond(s.cond) if s.cond is not None else _const(True, s.span)
         out.append(_at(ast.While(cond, body + step or [_at(ast.Pass(), s.span)], []), s.span))
@@ -217,7 +211,7 @@ class Compiler:
             stop = _at(ast.BinOp(stop, ast.Add(), _const(1, bound.span)), bound.span)
         elif c.op == ">=":
             stop = _at(ast.BinOp(stop, ast.Sub(), _const(1, bound.span)), bound.span)
-        rng = _call("_rt_range", [self._value(d.init), stop, _const(delta, st.span)], s.span)
+        rng = _call(helper("range"), [self._value(d.init), stop, _const(delta, st.span)], s.span)
         self.steps.append(None)
         body = self._body(s.body)
         self.steps.pop()
@@ -229,8 +223,8 @@ class Compiler:
         if isinstance(e, N.IncDec):
             one = N.Num(e.span, 1)
             one.ty = I
-            return self._assign_stmt(N.Assign(e.span, "+=" if e.op == "++" else "-=", e.target, one, e.ty))
-        return [_at(ast.Expr(self._value(e, allow_void=True)), e.span)]
+            return self._assign_stmt(N.Assign(e.span, "+=" if e.op == "++" else "-=", e.target, one, e.ty, e.ty))
+        return [_at(ast.Expr(self._value(e)), e.span)]
 
     def _assign_stmt(self, e: N.Assign) -> list[ast.stmt]:
         t = e.target
@@ -248,8 +242,8 @@ class Compiler:
                 pre.append(_at(ast.Assign([_name(tmp, a.span, True)], self._value(a)), a.span))
                 idx.append(_name(tmp, a.span))
         arr = t.target
-        setter = "_rt_set1" if len(idx) == 1 else "_rt_set2"
-        getter = "_rt_get1" if len(idx) == 1 else "_rt_get2"
+        setter = helper("set1") if len(idx) == 1 else helper("set2")
+        getter = helper("get1") if len(idx) == 1 else helper("get2")
         if e.op == "=":
             value = self._value(e.value)
         else:
@@ -263,10 +257,8 @@ class Compiler:
         t = e.target
         if e.op == "=":
             return self._convert(e.value, t.ty)
-        op = e.op[0]
-        rt = _result_type(op, t.ty, e.value.ty)
-        value = self._arith(op, self._value(t), t.ty, self._value(e.value), e.value.ty, e.span)
-        return self._convert_py(value, rt, t.ty, e.span)
+        value = self._arith(e.op[0], self._value(t), t.ty, self._value(e.value), e.value.ty, e.span)
+        return self._convert_py(value, e.op_ty, t.ty, e.span)
 
     # ---- expressions -----------------------------------------------------------------------
     def _convert(self, e: N.Expr, target: Type) -> ast.expr:
@@ -277,9 +269,9 @@ class Compiler:
 
     def _convert_py(self, value: ast.expr, have: Type, want: Type, span: Span) -> ast.expr:
         if want is I and have is D:
-            return _call("_rt_to_int", [value], span)
+            return _call(helper("to_int"), [value], span)
         if want is D and have is I:
-            return _call("_rt_float", [value], span)
+            return _call(helper("float"), [value], span)
         return value
 
     def _cond(self, e: N.Expr) -> ast.expr:
@@ -299,86 +291,90 @@ class Compiler:
     def _as_int(self, cond: ast.expr, span: Span) -> ast.expr:
         return _at(ast.IfExp(cond, _const(1, span), _const(0, span)), span)
 
-    def _value(self, e: N.Expr, *, copy: bool = False, allow_void: bool = False) -> ast.expr:
+    def _value(self, e: N.Expr, *, copy: bool = False) -> ast.expr:
         """e as a Python value; copy=True copies a matrix variable (values are never shared)."""
-        if isinstance(e, N.Num):
-            return _const(e.value, e.span)
-        if isinstance(e, N.Str):
-            return _const(e.value, e.span)
-        if isinstance(e, N.Name):
-            if e.scope == "const":
-                return _const(math.pi, e.span)
+        if copy and type(e) is N.Name and e.ty is M:
             node = _name(e.py, e.span)
-            if copy and e.ty is M:
-                return _at(ast.Call(_at(ast.Attribute(node, "copy", ast.Load()), e.span), [], []), e.span)
-            return node
-        if isinstance(e, N.MatrixLit):
-            return self._matrix(e)
-        if isinstance(e, N.Unary):
-            if e.op == "!":
-                return self._as_int(_at(ast.UnaryOp(ast.Not(), self._cond(e.operand)), e.span), e.span)
-            operand = self._value(e.operand)
-            if e.op == "+":
-                return operand
-            if e.ty is M:
-                return _call("_rt_mneg", [operand], e.span)
-            if isinstance(operand, ast.Constant):
-                return _const(-operand.value, e.span)
-            return _at(ast.UnaryOp(ast.USub(), operand), e.span)
-        if isinstance(e, N.Binary):
-            if e.op in _CMP:
-                return self._as_int(self._compare(e), e.span)
-            if e.op in ("&&", "||"):
-                return self._as_int(self._cond(e), e.span)
-            inverse_of = _inverse_operand(e.left)
-            if e.op == "*" and inverse_of is not None and e.right.ty is M:
-                return _call("_rt_solve", [self._value(inverse_of), self._value(e.right)], e.span)
-            if e.op == "^" and e.ty is M and _is_minus_one(e.right):
-                return _call("_rt_inverse", [self._value(e.left)], e.span)
-            return self._arith(e.op, self._value(e.left), e.left.ty, self._value(e.right), e.right.ty, e.span,
-                               e.op_span)
-        if isinstance(e, N.Transpose):
-            operand = self._value(e.operand)
-            return _call("_rt_mtranspose", [operand], e.span) if e.ty is M else operand
-        if isinstance(e, N.Index):
-            getter = "_rt_get1" if len(e.args) == 1 else "_rt_get2"
-            return _call(getter, [self._value(e.target), *[self._value(a) for a in e.args]], e.span)
-        if isinstance(e, N.Call):
-            return self._call_expr(e)
-        if isinstance(e, N.Assign):
-            if not isinstance(e.target, N.Name):
-                raise self.error("an element assignment cannot be used inside an expression", e.span,
-                                 hint="write it as a statement of its own: A[i,j] = x;")
-            value = self._assigned_value(e)
-            return _at(ast.NamedExpr(_name(e.target.py, e.target.span, True), value), e.span)
-        if isinstance(e, N.IncDec):
-            if not isinstance(e.target, N.Name):
-                raise self.error(f"'{e.op}' on a matrix element cannot be used inside an expression", e.span,
-                                 hint="write it as a statement of its own: A[i,j]++;")
-            t = e.target
-            one = _const(1, e.span)
-            new = _at(ast.BinOp(_name(t.py, t.span), ast.Add() if e.op == "++" else ast.Sub(), one), e.span)
-            walrus = _at(ast.NamedExpr(_name(t.py, t.span, True), new), e.span)
-            if e.prefix:
-                return walrus
-            back = ast.Sub() if e.op == "++" else ast.Add()
-            return _at(ast.BinOp(walrus, back, _const(1, e.span)), e.span)
-        raise self.error("this expression is not supported", e.span)  # pragma: no cover
+            return _at(ast.Call(_at(ast.Attribute(node, "copy", ast.Load()), e.span), [], []), e.span)
+        return self.visit(e)
+
+    def visit_Num(self, e: N.Num) -> ast.expr:
+        return _const(e.value, e.span)
+
+    def visit_Str(self, e: N.Str) -> ast.expr:
+        return _const(e.value, e.span)
+
+    def visit_Name(self, e: N.Name) -> ast.expr:
+        if e.scope == "const":
+            return _const(CONSTANTS[e.name].value, e.span)
+        return _name(e.py, e.span)
+
+    def visit_MatrixLit(self, e: N.MatrixLit) -> ast.expr:
+        return self._matrix(e)
+
+    def visit_Unary(self, e: N.Unary) -> ast.expr:
+        if e.op == "!":
+            return self._as_int(_at(ast.UnaryOp(ast.Not(), self._cond(e.operand)), e.span), e.span)
+        operand = self._value(e.operand)
+        if e.op == "+":
+            return operand
+        if e.ty is M:
+            return _call(helper("mneg"), [operand], e.span)
+        if isinstance(operand, ast.Constant):
+            return _const(-operand.value, e.span)
+        return _at(ast.UnaryOp(ast.USub(), operand), e.span)
+
+    def visit_Binary(self, e: N.Binary) -> ast.expr:
+        if e.op in _CMP:
+            return self._as_int(self._compare(e), e.span)
+        if e.op in ("&&", "||"):
+            return self._as_int(self._cond(e), e.span)
+        inverse_of = _inverse_operand(e.left)
+        if e.op == "*" and inverse_of is not None and e.right.ty is M:
+            return _call(helper("solve"), [self._value(inverse_of), self._value(e.right)], e.span)
+        if e.op == "^" and e.ty is M and _is_minus_one(e.right):
+            return _call(helper("inverse"), [self._value(e.left)], e.span)
+        return self._arith(e.op, self._value(e.left), e.left.ty, self._value(e.right), e.right.ty, e.span,
+                           e.op_span)
+
+    def visit_Transpose(self, e: N.Transpose) -> ast.expr:
+        operand = self._value(e.operand)
+        return _call(helper("mtranspose"), [operand], e.span) if e.ty is M else operand
+
+    def visit_Index(self, e: N.Index) -> ast.expr:
+        getter = helper("get1") if len(e.args) == 1 else helper("get2")
+        return _call(getter, [self._value(e.target), *[self._value(a) for a in e.args]], e.span)
+
+    def visit_Assign(self, e: N.Assign) -> ast.expr:
+        """A name assignment used as a value (the checker allows no element assignment here)."""
+        value = self._assigned_value(e)
+        return _at(ast.NamedExpr(_name(e.target.py, e.target.span, True), value), e.span)
+
+    def visit_IncDec(self, e: N.IncDec) -> ast.expr:
+        """``++x`` / ``x++`` used as a value, on a name (the checker allows no element here)."""
+        t = e.target
+        one = _const(1, e.span)
+        new = _at(ast.BinOp(_name(t.py, t.span), ast.Add() if e.op == "++" else ast.Sub(), one), e.span)
+        walrus = _at(ast.NamedExpr(_name(t.py, t.span, True), new), e.span)
+        if e.prefix:
+            return walrus
+        back = ast.Sub() if e.op == "++" else ast.Add()
+        return _at(ast.BinOp(walrus, back, _const(1, e.span)), e.span)
 
     def _arith(self, op: str, left: ast.expr, lt: Type, right: ast.expr, rt: Type, span: Span,
                op_span: Span | None = None) -> ast.expr:
         if M in (lt, rt):
             if op == "^":
-                return _call("_rt_mpow", [left, right], span)
-            return _call(_MATRIX_OP[op], [left, right], span)
+                return _call(helper("mpow"), [left, right], span)
+            return _call(helper(_MATRIX_OP[op]), [left, right], span)
         if op == "^":
-            return _call("_rt_spow", [left, right], span)
+            return _call(helper("spow"), [left, right], span)
         if op == "%":
-            return _call("_rt_imod", [left, right], span)
+            return _call(helper("imod"), [left, right], span)
         if op == "/" and lt is I and rt is I:
-            return _call("_rt_idiv", [left, right], span)
+            return _call(helper("idiv"), [left, right], span)
         if op == "*" and lt is I and rt is I:
-            return _call("_rt_imul", [left, right], span)
+            return _call(helper("imul"), [left, right], span)
         return _at(ast.BinOp(left, _ARITH[op](), right), span)
 
     def _matrix(self, e: N.MatrixLit) -> ast.expr:
@@ -387,24 +383,24 @@ class Compiler:
         if scalar and rows:
             lists = [_at(ast.List([self._value(x) for x in r], ast.Load()), e.span) for r in rows]
             if len(lists) == 1:
-                return _call("_rt_row", [lists[0]], e.span)
-            return _call("_rt_matrix", [_at(ast.List(lists, ast.Load()), e.span)], e.span)
+                return _call(helper("row"), [lists[0]], e.span)
+            return _call(helper("matrix"), [_at(ast.List(lists, ast.Load()), e.span)], e.span)
         lists = [_at(ast.List([self._value(x) for x in r], ast.Load()), e.span) for r in rows]
-        return _call("_rt_concat", [_at(ast.List(lists, ast.Load()), e.span)], e.span)
+        return _call(helper("concat"), [_at(ast.List(lists, ast.Load()), e.span)], e.span)
 
-    def _call_expr(self, e: N.Call) -> ast.expr:
+    def visit_Call(self, e: N.Call) -> ast.expr:
         if e.kind == "printf":
             args = [self._value(a) for a in e.args]
-            text = _call("_rt_sprintf", args, e.span)
-            return _call("_rt_write", [text], e.span)
+            text = _call(helper("sprintf"), args, e.span)
+            return _call(helper("write"), [text], e.span)
         if e.kind == "disp":
             a = e.args[0]
-            return _call("_rt_disp", [self._value(a), _const(a.ty.value, a.span)], e.span)
+            return _call(helper("disp"), [self._value(a), _const(a.ty.value, a.span)], e.span)
         if e.kind == "assert":
             args = [self._value(e.args[0])]
             if len(e.args) > 1:
                 args.append(self._value(e.args[1]))
-            return _call("_rt_assert", args, e.span)
+            return _call(helper("assert"), args, e.span)
         if e.kind == "function":
             sig = self.functions[e.name]
             args = [self._convert(a, pt) for a, (pt, _) in zip(e.args, sig.params)]
@@ -415,11 +411,11 @@ class Compiler:
         if STANDARD_BUILTINS.get(e.name) is b:
             return call
         if b.returns is M:
-            return _call("_rt_as_matrix", [call], e.span)
+            return _call(helper("as_matrix"), [call], e.span)
         if b.returns is I:
-            return _call("_rt_to_int", [call], e.span)
+            return _call(helper("to_int"), [call], e.span)
         if b.returns is D:
-            return _call("_rt_float", [call], e.span)
+            return _call(helper("float"), [call], e.span)
         return call
 
 
@@ -433,14 +429,6 @@ def _inverse_operand(e: N.Expr) -> N.Expr | None:
     if isinstance(e, N.Binary) and e.op == "^" and e.left.ty is M and _is_minus_one(e.right):
         return e.left
     return None
-
-
-def _result_type(op: str, lt: Type, rt: Type) -> Type:
-    if M in (lt, rt):
-        return M
-    if op == "^":
-        return D
-    return I if lt is I and rt is I else D
 
 
 def _child_fields() -> dict[type, tuple[str, ...]]:
@@ -479,8 +467,7 @@ def _assigned_names(s: N.Node | None) -> set[str]:
     return out
 
 
-def compile_unit(unit: Unit, env_functions, builtins: Mapping[str, Builtin], source: str, filename: str,
-                 code_name: str):
-    """The code object that defines the unit's functions and its top-level function _rt_top."""
-    mod = Compiler(unit, env_functions, builtins, source, filename).module()
+def compile_unit(unit: Unit, env_functions, builtins: Mapping[str, Builtin], code_name: str):
+    """The code object that defines the unit's functions and its top-level function (helpers.TOP)."""
+    mod = Compiler(unit, env_functions, builtins).module()
     return compile(mod, code_name, "exec")

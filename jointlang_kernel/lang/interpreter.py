@@ -12,14 +12,13 @@ from typing import Callable, Mapping
 import numpy as np
 
 from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span
-from jointlang_kernel.lang import runtime as rt
-from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin, Param, signature
+from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
 from jointlang_kernel.lang.checker import Checker, Environment
-from jointlang_kernel.lang.compiler import TOP, compile_unit
+from jointlang_kernel.lang.compiler import compile_unit
 from jointlang_kernel.lang.display import format_value
+from jointlang_kernel.lang.helpers import TOP, helper_globals
 from jointlang_kernel.lang.limits import CURRENT, Limits
 from jointlang_kernel.lang.parser import parse
-from jointlang_kernel.lang.printf import sprintf
 from jointlang_kernel.lang.types import Type
 
 __all__ = ["ExecResult", "FunctionInfo", "Interpreter", "Limits", "Variable"]
@@ -54,11 +53,6 @@ _CODE_PREFIX = "<jointlang-unit-"
 _counter = itertools.count(1)
 
 
-def _assert(cond, message: str = "assertion failed") -> None:
-    if not cond:
-        raise JointLangRuntimeError(message)
-
-
 def _position(code, lasti: int) -> Span | None:
     """The JointLang span the compiler attached to the instruction at byte offset lasti."""
     for k, pos in enumerate(code.co_positions()):
@@ -86,16 +80,8 @@ class Interpreter:
         self._env = Environment()
         self._units: dict[str, tuple[str, str]] = {}
         g: dict[str, object] = {"__builtins__": {}}
-        helpers = {
-            "madd": rt.madd, "msub": rt.msub, "mmul": rt.mmul, "mdiv": rt.mdiv, "mpow": rt.mpow,
-            "mneg": rt.mneg, "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose, "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul,
-            "to_int": rt.to_int, "float": float, "range": range, "row": rt.row, "matrix": rt.matrix,
-            "concat": rt.concat, "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2,
-            "empty": lambda: np.zeros((0, 0)), "as_matrix": rt.as_matrix, "sprintf": sprintf,
-            "write": self._emit, "disp": self._disp, "assert": _assert,
-        }
-        g.update({"_rt_" + k: v for k, v in helpers.items()})
-        g.update({"jb_" + name: b.func for name, b in self.builtins.items()})
+        g.update(helper_globals({"write": self._emit, "disp": self._disp}))
+        g.update({"jb_" + name: b.func for name, b in self.builtins.items() if name not in SPECIAL_FORMS})
         self._globals = g
 
     def _emit(self, text: str) -> None:
@@ -117,13 +103,8 @@ class Interpreter:
         out = []
         for name, sig in sorted(self._env.functions.items()):
             params = tuple(Param(n, t) for t, n in sig.params)
-            text = f"{sig.returns} {name}({', '.join(f'{t} {n}' for t, n in sig.params)})"
-            out.append(FunctionInfo(name, params, sig.returns, text))
+            out.append(FunctionInfo(name, params, sig.returns, sig.signature))
         return out
-
-    def builtin_signature(self, name: str) -> str | None:
-        b = self.builtins.get(name)
-        return signature(b) if b else None
 
     # ---- compile and run -------------------------------------------------------------------
     def _compile(self, source: str, filename: str, cell: bool):
@@ -144,7 +125,7 @@ class Interpreter:
             env = self._env.copy()
             unit = Checker(env, self.builtins, source, filename, cell=cell).check(program)
             code_name = f"{_CODE_PREFIX}{next(_counter)}>"
-            code = compile_unit(unit, env.functions, self.builtins, source, filename, code_name)
+            code = compile_unit(unit, env.functions, self.builtins, code_name)
         except JointLangError:
             raise
         except RecursionError:

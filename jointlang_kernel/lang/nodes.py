@@ -1,7 +1,9 @@
 """The JointLang syntax tree: plain dataclasses, each with the Span of its source text.
 
 The checker fills in ``ty`` (the static type) on expressions and the Python-level name
-(``py``) on names, so the compiler only translates.
+(``py``) on names, so the compiler only translates.  :class:`NodeVisitor` is how the checker and
+the compiler walk the tree: one ``visit_<Node>`` method per node type, checked when the class is
+made.
 """
 
 from __future__ import annotations
@@ -94,6 +96,7 @@ class Assign(Expr):
     target: Expr                   # Name or Index
     value: Expr
     ty: Type | None = None
+    op_ty: Type | None = None      # for "+=" ...: the type of ``target OP value`` (the checker's)
 
 
 @dataclass(eq=False)
@@ -198,3 +201,43 @@ class FuncDef(Node):
 class Program(Node):
     items: list[Node]              # FuncDef, VarDecl (global) and statements, in source order
     final: Expr | None = None      # a last bare expression without ';' (cells only)
+
+
+# ---- walking the tree --------------------------------------------------------------------
+
+def _leaves(base: type) -> list[type]:
+    """The node types under ``base`` that the parser makes (the classes without subclasses)."""
+    out, todo = [], [base]
+    while todo:
+        cls = todo.pop()
+        subs = cls.__subclasses__()
+        if subs:
+            todo.extend(subs)
+        else:
+            out.append(cls)
+    return sorted(out, key=lambda c: c.__name__)
+
+
+class NodeVisitor:
+    """Dispatch by node type, as pylox does: ``visit(node)`` calls ``visit_<NodeClass>(node)``.
+
+    A subclass names the families it walks (``class Checker(NodeVisitor, covers=(Stmt, Expr))``);
+    when the class is made, every node type of those families must have its method and every
+    ``visit_`` method must name a node type, so a new node cannot be forgotten in one walker.
+    """
+
+    _visitors: dict[type, object] = {}
+
+    def __init_subclass__(cls, covers: tuple[type, ...] = (), **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        nodes = {c.__name__: c for c in _leaves(Node)}
+        stray = sorted(k for k in vars(cls) if k.startswith("visit_") and k[6:] not in nodes)
+        if stray:
+            raise TypeError(f"{cls.__name__}: {', '.join(stray)} name no node type")
+        missing = [c.__name__ for base in covers for c in _leaves(base) if not hasattr(cls, "visit_" + c.__name__)]
+        if missing:
+            raise TypeError(f"{cls.__name__} has no visit_ method for {', '.join(missing)}")
+        cls._visitors = {c: getattr(cls, "visit_" + name) for name, c in nodes.items() if hasattr(cls, "visit_" + name)}
+
+    def visit(self, node: Node):
+        return self._visitors[type(node)](self, node)

@@ -78,3 +78,28 @@ def test_the_collector_is_back_on_after_compiling_even_after_an_error():
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def _grouping(e):
+    if type(e).__name__ == "Binary":
+        return f"({_grouping(e.left)} {e.op} {_grouping(e.right)})"
+    return e.name
+
+
+@pytest.mark.parametrize("src, grouped", [
+    ("a || b && c == d < e + f * g", "(a || (b && (c == (d < (e + (f * g))))))"),
+    ("a * b + c * d - e / f % g", "(((a * b) + (c * d)) - ((e / f) % g))"),
+    ("a - b - c + d", "(((a - b) - c) + d)"),
+    ("a < b == c > d", "((a < b) == (c > d))"),
+    ("a && b || c && d", "((a && b) || (c && d))"),
+    ("a == b != c", "((a == b) != c)"),
+])
+def test_binary_operators_group_by_cs_precedence_left_to_right(src, grouped):
+    assert _grouping(parse(f"x = {src};").items[0].expr.value) == grouped
+
+
+def test_an_operator_chain_spans_from_its_first_operand_to_its_last():
+    e = parse("x = a + b * c;").items[0].expr.value
+    assert where(e.span) == (1, 5, 1, 14)
+    assert where(e.right.span) == (1, 9, 1, 14)
+    assert where(e.op_span) == (1, 7, 1, 8)
