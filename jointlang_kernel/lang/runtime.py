@@ -65,12 +65,6 @@ def imul(a: int, b: int) -> int:
     return a * b
 
 
-def fdiv(a, b) -> float:
-    if b == 0:
-        raise JointLangRuntimeError("division by zero")
-    return a / b
-
-
 def to_int(x) -> int:
     """Assigning a double to an int truncates toward zero, as C does."""
     try:
@@ -310,6 +304,3 @@ def set2(a: np.ndarray, i, j, value) -> np.ndarray:
     a[i - 1, j - 1] = value
     return a
 
-
-def need_index_count(n: int) -> None:
-    raise JointLangRuntimeError(f"a matrix takes one index v[k] or two A[i,j], not {n}")

@@ -22,11 +22,6 @@ class Type(enum.Enum):
     def __str__(self) -> str:
         return self.value
 
-    @property
-    def is_scalar(self) -> bool:
-        """int and double: the types arithmetic, comparisons and printf numbers accept."""
-        return self in (Type.INT, Type.DOUBLE)
-
 
 TYPE_NAMES = {t.value: t for t in Type}
 

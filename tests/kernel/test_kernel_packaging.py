@@ -29,8 +29,9 @@ def test_logos_are_pngs_of_the_named_sizes():
 
 
 def test_logo_script_redraws_the_logos(tmp_path):
-    from jointlang_kernel.kernel.logo import draw
+    import runpy
 
+    draw = runpy.run_path(str(REPO / "scripts" / "logo.py"))["draw"]
     draw(tmp_path / "logo.png", 64)
     assert png_size(tmp_path / "logo.png") == (64, 64)
 

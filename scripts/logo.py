@@ -1,6 +1,6 @@
 """Draws the kernel's logo (a two-link arm over the letters "JL") into the kernelspec.
 
-Run ``python -m jointlang_kernel.kernel.logo`` to regenerate
+A development script, not part of the package: run ``python scripts/logo.py`` to regenerate
 ``share/jupyter/kernels/jointlang/logo-32x32.png`` and ``logo-64x64.png``;
 the PNGs are committed, so installing needs no matplotlib run.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-KERNELSPEC_DIR = Path(__file__).resolve().parents[2] / "share" / "jupyter" / "kernels" / "jointlang"
+KERNELSPEC_DIR = Path(__file__).resolve().parents[1] / "share" / "jupyter" / "kernels" / "jointlang"
 
 
 def draw(path: Path, size: int) -> None:
