@@ -1,7 +1,8 @@
 """Run the language benchmarks in JointLang, CPython and GNU Octave side by side.
 
 Each row is the same program written three ways (NAME.jc, NAME.py, NAME.m next to this file);
-the last row times parse+compile of a generated 2,000-line program.  Times are in-process
+the last row times parse+compile of a generated 2,000-line program, and a second table the
+front end on a 15-line cell and that program against its budgets.  Times are in-process
 (interpreter start-up excluded): JointLang via Interpreter.execute, CPython via exec of the
 file, Octave via tic/toc around the script inside octave-cli.  Every program prints its
 result and the runner checks the three results agree.  Prints a markdown table.
@@ -122,6 +123,36 @@ def generated(lines: int = 2000) -> tuple[str, str, str]:
     return "\n".join(jc), "\n".join(py), "\n".join(m)
 
 
+# a typical notebook cell: a function, matrices, a loop, printf and disp
+CELL_15 = """double f(double x) {
+    double y = x * 2.0 + 1.0;
+    if (y > 3) { y = y - 1; }
+    return y;
+}
+matrix A = [1 2; 3 4];
+matrix B = A' * A;
+int n = 0;
+for (int i = 1; i <= 10; i++) {
+    n += i % 3;
+}
+double s = f(2.5) + B[1,2];
+printf("%d %f\\n", n, s);
+disp(A);
+s = s / 2;"""
+
+
+def time_cell_jointlang(source: str, runs: int) -> float:
+    """Best parse + check + compile time of a cell in a warm interpreter (as in a running kernel)."""
+    it = Interpreter()
+    it.check(source, "cell.jc")
+    best = float("inf")
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        it.check(source, "cell.jc")
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def time_compile_jointlang(source: str, repeat: int) -> float:
     best = float("inf")
     for _ in range(repeat):
@@ -175,6 +206,13 @@ def main() -> int:
         ocs = f"{o:.3f}" if o is not None else "n/a"
         ratio_o = f"{j / o:.2f}" if o else "n/a"
         print(f"| {title} | {j:.3f} | {p:.3f} | {ocs} | {j / p:.2f} | {ratio_o} |")
+
+    cell_t = time_cell_jointlang(CELL_15, 50 * args.repeat)
+    print("\nFront end (parse + check + compile, best of the runs):\n")
+    print("| source | JointLang | CPython compile() of the twin | budget |")
+    print("|---|---:|---:|---:|")
+    print(f"| {len(CELL_15.splitlines())}-line cell | {cell_t * 1e3:.2f} ms | - | <= 3 ms |")
+    print(f"| {len(jc_src.splitlines())}-line program | {jc_t:.3f} s | {py_t:.3f} s | <= 0.2 s |")
     return 0
 
 

@@ -119,8 +119,10 @@ class JointLangKernel(IPythonKernel):
 
     def _build(self, done: threading.Event) -> None:
         try:
+            from jointlang_kernel.lang.parser import warm_up
             from jointlang_kernel.session import Session
 
+            warm_up()
             self._session = Session(
                 write=self.output, display=self.display, workdir=os.getcwd(),
                 warn=lambda m: self.warn(m + "\n"),

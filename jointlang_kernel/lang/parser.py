@@ -68,6 +68,20 @@ def _terminal_texts() -> dict[str, str]:
     return {t.name: t.pattern.value for t in _lark().terminals if t.pattern.type == "str"}
 
 
+_WARM_UP = """double f(double x) { if (x > 1 && x < 3) return x * 2; else return -x; }
+matrix A = [1 -2; 3 4]'; int n = 0; string s = "a";
+for (int i = 1; i <= 3; i++) { n += i % 2; while (n > 5) { n--; break; } continue; }
+A[1,2] = A' * A ^ -1 + f(2.5) / (n - 1); printf("%d %s", n, s); disp(!A[1,1] || n != 2);
+"""
+
+
+@functools.lru_cache(maxsize=1)
+def warm_up() -> None:
+    """Build the parser and the lexers of its common states now (lark makes each state's lexer on
+    first use, a regex compile each), so that a kernel's first cell does not pay for them."""
+    parse(_WARM_UP, "<warm-up>")
+
+
 def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSyntaxError | None]:
     """Parse prepared text into nodes; also the first reserved word used as a name, if any.
 
