@@ -242,7 +242,7 @@ class Builder(Transformer):
         return (N.Call(self._range(name.start_pos, close.end_pos), str(name), self._tok(name), args),
                 name.start_pos, close.end_pos)
 
-    def primary(self, children):
+    def parenthesized(self, children):
         """( expr ): the inner node, with the parentheses in its extent."""
         return children[1][0], children[0].start_pos, children[2].end_pos
 
