@@ -76,6 +76,33 @@ def _previous_token_end(text: str, offset: int) -> int | None:
     return j + 1 if j >= 0 else None
 
 
+_COMMENT_HINT = "JointLang comments start with '//' (or are written /* ... */); '%' is C's remainder operator"
+
+
+def _percent_comment(tok: Token, text: str, source: str) -> int | None:
+    """The offset of a MATLAB-style '%' comment the parser stopped at, if it did: a '%' where a
+    statement begins (a line's start, or after ';', '{' or '}')."""
+    if tok.type == "$END" or str(tok) != "%":
+        return None
+    before = _previous_token_end(text, tok.start_pos)
+    if before is None or text[before - 1] in ";{}":
+        return tok.start_pos
+    return None
+
+
+def _percent_on_line(text: str, source: str, at: int) -> bool:
+    """Is there a '%' before offset ``at`` on its line, outside strings (a comment, MATLAB-style)?"""
+    line_start = source.rfind("\n", 0, at) + 1
+    in_string = False
+    for k in range(line_start, min(at, len(text))):
+        c = text[k]
+        if c == '"' and (k == 0 or text[k - 1] != "\\"):
+            in_string = not in_string
+        elif c == "%" and not in_string:
+            return True
+    return False
+
+
 def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, filename: str,
             terminals: Mapping[str, str]) -> JointLangSyntaxError:
     """The JointLangSyntaxError for lark's ``exc`` on ``source``; ``terminals`` maps each terminal
@@ -117,6 +144,10 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
     else:
         expected = set(exc.expected)
         tok = exc.token
+
+    comment = _percent_comment(tok, prep.text, source)
+    if comment is not None:
+        return err("'%' does not start a comment in JointLang", comment, comment + 1, hint=_COMMENT_HINT)
 
     if tok.type == "$END" and prep.open:
         ch, off = prep.open[-1]
@@ -176,7 +207,9 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
     expected = {t for t in expected if not drop.get(text_of(t) or "", False)} or expected
     message = f"unexpected {_describe(tok)}; expected {_expected_words(expected, text_of)}"
     hint = None
-    if str(tok) == "else":
+    if _percent_on_line(prep.text, source, start):
+        hint = "if the '%' on this line starts a comment: " + _COMMENT_HINT
+    elif str(tok) == "else":
         hint = "an 'else' must follow the statement or block of an 'if'"
     elif str(tok) == "=" and any(text_of(t) == "==" for t in expected):
         hint = "to compare, write '=='"

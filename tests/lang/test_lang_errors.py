@@ -149,3 +149,30 @@ def test_no_error_text_mentions_python(run):
                 "int x = ;", "y = 1;", "double d = log(0);"]:
         text = run.error(src).render()
         assert "Traceback" not in text and "Python" not in text and "jv_" not in text and "_rt_" not in text
+
+
+@pytest.mark.parametrize("source, line, col", [
+    ("int x = 1; % set x\n", 1, 12),
+    ("% a MATLAB comment\nint x = 1;\n", 1, 1),
+    ("void main() {\n    % nothing yet\n}\n", 2, 5),
+])
+def test_a_matlab_comment_is_named_and_the_jointlang_way_given(source, line, col):
+    with pytest.raises(JointLangSyntaxError) as info:
+        Interpreter().check(source, "t.jc")
+    err = info.value
+    assert err.message == "'%' does not start a comment in JointLang"
+    assert (err.span.line, err.span.col) == (line, col)
+    assert err.hint.startswith("JointLang comments start with '//'")
+
+
+def test_a_percent_comment_after_code_gets_the_comment_hint():
+    with pytest.raises(JointLangSyntaxError) as info:
+        Interpreter().check("int x = 1 % set x\n;\n", "t.jc")
+    assert "comments start with '//'" in info.value.hint
+
+
+def test_the_remainder_operator_gets_no_comment_hint():
+    with pytest.raises(JointLangSyntaxError) as info:
+        Interpreter().check('int n = 5 % 3;\nprintf("%d", n n);\n', "t.jc")
+    assert info.value.hint is None or "comment" not in info.value.hint
+    assert Interpreter().check("int n = 5 % 3;\n", "t.jc") is None
