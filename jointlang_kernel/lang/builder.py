@@ -55,19 +55,20 @@ class Builder(Transformer):
     """One instance serves the process (lark keeps it in its parse table callbacks); the parser
     gives it the Positions of the text being parsed, under a lock, with :meth:`parsing`.
 
-    A reserved word used as a name is remembered, not raised, so that a syntax error anywhere in the
-    source is reported first (the tree is only valid once lark has read all of it).
+    A problem the grammar lets through (a reserved word used as a name, C's octal ``010``) is
+    remembered, not raised, so that a syntax error anywhere in the source is reported first (the
+    tree is only valid once lark has read all of it).
     """
 
     def __init__(self) -> None:
         super().__init__(visit_tokens=False)
         self._positions: Positions | None = None
-        self.keyword_error: JointLangSyntaxError | None = None
+        self.first_problem: JointLangSyntaxError | None = None
 
     def parsing(self, positions: Positions | None) -> None:
         """Start (or, with None, end) the build of one text's tree."""
         self._positions = positions
-        self.keyword_error = None
+        self.first_problem = None
 
     def _range(self, start: int, end: int) -> Span:
         return self._positions.span(start, end)
@@ -75,10 +76,14 @@ class Builder(Transformer):
     def _tok(self, tok: Token) -> Span:
         return self._positions.span(tok.start_pos, tok.end_pos)
 
+    def _problem(self, message: str, tok: Token, hint: str) -> None:
+        """Remember the first problem the grammar accepts but JointLang does not."""
+        if self.first_problem is None:
+            self.first_problem = JointLangSyntaxError(message, self._tok(tok), hint=hint)
+
     def _not_keyword(self, tok: Token) -> None:
-        if self.keyword_error is None and tok in KEYWORDS:
-            self.keyword_error = JointLangSyntaxError(
-                f"'{tok}' is a reserved word and cannot be used as a name", self._tok(tok), hint="choose another name")
+        if self.first_problem is None and tok in KEYWORDS:
+            self._problem(f"'{tok}' is a reserved word and cannot be used as a name", tok, "choose another name")
 
     # program structure
     def start(self, children):
@@ -224,7 +229,24 @@ class Builder(Transformer):
     def number(self, children):
         tok = children[0]
         value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
+        if type(value) is int and tok[0] == "0" and len(tok) > 1:
+            self._leading_zero(tok, value)
         return N.Num(self._tok(tok), value), tok.start_pos, tok.end_pos
+
+    def _leading_zero(self, tok: Token, value: int) -> None:
+        """C reads ``010`` as octal 8: refuse a leading zero wherever C's value would differ."""
+        if set(tok) <= set("01234567"):
+            octal = int(tok, 8)
+            if octal != value:
+                self._problem(f"'{tok}' is an octal number in C (the value {octal}); JointLang has no octal numbers",
+                              tok, f"write {octal} for C's value, or {value} without the leading zero")
+        else:
+            self._problem(f"'{tok}' has a leading zero, which makes it an (invalid) octal number in C", tok,
+                          f"write {value} without the leading zero")
+
+    def void_params(self, children):
+        """C's ``f(void)``: no parameters."""
+        return []
 
     def string(self, children):
         tok = children[0]

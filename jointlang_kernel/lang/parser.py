@@ -91,7 +91,7 @@ def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSynt
     with _PARSE_LOCK:
         _BUILDER.parsing(pos)
         try:
-            return parser.parse(text), _BUILDER.keyword_error
+            return parser.parse(text), _BUILDER.first_problem
         finally:
             _BUILDER.parsing(None)
 
@@ -108,11 +108,11 @@ def parse(source: str, filename: str = "<cell>", *, cell: bool = False) -> N.Pro
                                    hint="add the closing '\"'; to continue a string on the next line write '\\n' inside it",
                                    source=source, filename=filename)
     try:
-        program, keyword_error = _parse_prepared(prep.text, pos)
+        program, first_problem = _parse_prepared(prep.text, pos)
     except UnexpectedInput as exc:
         raise explain(exc, source, prep, pos, filename, _terminal_texts()) from None
-    if keyword_error is not None:
-        raise keyword_error.located(None, source, filename)
+    if first_problem is not None:
+        raise first_problem.located(None, source, filename)
     if program.final is not None and not cell:
         end = program.final.span
         raise JointLangSyntaxError("missing ';' at the end of the statement",
@@ -139,7 +139,7 @@ def completeness(source: str) -> tuple[str, str]:
     if prep.open:
         return "incomplete", indent
     try:
-        _, keyword_error = _parse_prepared(prep.text, Positions(source))
+        _, first_problem = _parse_prepared(prep.text, Positions(source))
     except UnexpectedInput as exc:
         at_end = isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END")
         if at_end:
@@ -148,6 +148,6 @@ def completeness(source: str) -> tuple[str, str]:
                 return "incomplete", indent
         return "invalid", ""
     # what parse(source, cell=True) would add: a reserved word used as a name
-    if keyword_error is not None:
+    if first_problem is not None:
         return "invalid", ""
     return "complete", ""

@@ -3,6 +3,8 @@
 import pytest
 from hypothesis import given, strategies as st
 
+from jointlang_kernel.errors import JointLangCompileError, JointLangSyntaxError
+from jointlang_kernel.lang.interpreter import Interpreter
 from jointlang_kernel.lang.runtime import idiv, imod
 
 
@@ -180,3 +182,29 @@ def test_nested_loops_continue_the_inner_loop(run):
 
 def test_one_declaration_can_declare_several_variables(run):
     assert run('double x, y = 2; int a = 1, b, c = a + 2; printf("%g %g %d %d %d", x, y, a, b, c);') == "0 2 1 0 3"
+
+
+def test_c_void_parameter_list_means_no_parameters(run):
+    assert run('int main(void) { printf("%d\\n", twice()); return 0; }\nint twice(void) { return 2 * 3; }') == "6\n"
+
+
+def test_a_void_parameter_list_takes_no_arguments():
+    with pytest.raises(JointLangCompileError) as info:
+        Interpreter().check("int f(void) { return 1; }\nint x = f(2);", "t.jc")
+    assert info.value.message == "'f' takes 0 arguments, but 1 were given"
+
+
+def test_numbers_with_leading_zeros_where_c_agrees_are_accepted(run):
+    assert run('printf("%d %d %g\\n", 007 + 00, 0, 010.5);') == "7 0 10.5\n"
+
+
+@pytest.mark.parametrize("literal, hint", [
+    ("010", "write 8 for C's value, or 10 without the leading zero"),
+    ("0777", "write 511 for C's value, or 777 without the leading zero"),
+    ("019", "write 19 without the leading zero"),
+])
+def test_a_c_octal_number_is_a_clear_error(literal, hint):
+    with pytest.raises(JointLangSyntaxError) as info:
+        Interpreter().check(f"int x = {literal};", "t.jc")
+    assert info.value.hint == hint
+    assert (info.value.span.col, info.value.span.end_col) == (9, 9 + len(literal))
