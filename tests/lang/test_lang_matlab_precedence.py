@@ -1,0 +1,55 @@
+"""MATLAB's precedence for ' and ^ (one level, left to right), checked against GNU Octave itself."""
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from jointlang_kernel.lang.interpreter import Interpreter
+
+EXPRESSIONS = ["A^2'", "(A^2)'", "A'^2", "A^-1'", "-A^2'", "A^2'^2", "A'*A^2'", "B^2'", "2^B(1,2)'"]
+
+
+def jointlang_values(setup: str, expressions: list[str]) -> list[np.ndarray]:
+    it = Interpreter(write=lambda s: None)
+    it.execute(setup, "setup.jc", cell=True)
+    out = []
+    for e in expressions:
+        result = it.execute(e.replace("(1,2)", "[1,2]"), "cell.jc", cell=True)
+        out.append(np.atleast_2d(np.asarray(result.value, dtype=float)))
+    return out
+
+
+def octave_values(setup: str, expressions: list[str]) -> list[np.ndarray]:
+    """Each value as Octave computes it: its size, then its elements in column order, one line each."""
+    show = "X = {}; fprintf('%d ', size(X)); fprintf('| '); fprintf('%.17g ', X(:)); fprintf('\\n');"
+    script = setup.replace("matrix ", "") + "".join(show.format(e) for e in expressions)
+    done = subprocess.run(["octave-cli", "--quiet", "--norc", "--eval", script], capture_output=True, text=True,
+                          timeout=120, check=True)
+    out = []
+    for line in done.stdout.strip().splitlines():
+        size, values = line.split("|")
+        rows, cols = (int(n) for n in size.split())
+        out.append(np.array([float(v) for v in values.split()]).reshape((rows, cols), order="F"))
+    return out
+
+
+SETUP = "matrix A = [1 2; 3 4]; matrix B = [2 -1; 0.5 3];"
+
+
+def test_transpose_after_a_power_transposes_the_power():
+    got = jointlang_values(SETUP, ["A^2'", "A'^2", "A^-1'"])
+    a = np.array([[1.0, 2.0], [3.0, 4.0]])
+    np.testing.assert_allclose(got[0], (a @ a).T)
+    np.testing.assert_allclose(got[1], a.T @ a.T)
+    np.testing.assert_allclose(got[2], np.linalg.inv(a).T)
+
+
+@pytest.mark.skipif(shutil.which("octave-cli") is None, reason="GNU Octave (octave-cli) is installed by .ci/run")
+def test_power_and_transpose_agree_with_octave():
+    ours = jointlang_values(SETUP, EXPRESSIONS)
+    theirs = octave_values(SETUP, EXPRESSIONS)
+    assert len(theirs) == len(EXPRESSIONS)
+    for expression, a, b in zip(EXPRESSIONS, ours, theirs):
+        np.testing.assert_allclose(a, b, rtol=1e-12, err_msg=expression)
