@@ -194,6 +194,10 @@ class Builder(Transformer):
     postinc, postdec = _postfix(N.IncDec, "++", False), _postfix(N.IncDec, "--", False)
     break_stmt, continue_stmt, empty_stmt = _tokens_only(N.Break), _tokens_only(N.Continue), _tokens_only(N.Empty)
 
+    def cast(self, children):
+        lp, tok, _, (operand, _, e) = children
+        return N.Cast(self._range(lp.start_pos, e), TYPE_NAMES[tok], self._tok(tok), operand), lp.start_pos, e
+
     def binop_chain(self, children):
         """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative."""
         operands, ops = children[0::2], children[1::2]

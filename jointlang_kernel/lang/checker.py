@@ -464,6 +464,17 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"unary '{e.op}' cannot be used with a string", e.span)
         return t
 
+    def visit_Cast(self, e: N.Cast) -> Type:
+        """C's (int) x truncates toward zero, (double) x converts; only numbers are cast."""
+        if e.type not in (I, D):
+            raise self.error(f"JointLang has no ({e.type}) cast; only (int) and (double)", e.type_span,
+                             hint="a cast converts a number: (int) x or (double) n")
+        t = self._expr(e.operand)
+        if not _numeric(t):
+            hint = "pick one element, e.g. (int) A[1,1]" if t is M else None
+            raise self.error(f"cannot cast {article(t)} to {e.type}; a cast converts a number", e.operand.span, hint=hint)
+        return e.type
+
     def visit_Transpose(self, e: N.Transpose) -> Type:
         t = self._expr(e.operand)
         if t is S:

@@ -337,6 +337,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return self._arith(e.op, self._value(e.left), e.left.ty, self._value(e.right), e.right.ty, e.span,
                            e.op_span)
 
+    def visit_Cast(self, e: N.Cast) -> ast.expr:
+        return self._convert(e.operand, e.type)
+
     def visit_Transpose(self, e: N.Transpose) -> ast.expr:
         operand = self._value(e.operand)
         return _call(helper("mtranspose"), [operand], e.span) if e.ty is M else operand

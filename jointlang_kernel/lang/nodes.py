@@ -60,6 +60,14 @@ class Unary(Expr):
 
 
 @dataclass(eq=False)
+class Cast(Expr):
+    type: Type                     # C's (int) x or (double) x
+    type_span: Span
+    operand: Expr
+    ty: Type | None = None
+
+
+@dataclass(eq=False)
 class Binary(Expr):
     op: str                        # + - * / % ^ < <= > >= == != && ||
     left: Expr

@@ -1,11 +1,9 @@
-"""MATLAB's precedence for ' and ^ (one level, left to right), checked against GNU Octave itself."""
+"""MATLAB's precedence for ' and ^ (one level, left to right), checked against GNU Octave itself
+(octave-cli, installed by .ci/run)."""
 
-import shutil
 import subprocess
 
 import numpy as np
-import pytest
-
 from jointlang_kernel.lang.interpreter import Interpreter
 
 EXPRESSIONS = ["A^2'", "(A^2)'", "A'^2", "A^-1'", "-A^2'", "A^2'^2", "A'*A^2'", "B^2'", "2^B(1,2)'"]
@@ -46,7 +44,6 @@ def test_transpose_after_a_power_transposes_the_power():
     np.testing.assert_allclose(got[2], np.linalg.inv(a).T)
 
 
-@pytest.mark.skipif(shutil.which("octave-cli") is None, reason="GNU Octave (octave-cli) is installed by .ci/run")
 def test_power_and_transpose_agree_with_octave():
     ours = jointlang_values(SETUP, EXPRESSIONS)
     theirs = octave_values(SETUP, EXPRESSIONS)
