@@ -566,6 +566,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             if M in (lt, rt):
                 return M
             return I if lt is I and rt is I else D
+        if op == "\\":      # MATLAB's left division: A \ b is A^-1 * b
+            inverted = M if lt is M else D
+            return M if M in (inverted, rt) else D
         if op == "/":
             if rt is M:
                 raise self.error("'/' cannot divide by a matrix", where,

@@ -329,6 +329,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return self._as_int(self._compare(e), e.span)
         if e.op in ("&&", "||"):
             return self._as_int(self._cond(e), e.span)
+        if e.op == "\\":
+            return self._left_division(e)
         inverse_of = _inverse_operand(e.left)
         if e.op == "*" and inverse_of is not None and e.right.ty is M:
             return _call(helper("solve"), [self._value(inverse_of), self._value(e.right)], e.span)
@@ -339,6 +341,14 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def visit_Cast(self, e: N.Cast) -> ast.expr:
         return self._convert(e.operand, e.type)
+
+    def _left_division(self, e: N.Binary) -> ast.expr:
+        """MATLAB's ``A \\ b``, computed as ``A^-1 * b`` is: a linear solve for a matrix A."""
+        left, right = self._value(e.left), self._value(e.right)
+        if e.left.ty is M:
+            return _call(helper("solve"), [left, right], e.span)
+        inverse = _call(helper("spow"), [left, _const(-1, e.span)], e.span)
+        return self._arith("*", inverse, D, right, e.right.ty, e.span, e.op_span)
 
     def visit_Transpose(self, e: N.Transpose) -> ast.expr:
         operand = self._value(e.operand)

@@ -4,6 +4,8 @@
 import subprocess
 
 import numpy as np
+import pytest
+from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.interpreter import Interpreter
 
 EXPRESSIONS = ["A^2'", "(A^2)'", "A'^2", "A^-1'", "-A^2'", "A^2'^2", "A'*A^2'", "B^2'", "2^B(1,2)'"]
@@ -50,3 +52,25 @@ def test_power_and_transpose_agree_with_octave():
     assert len(theirs) == len(EXPRESSIONS)
     for expression, a, b in zip(EXPRESSIONS, ours, theirs):
         np.testing.assert_allclose(a, b, rtol=1e-12, err_msg=expression)
+
+
+DIVISION_SETUP = "matrix A = [4 -2; 1 3]; matrix b = [2; 5]; matrix B = [1 2; 3 4];"
+DIVISIONS = ["A \\ b", "A \\ B", "B \\ A \\ b", "2 \\ B", "4 \\ 2 * 3", "A \\ b'' + b"]
+
+
+def test_left_division_agrees_with_octave():
+    ours = jointlang_values(DIVISION_SETUP, DIVISIONS)
+    theirs = octave_values(DIVISION_SETUP, DIVISIONS)
+    for expression, a, b in zip(DIVISIONS, ours, theirs):
+        np.testing.assert_allclose(a, b, rtol=1e-12, err_msg=expression)
+
+
+def test_left_division_is_a_solve_with_the_inverse_s_checks():
+    for source, message in [("matrix A = [1 2; 2 4]; matrix x = A \\ [1; 2];", "the 2x2 matrix is singular, so it has no inverse"),
+                            ("matrix A = [1 2 3]; matrix x = A \\ [1; 2];", "only a square matrix has an inverse; this one is 1x3")]:
+        with pytest.raises(JointLangError) as info:
+            Interpreter().execute(source, "t.jc")
+        assert info.value.message == message
+    with pytest.raises(JointLangError) as info:
+        Interpreter().execute('double x = "a" \\ 2;', "t.jc")
+    assert info.value.message == "'\\' cannot be used with a string"
