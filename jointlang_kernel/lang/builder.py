@@ -24,7 +24,7 @@ from jointlang_kernel.lang.types import TYPE_NAMES
 
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, "<=": 4, ">": 4, ">=": 4,
-               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6}
+               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6, ".*": 6, "./": 6}
 
 
 def _prefix(cls, op: str, *flags):

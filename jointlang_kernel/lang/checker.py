@@ -566,6 +566,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             if M in (lt, rt):
                 return M
             return I if lt is I and rt is I else D
+        if op in (".*", "./", ".^"):     # MATLAB's element-wise operators
+            if M in (lt, rt):
+                return M
+            return I if op == ".*" and lt is I and rt is I else D
         if op == "\\":      # MATLAB's left division: A \ b is A^-1 * b
             inverted = M if lt is M else D
             return M if M in (inverted, rt) else D

@@ -26,6 +26,7 @@ I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 
 _CMP = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE, "==": ast.Eq, "!=": ast.NotEq}
 _ARITH = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}
+_ELEMENTWISE = {".*": "emul", "./": "ediv", ".^": "epow"}
 _MATRIX_OP = {"+": "madd", "-": "msub", "*": "mmul", "/": "mdiv", "^": "mpow"}
 
 
@@ -331,6 +332,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return self._as_int(self._cond(e), e.span)
         if e.op == "\\":
             return self._left_division(e)
+        if e.op in _ELEMENTWISE:
+            return self._elementwise(e)
         inverse_of = _inverse_operand(e.left)
         if e.op == "*" and inverse_of is not None and e.right.ty is M:
             return _call(helper("solve"), [self._value(inverse_of), self._value(e.right)], e.span)
@@ -341,6 +344,17 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def visit_Cast(self, e: N.Cast) -> ast.expr:
         return self._convert(e.operand, e.type)
+
+    def _elementwise(self, e: N.Binary) -> ast.expr:
+        """``.*`` ``./`` ``.^``: a helper when a matrix is involved, else the scalar operator
+        (``./`` of two ints is MATLAB's division, a double)."""
+        left, right = self._value(e.left), self._value(e.right)
+        if e.ty is M:
+            return _call(helper(_ELEMENTWISE[e.op]), [left, right], e.span)
+        if e.op == "./":
+            left = _call(helper("float"), [left], e.span) if e.left.ty is I else left
+            return self._arith("/", left, D, right, e.right.ty, e.span, e.op_span)
+        return self._arith(e.op[1], left, e.left.ty, right, e.right.ty, e.span, e.op_span)
 
     def _left_division(self, e: N.Binary) -> ast.expr:
         """MATLAB's ``A \\ b``, computed as ``A^-1 * b`` is: a linear solve for a matrix A."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.lang import elementwise as ew
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.printf import sprintf
 
@@ -24,7 +25,7 @@ SHARED = {
     "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul, "to_int": rt.to_int, "float": float,
     "range": range, "row": rt.row, "matrix": rt.matrix, "concat": rt.concat, "as_matrix": rt.as_matrix,
     "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2, "empty": lambda: np.zeros((0, 0)),
-    "sprintf": sprintf, "assert": _assert,
+    "emul": ew.emul, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "assert": _assert,
 }
 PER_INTERPRETER = ("write", "disp")     # bound by each Interpreter to its own output
 

@@ -74,3 +74,29 @@ def test_left_division_is_a_solve_with_the_inverse_s_checks():
     with pytest.raises(JointLangError) as info:
         Interpreter().execute('double x = "a" \\ 2;', "t.jc")
     assert info.value.message == "'\\' cannot be used with a string"
+
+
+ELEMENTWISE_SETUP = "matrix A = [1 2; 3 4]; matrix B = [2 0.5; -1 4]; matrix v = [1 -2 3];"
+ELEMENTWISE = ["A .* B", "A ./ B", "A .^ 2", "2 .^ A", "2.*A", "A.^-1", "v .^ 2 .* v", "A .* B + A ./ 2",
+               "-A .^ 2", "A' .^ 2'", "[1 .5 2] ./ v", "7 ./ 2", "3 .* 4", "2 .^ 3", "A .^ B .^ 0.5"]
+
+
+def test_element_wise_operators_agree_with_octave():
+    ours = jointlang_values(ELEMENTWISE_SETUP, ELEMENTWISE)
+    theirs = octave_values(ELEMENTWISE_SETUP, ELEMENTWISE)
+    assert len(theirs) == len(ELEMENTWISE)
+    for expression, a, b in zip(ELEMENTWISE, ours, theirs):
+        np.testing.assert_allclose(a, b, rtol=1e-12, err_msg=expression)
+
+
+@pytest.mark.parametrize("source, message", [
+    ("disp([1 2 3] .* [1 2]);", "matrix sizes do not match for '.*': 1x3 and 1x2"),
+    ("disp([1 1] ./ [1 0]);", "division by zero in './': the divisor has an element 0"),
+    ("disp([0 1] .^ -1);", "0 raised to a negative power is undefined (in '.^')"),
+    ("disp([-8 8] .^ 0.5);", "a negative number raised to a fractional power has no real result (in '.^')"),
+    ('disp("a" .* 2);', "'.*' cannot be used with a string"),
+])
+def test_element_wise_errors_are_clear(source, message):
+    with pytest.raises(JointLangError) as info:
+        Interpreter(write=lambda s: None).execute(source, "t.jc")
+    assert info.value.message == message
