@@ -11,8 +11,8 @@ the same machine load:
 * trivial cell: the median round trip (request to ``idle``) of a trivial cell
   after warm-up.
 
-Prints a markdown table with the ratio JointLang / IPython (target <= 1.3x on
-start-up and trivial cell). Run from the repository root:
+Prints a markdown table with the ratio JointLang / IPython (targets: <= 1.3x on
+start-up and trivial cell, <= 2x on the first cell). Run from the repository root:
 ``python benchmarks/kernel/run.py [--startups N] [--cells N]``.
 """
 
@@ -106,24 +106,23 @@ def main(argv: list[str] | None = None) -> int:
     for i in range(args.startups):
         one_round(args.cells, labels if i % 2 == 0 else labels[::-1], results)
 
-    rows = [
-        ("kernel start-up to first reply", "startup", True),
-        ("first trivial cell right after start-up", "first", False),
-        ("trivial cell round trip", "cell", True),
+    rows = [     # (title, key, target ratio)
+        ("kernel start-up to first reply", "startup", 1.3),
+        ("first trivial cell right after start-up", "first", 2.0),
+        ("trivial cell round trip", "cell", 1.3),
     ]
     print(f"Kernel speed ({args.startups} starts per kernel, {args.cells} timed cells per start, medians)\n")
     print("| measure | IPython kernel | JointLang kernel | ratio | target |")
     print("| --- | ---: | ---: | ---: | --- |")
-    worst = 0.0
-    for title, key, targeted in rows:
+    missed = []
+    for title, key, target in rows:
         ipy = statistics.median(results["IPython"][key])
         jl = statistics.median(results["JointLang"][key])
         ratio = jl / ipy
-        if targeted:
-            worst = max(worst, ratio)
-        unit = 1000.0
-        print(f"| {title} | {ipy * unit:.1f} ms | {jl * unit:.1f} ms | {ratio:.2f}x | {'<= 1.3x' if targeted else '-'} |")
-    print(f"\nworst targeted ratio: {worst:.2f}x ({'meets' if worst <= 1.3 else 'misses'} the 1.3x target)")
+        if ratio > target:
+            missed.append(title)
+        print(f"| {title} | {ipy * 1000:.1f} ms | {jl * 1000:.1f} ms | {ratio:.2f}x | <= {target}x |")
+    print("\nevery target met" if not missed else f"\ntargets missed: {', '.join(missed)}")
     return 0
 
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -66,14 +67,19 @@ main()
 """
 
 
-def run_once(argv: list[str], env: dict[str, str]) -> tuple[float, str]:
+def run_once(argv: list[str], env: dict[str, str]) -> tuple[float, float, str]:
+    """(wall seconds, CPU seconds of the child, its output)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run(argv, capture_output=True, text=True, env=env, check=True)
-    return time.perf_counter() - t0, done.stdout.strip()
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, done.stdout.strip()
 
 
 def side_by_side(ours: list[str], theirs: list[str], runs: int, env: dict[str, str], same_output: bool):
-    """(median seconds of ours, of theirs), the two run alternately."""
+    """Median (wall, CPU) seconds of ours and of theirs, the two run alternately."""
     mine, peer = [], []
     for k in range(runs):
         pair = [(ours, mine), (theirs, peer)]
@@ -81,12 +87,13 @@ def side_by_side(ours: list[str], theirs: list[str], runs: int, env: dict[str, s
             pair.reverse()
         outputs = []
         for argv, times in pair:
-            seconds, out = run_once(argv, env)
-            times.append(seconds)
+            wall, cpu, out = run_once(argv, env)
+            times.append((wall, cpu))
             outputs.append(out)
         if same_output and outputs[0] != outputs[1]:
             raise SystemExit(f"outputs differ: {outputs}")
-    return statistics.median(mine), statistics.median(peer)
+    median = lambda xs: (statistics.median(x[0] for x in xs), statistics.median(x[1] for x in xs))  # noqa: E731
+    return median(mine), median(peer)
 
 
 def main() -> None:
@@ -112,12 +119,14 @@ def main() -> None:
              jointlang + [str(files["loop5e6.jc"])], [sys.executable, str(files["loop5e6.py"])], True, 1.4),
         ]
         run_once(jointlang + [str(files["trivial.jc"])], env)      # writes the bytecode and the parser cache
-        print(f"Whole processes, median of {args.runs} alternating runs each:\n")
-        print("| program | `jointlang run` (s) | CPython peer | peer (s) | ratio | target |")
+        print(f"Whole processes, median of {args.runs} alternating runs each; wall time, and the CPU time\n"
+              "(user + system) of the process, which another load on the machine disturbs less:\n")
+        print("| program | `jointlang run` wall / CPU (s) | CPython peer | peer wall / CPU (s) | ratio wall / CPU | target |")
         print("|---|---:|---|---:|---:|---:|")
         for label, peer_label, ours, theirs, same, target in rows:
-            a, b = side_by_side(ours, theirs, args.runs, env, same)
-            print(f"| {label} | {a:.3f} | {peer_label} | {b:.3f} | {a / b:.2f}x | <= {target}x |")
+            (a, a_cpu), (b, b_cpu) = side_by_side(ours, theirs, args.runs, env, same)
+            print(f"| {label} | {a:.3f} / {a_cpu:.3f} | {peer_label} | {b:.3f} / {b_cpu:.3f} | "
+                  f"{a / b:.2f}x / {a_cpu / b_cpu:.2f}x | <= {target}x |")
 
 
 if __name__ == "__main__":
