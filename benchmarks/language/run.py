@@ -141,16 +141,17 @@ disp(A);
 s = s / 2;"""
 
 
-def time_cell_jointlang(source: str, runs: int) -> float:
-    """Best parse + check + compile time of a cell in a warm interpreter (as in a running kernel)."""
+def time_front_end(source: str, runs: int) -> tuple[float, float]:
+    """Best (wall, CPU) seconds of parse + check + compile in a warm interpreter (as in a running
+    kernel); the CPU time is what another load on the machine disturbs less."""
     it = Interpreter()
-    it.check(source, "cell.jc")
-    best = float("inf")
+    it.check(source, "front.jc")
+    wall = cpu = float("inf")
     for _ in range(runs):
-        t0 = time.perf_counter()
-        it.check(source, "cell.jc")
-        best = min(best, time.perf_counter() - t0)
-    return best
+        t0, c0 = time.perf_counter(), time.process_time()
+        it.check(source, "front.jc")
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    return wall, cpu
 
 
 def time_compile_jointlang(source: str, repeat: int) -> float:
@@ -207,12 +208,13 @@ def main() -> int:
         ratio_o = f"{j / o:.2f}" if o else "n/a"
         print(f"| {title} | {j:.3f} | {p:.3f} | {ocs} | {j / p:.2f} | {ratio_o} |")
 
-    cell_t = time_cell_jointlang(CELL_15, 50 * args.repeat)
-    print("\nFront end (parse + check + compile, best of the runs):\n")
-    print("| source | JointLang | CPython compile() of the twin | budget |")
+    cell_wall, cell_cpu = time_front_end(CELL_15, 50 * args.repeat)
+    big_wall, big_cpu = time_front_end(jc_src, 2 * args.repeat)
+    print("\nFront end (parse + check + compile in a warm interpreter, best of the runs):\n")
+    print("| source | wall | CPU | budget |")
     print("|---|---:|---:|---:|")
-    print(f"| {len(CELL_15.splitlines())}-line cell | {cell_t * 1e3:.2f} ms | - | <= 3 ms |")
-    print(f"| {len(jc_src.splitlines())}-line program | {jc_t:.3f} s | {py_t:.3f} s | <= 0.2 s |")
+    print(f"| {len(CELL_15.splitlines())}-line cell | {cell_wall * 1e3:.2f} ms | {cell_cpu * 1e3:.2f} ms | <= 3 ms |")
+    print(f"| {len(jc_src.splitlines())}-line program | {big_wall:.3f} s | {big_cpu:.3f} s | <= 0.2 s |")
     return 0
 
 
