@@ -144,7 +144,7 @@ def completeness(source: str) -> tuple[str, str]:
         at_end = isinstance(exc, UnexpectedEOF) or (isinstance(exc, UnexpectedToken) and exc.token.type == "$END")
         if at_end:
             stripped = source.rstrip()
-            if stripped.endswith((")", "else", "=", ",", "+", "-", "*", "/", "&&", "||", "<", ">", "^", "!")):
+            if stripped.endswith((")", "else", "=", ",", "+", "-", "*", "/", "\\", "&&", "||", "<", ">", "^", "!")):
                 return "incomplete", indent
         return "invalid", ""
     # what parse(source, cell=True) would add: a reserved word used as a name

@@ -83,6 +83,8 @@ def test_check_compiles_without_running_or_changing_state():
     ("int x = 1;", "complete"), ("void f() {", "incomplete"), ("matrix A = [1 2", "incomplete"),
     ("/* comment", "incomplete"), ("if (x > 1)", "incomplete"), ("int x = 1 +", "incomplete"),
     ("int x = 1 )", "invalid"), ('printf("x);', "incomplete"), ("int x = (1];", "invalid"), ("int int;", "invalid"), ("1 + 2", "complete"),
+    ("x = A \\", "incomplete"), ("x = A .*", "incomplete"), ("x = A .^", "incomplete"), ("x = (int)", "incomplete"),
+    ("int x = 010;", "invalid"), ("A \\ b", "complete"),
 ])
 def test_completeness_for_console_input(src, status):
     assert completeness(src)[0] == status
