@@ -2,7 +2,7 @@
 
 The first problem wins, and the explainer looks for it in the order a student would: a bracket
 that closes the wrong opener; a character that is not JointLang (``#``, ``&``, ``'``...); a
-bracket never closed; a missing ';' at a line's end; C words JointLang does not have (``switch``,
+MATLAB ``%`` comment; a bracket never closed; a missing ';' at a line's end; C words JointLang does not have (``switch``,
 ``do`` ...) and C arrays; then lark's "unexpected X; expected Y", with the expected tokens said in
 words ("an expression", "an operator") and the closers no open bracket could use left out.
 """
