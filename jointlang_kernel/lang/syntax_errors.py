@@ -1,10 +1,11 @@
 """The student-facing syntax error: lark's UnexpectedInput turned into one clear sentence.
 
 The first problem wins, and the explainer looks for it in the order a student would: a bracket
-that closes the wrong opener; a character that is not JointLang (``#``, ``&``, ``'``...); a
-MATLAB ``%`` comment; a bracket never closed; a missing ';' at a line's end; C words JointLang does not have (``switch``,
-``do`` ...) and C arrays; then lark's "unexpected X; expected Y", with the expected tokens said in
-words ("an expression", "an operator") and the closers no open bracket could use left out.
+that closes the wrong opener; a character that is not JointLang (``#``, ``&``, ``'``...); a MATLAB
+``%`` comment; a bracket never closed; a missing ';' at a line's end; C words JointLang does not
+have (``switch``, ``do`` ...) and C arrays; then lark's "unexpected X; expected Y", with the
+expected tokens said in words ("an expression", "an operator") and the closers no open bracket
+could use left out.
 """
 
 from __future__ import annotations
