@@ -177,7 +177,6 @@ def test_a_row_grown_by_two_indices_and_a_column_by_one_agree_with_matlab_shapes
 
 # ---- fixes other parts of the language wait for (strict: they turn red when the fix lands) ----
 
-@pytest.mark.xfail(strict=True, reason="C's octal literal or a clear error, a parser fix")
 def test_a_leading_zero_literal_is_octal_or_a_clear_error():
     try:
         out, _ = run('printf("%d\\n", 010);')
@@ -200,7 +199,6 @@ def test_a_caller_of_a_function_redefined_with_a_new_signature_gets_a_clear_erro
     assert "'g'" in text and "matrix f(int a, int b)" in text, text
 
 
-@pytest.mark.xfail(strict=True, reason="the StartTimer() warning after a program stopped by an error")
 def test_an_error_before_start_timer_is_the_first_line_of_stderr(tmp_path):
     prog = tmp_path / "stopped.jc"
     prog.write_text("PushJointPoly(1, [0 1], 1.0);\nint zero = 0;\nint z = 1 / zero;\nStartTimer();\n")
