@@ -9,6 +9,7 @@ their entries here carry the documentation.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Callable
 
@@ -163,6 +164,32 @@ def _norm(a: np.ndarray) -> float:
     return float(np.linalg.norm(a, 2))
 
 
+def _check(what: str, actual: float, expected: float, tol: float) -> None:
+    """A graded check: an error that says what went wrong (so nbgrader's cell scores 0 and its
+    feedback shows the sentence), or one short line of success on stdout."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"check needs a tolerance of 0 or more, not {_num(tol)}")
+    if not abs(actual - expected) <= tol:      # NaN never passes
+        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected {expected:g} \u00b1 {tol:g}")
+    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")   # the stream printf uses, resolved at call time
+
+
+def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> None:
+    """check() for matrices: the size first, then the element furthest from its expected value."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"checkMatrix needs a tolerance of 0 or more, not {_num(tol)}")
+    if actual.shape != expected.shape:
+        raise JointLangRuntimeError(f"{what}: got a {size(actual)} matrix, expected {size(expected)}")
+    if actual.size:
+        deviation = np.abs(actual - expected)
+        deviation[np.isnan(deviation)] = np.inf
+        r, c = np.unravel_index(int(np.argmax(deviation)), deviation.shape)
+        if not deviation[r, c] <= tol:
+            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {actual[r, c]:.3f}, "
+                                        f"expected {expected[r, c]:g} \u00b1 {tol:g}")
+    sys.stdout.write(f"\u2713 {what}: {size(actual)}, within {tol:g}\n")
+
+
 def _fn(name: str, params: str, returns: Type, doc: str, func, required=None) -> Builtin:
     ps = []
     for item in params.split(","):
@@ -231,6 +258,14 @@ _TABLE = [
     _fn("assert", "int condition, string message", V,
         "assert(condition, message) stops the program with the message if the condition is false "
         "(0); instructors use it in check cells.", lambda c, m: None),
+    _fn("check", "string what, double actual, double expected, double tol", V,
+        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
+        "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
+        "\"\u2713 what: 90.000\".", _check),
+    _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
+        "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
+        "or names the element furthest from its expected value, and else prints \"\u2713 what\" "
+        "with the size.", _check_matrix),
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
