@@ -1,28 +1,37 @@
-"""(Re)execute the course notebooks in place, so their stored outputs are the ones
-``pytest --nbval`` compares against, and redraw the README's joint plot.
+"""Build the course notebooks from their nbgrader sources, and redraw the README's joint plot.
 
-    python notebooks/build.py                 # every notebook, then docs/images/plots.png
-    python notebooks/build.py notebooks/solutions/03_simple_trajectory.ipynb
+    python notebooks/build.py                        # every notebook, then docs/images/plots.png
+    python notebooks/build.py 03_simple_trajectory   # one assignment (or a tour notebook's path)
 
-Each notebook runs top to bottom in a fresh ``jointlang`` kernel whose working
-directory is the notebook's own folder (as a student's would be), with
-``JOINTLANG_SPEED=max`` so runs are not paced. Only cells tagged
-``raises-exception`` may end in an error; any other error stops the build.
+``notebooks/source/<assignment>/<assignment>.ipynb`` is the only copy an instructor edits. From it:
 
-The stored outputs are made deterministic: no execution timings, no widget state,
-and a widget's model id (random in every kernel, and meaningless without the
-state) is replaced by one derived from the notebook path and cell, together with
-the object addresses in the widget's text form. Files the cells write (``.m``
-scripts, saved arms) land beside the notebook and are ignored by git
-(``notebooks/.gitignore``).
+* ``notebooks/solutions/<assignment>.ipynb`` is the source, executed: the solution regions filled
+  in, every check passing, its stored outputs the ones ``pytest --nbval`` compares against.
+* ``notebooks/assignments/<assignment>.ipynb`` is nbgrader's student release
+  (``nbgrader generate_assignment``: solutions replaced by the stub, hidden tests removed, no
+  outputs). It ships without outputs, so nbval has nothing of the unfinished skeleton to compare:
+  each code cell is tagged ``nbval-ignore-output``, and the cells that stop with an error on the
+  skeleton (found by running the release) are tagged ``raises-exception``. nbval then checks the
+  student version's structure: it runs top to bottom, failing only where the skeleton must.
+  nbgrader ignores these tags (its checksums cover sources and grading metadata, not tags).
+
+The tour notebooks (``notebooks/*.ipynb``) are executed in place. Every run uses a fresh
+``jointlang`` kernel whose working directory is the notebook's own folder (as a student's would
+be), with ``JOINTLANG_SPEED=max`` so runs are not paced. Stored outputs are made deterministic: no
+execution timings, no widget state, and a widget's model id (random in every kernel) is replaced
+by one derived from the notebook path and cell, together with the object addresses in the
+widget's text form. Files the solutions write (``.m`` scripts, saved arms) are ignored by git.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import re
+import shutil
 import sys
+import tempfile
 import time
 import uuid
 from pathlib import Path
@@ -32,19 +41,28 @@ from nbclient import NotebookClient
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
+SOURCE = HERE / "source"
+ASSIGNMENTS = HERE / "assignments"
+SOLUTIONS = HERE / "solutions"
 KERNEL_NAME = "jointlang"
 KERNELSPEC = {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 PLOTS_IMAGE = REPO / "docs" / "images" / "plots.png"
+STUDENT_TAGS = ("nbval-ignore-output", "raises-exception")
 
 
-def notebooks() -> list[Path]:
-    """Every course notebook: the tours first, then the assignments and their solutions."""
-    found = sorted(HERE.glob("*.ipynb"))
-    for folder in ("assignments", "solutions"):
-        found += sorted((HERE / folder).glob("*.ipynb"))
-    return found
+def tours() -> list[Path]:
+    return sorted(HERE.glob("*.ipynb"))
+
+
+def assignment_names() -> list[str]:
+    """Every assignment of the course: one folder per assignment under source/."""
+    return sorted(p.name for p in SOURCE.iterdir() if (p / f"{p.name}.ipynb").is_file())
+
+
+def source_path(name: str) -> Path:
+    return SOURCE / name / f"{name}.ipynb"
 
 
 def _stable_widget_outputs(nb: nbformat.NotebookNode, relpath: str) -> None:
@@ -58,32 +76,81 @@ def _stable_widget_outputs(nb: nbformat.NotebookNode, relpath: str) -> None:
                 data["text/plain"] = _ADDRESS.sub(" at 0x0", data["text/plain"])
 
 
-def execute(path: Path, *, timeout: int = 600) -> float:
-    """Run one notebook in place; returns the seconds it took."""
-    os.environ["JOINTLANG_SPEED"] = "max"
-    nb = nbformat.read(path, as_version=4)
+def _clear(nb: nbformat.NotebookNode) -> None:
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
             cell.metadata.pop("execution", None)
+    nb.metadata.pop("widgets", None)
+
+
+def run(nb: nbformat.NotebookNode, workdir: Path, *, allow_errors: bool, timeout: int = 600) -> None:
+    """Execute a notebook in a fresh kernel started in ``workdir``. Without ``allow_errors`` only cells
+    tagged ``raises-exception`` may fail."""
+    os.environ["JOINTLANG_SPEED"] = "max"
+    _clear(nb)
     nb.metadata["kernelspec"] = dict(KERNELSPEC)
+    NotebookClient(
+        nb, kernel_name=KERNEL_NAME, timeout=timeout, allow_errors=allow_errors, record_timing=False,
+        store_widget_state=False, resources={"metadata": {"path": str(workdir)}},
+    ).execute()
     nb.metadata.pop("widgets", None)
+
+
+def execute(source: Path, target: Path) -> float:
+    """Run ``source`` with the kernel in ``target``'s folder and store the result as ``target``."""
     start = time.monotonic()
-    client = NotebookClient(
-        nb,
-        kernel_name=KERNEL_NAME,
-        timeout=timeout,
-        allow_errors=False,          # raises-exception cells are still allowed to fail
-        record_timing=False,
-        store_widget_state=False,
-        resources={"metadata": {"path": str(path.parent)}},
-    )
-    client.execute()
-    nb.metadata.pop("widgets", None)
-    _stable_widget_outputs(nb, Path(os.path.relpath(path, REPO)).as_posix())
+    nb = nbformat.read(source, as_version=4)
+    run(nb, target.parent, allow_errors=False)
+    _stable_widget_outputs(nb, Path(os.path.relpath(target, REPO)).as_posix())
     nbformat.validate(nb)
-    nbformat.write(nb, path)
+    nbformat.write(nb, target)
+    return time.monotonic() - start
+
+
+def releases(names: list[str], into: Path) -> dict[str, Path]:
+    """nbgrader's student release of each assignment, generated in a scratch copy of the course
+    (``into``) so the repository's notebooks/ gets no gradebook or release folder."""
+    from nbgrader.apps import NbGraderAPI
+    from nbgrader.coursedir import CourseDirectory
+    from traitlets.config.loader import PyFileConfigLoader
+
+    shutil.copy(HERE / "nbgrader_config.py", into / "nbgrader_config.py")
+    shutil.copytree(SOURCE, into / "source", dirs_exist_ok=True)
+    config = PyFileConfigLoader("nbgrader_config.py", path=str(into)).load_config()
+    config.CourseDirectory.root = str(into)
+    config.CourseDirectory.db_url = f"sqlite:///{into / 'gradebook.db'}"
+    api = NbGraderAPI(CourseDirectory(config=config), config=config)
+    found = {}
+    for name in names:
+        result = api.generate_assignment(name, force=True)
+        if not result["success"]:
+            raise SystemExit(f"nbgrader generate_assignment {name} failed:\n{result.get('log', '')}")
+        found[name] = into / "release" / name / f"{name}.ipynb"
+    return found
+
+
+def student_version(release: Path, target: Path) -> float:
+    """The release as shipped in notebooks/assignments/: no outputs, with the nbval tags."""
+    start = time.monotonic()
+    shipped = nbformat.read(release, as_version=4)
+    ran = copy.deepcopy(shipped)
+    with tempfile.TemporaryDirectory() as scratch:    # anything the skeleton writes stays out of the repo
+        run(ran, Path(scratch), allow_errors=True)
+    for cell, result in zip(shipped.cells, ran.cells):
+        if cell.cell_type != "code":
+            continue
+        tags = [t for t in cell.metadata.get("tags", []) if t not in STUDENT_TAGS]
+        tags.append("nbval-ignore-output")
+        if any(out.output_type == "error" for out in result.outputs):
+            tags.append("raises-exception")
+        cell.metadata["tags"] = tags
+    _clear(shipped)
+    shipped.metadata["kernelspec"] = dict(KERNELSPEC)
+    shipped.metadata["language_info"] = ran.metadata["language_info"]
+    nbformat.validate(shipped)
+    nbformat.write(shipped, target)
     return time.monotonic() - start
 
 
@@ -103,18 +170,30 @@ def plots_image(target: Path = PLOTS_IMAGE) -> Path:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("notebooks", nargs="*", type=Path, help="notebooks to run (default: all)")
+    parser.add_argument("which", nargs="*", help="assignment names or tour notebook paths (default: all)")
     parser.add_argument("--no-image", action="store_true", help="do not redraw docs/images/plots.png")
     args = parser.parse_args(argv)
-    paths = [p.resolve() for p in args.notebooks] or notebooks()
-    total = 0.0
-    for path in paths:
-        seconds = execute(path)
-        total += seconds
+    known = assignment_names()
+    names = [w for w in args.which if w in known]
+    tour_paths = [Path(w).resolve() for w in args.which if w not in known]
+    if not args.which:
+        names, tour_paths = known, tours()
+    total, count = 0.0, 0
+    for path in tour_paths:
+        seconds = execute(path, path)
+        total, count = total + seconds, count + 1
         print(f"{os.path.relpath(path)}: {seconds:.1f} s")
-    if not args.notebooks and not args.no_image:
+    with tempfile.TemporaryDirectory() as course:
+        released = releases(names, Path(course)) if names else {}
+        for name in names:
+            built = [(SOLUTIONS / f"{name}.ipynb", execute(source_path(name), SOLUTIONS / f"{name}.ipynb")),
+                     (ASSIGNMENTS / f"{name}.ipynb", student_version(released[name], ASSIGNMENTS / f"{name}.ipynb"))]
+            for target, seconds in built:
+                total, count = total + seconds, count + 1
+                print(f"{os.path.relpath(target)}: {seconds:.1f} s")
+    if not args.which and not args.no_image:
         print(f"{os.path.relpath(plots_image())} redrawn")
-    print(f"{len(paths)} notebook(s) in {total:.1f} s")
+    print(f"{count} notebook(s) in {total:.1f} s")
     return 0
 
 

@@ -174,6 +174,15 @@ def _check(what: str, actual: float, expected: float, tol: float) -> None:
     sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")   # the stream printf uses, resolved at call time
 
 
+def _check_between(what: str, actual: float, low: float, high: float) -> None:
+    """check() for a range (at least low and at most high), for results with more than one right value."""
+    if not low <= high:
+        raise JointLangRuntimeError(f"checkBetween needs low <= high, not {_num(low)} and {_num(high)}")
+    if not low <= actual <= high:
+        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected between {low:g} and {high:g}")
+    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")
+
+
 def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> None:
     """check() for matrices: the size first, then the element furthest from its expected value."""
     if not tol >= 0:
@@ -262,6 +271,10 @@ _TABLE = [
         "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
         "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
         "\"\u2713 what: 90.000\".", _check),
+    _fn("checkBetween", "string what, double actual, double low, double high", V,
+        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
+        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
+        _check_between),
     _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
         "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
         "or names the element furthest from its expected value, and else prints \"\u2713 what\" "

@@ -1,0 +1,45 @@
+"""nbgrader course configuration: this folder (notebooks/) is the course root.
+
+    nbgrader generate_assignment 03_simple_trajectory    # source/ -> release/ (the student version)
+    nbgrader autograde 03_simple_trajectory              # submitted/ -> autograded/
+    nbgrader generate_feedback 03_simple_trajectory      # autograded/ -> feedback/ (HTML)
+
+Run the commands from this folder. See the README's "For instructors".
+"""
+
+import os
+
+c = get_config()  # noqa: F821  (nbgrader provides it)
+
+# Grading kernels run the arm headless and unpaced: a `%view` cell would otherwise make every run
+# take real time. The variable reaches the kernels nbgrader starts.
+os.environ.setdefault("JOINTLANG_SPEED", "max")
+
+c.CourseDirectory.root = os.path.dirname(os.path.abspath(__file__))
+c.CourseDirectory.source_directory = "source"
+c.CourseDirectory.release_directory = "release"
+c.CourseDirectory.submitted_directory = "submitted"
+c.CourseDirectory.autograded_directory = "autograded"
+c.CourseDirectory.feedback_directory = "feedback"
+c.CourseDirectory.db_assignments = [
+    dict(name="03_simple_trajectory"),
+    dict(name="04_multi_trajectory_path"),
+    dict(name="05_pen_arm_letter"),
+    dict(name="06_beyond_the_paper"),
+]
+
+# What replaces a `// BEGIN SOLUTION` ... `// END SOLUTION` region in the student version: a statement
+# that stops the program with a sentence a student understands, at the place the code goes.
+c.ClearSolutions.code_stub = {
+    "jointlang": '// YOUR CODE HERE\nassert(0, "not done yet: write your code here, in place of this line");',
+}
+
+# A cell that runs on (an endless loop) is interrupted after this many seconds: it scores 0 and
+# grading goes on with the next cell. The slowest correct cell takes about 1 s at full speed.
+c.Execute.timeout = 20
+c.Execute.interrupt_on_timeout = True
+
+# nbgrader zeroes a graded cell with any stderr output. JointLang's warnings (e.g. "warning:
+# polynomials were pushed but StartTimer() was never called") are advice, not failures.
+c.IgnorePattern.enabled = True
+c.IgnorePattern.pattern = r"^warning: "
