@@ -109,6 +109,35 @@ def execute(source: Path, target: Path) -> float:
     return time.monotonic() - start
 
 
+def scratch_course(into: Path) -> Path:
+    """A copy of the course root (its config and sources) to run nbgrader in, away from the repository."""
+    into.mkdir(parents=True, exist_ok=True)
+    shutil.copy(HERE / "nbgrader_config.py", into / "nbgrader_config.py")
+    shutil.copytree(SOURCE, into / "source", dirs_exist_ok=True)
+    return into
+
+
+def submission(release: Path, name: str, solved: set[str], edits: dict[str, str] | None = None
+               ) -> nbformat.NotebookNode:
+    """A student's notebook: the release with the solution cells named in ``solved`` filled in from
+    the source (by nbgrader grade id) and any cell replaced by ``edits`` (grade id or cell id -> code)."""
+    solutions = {c.metadata["nbgrader"]["grade_id"]: c.source
+                 for c in nbformat.read(source_path(name), as_version=4).cells
+                 if c.metadata.get("nbgrader", {}).get("solution")}
+    unknown = set(solved) - set(solutions)
+    if unknown:
+        raise ValueError(f"{name} has no solution cells {sorted(unknown)}")
+    nb = nbformat.read(release, as_version=4)
+    for cell in nb.cells:
+        key = cell.metadata.get("nbgrader", {}).get("grade_id")
+        if key in solved:
+            cell.source = solutions[key]
+        for k in (key, cell.get("id")):
+            if edits and k in edits:
+                cell.source = edits[k]
+    return nb
+
+
 def releases(names: list[str], into: Path) -> dict[str, Path]:
     """nbgrader's student release of each assignment, generated in a scratch copy of the course
     (``into``) so the repository's notebooks/ gets no gradebook or release folder."""
@@ -116,8 +145,7 @@ def releases(names: list[str], into: Path) -> dict[str, Path]:
     from nbgrader.coursedir import CourseDirectory
     from traitlets.config.loader import PyFileConfigLoader
 
-    shutil.copy(HERE / "nbgrader_config.py", into / "nbgrader_config.py")
-    shutil.copytree(SOURCE, into / "source", dirs_exist_ok=True)
+    scratch_course(into)
     config = PyFileConfigLoader("nbgrader_config.py", path=str(into)).load_config()
     config.CourseDirectory.root = str(into)
     config.CourseDirectory.db_url = f"sqlite:///{into / 'gradebook.db'}"

@@ -21,12 +21,6 @@ c.CourseDirectory.release_directory = "release"
 c.CourseDirectory.submitted_directory = "submitted"
 c.CourseDirectory.autograded_directory = "autograded"
 c.CourseDirectory.feedback_directory = "feedback"
-c.CourseDirectory.db_assignments = [
-    dict(name="03_simple_trajectory"),
-    dict(name="04_multi_trajectory_path"),
-    dict(name="05_pen_arm_letter"),
-    dict(name="06_beyond_the_paper"),
-]
 
 # What replaces a `// BEGIN SOLUTION` ... `// END SOLUTION` region in the student version: a statement
 # that stops the program with a sentence a student understands, at the place the code goes.

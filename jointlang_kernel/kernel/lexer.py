@@ -31,6 +31,7 @@ BUILTIN_WORDS = (
     "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
     "sind", "cosd", "tand", "asind", "acosd", "atand", "atan2d", "deg2rad", "rad2deg",
     "zeros", "ones", "eye", "rows", "cols", "inv", "det", "transpose", "norm",
+    "check", "checkBetween", "checkMatrix",
     "PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle",
     "GetJointVelocity", "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM",
 )
