@@ -1,13 +1,14 @@
 """The course notebooks, run as a new user would run them.
 
-`pytest --nbval` compares the notebooks' stored outputs cell by cell; these tests
-check what nbval does not: every notebook runs top to bottom on a fresh
-``jointlang`` kernel started in the notebook's own folder (as JupyterLab starts
-it) with no error outside the cells tagged ``raises-exception``; those tagged
-cells really do fail; the student and solution versions of an assignment share
-their check cells; the stored outputs come from ``notebooks/build.py``; and
-``jupyter nbconvert --to html`` of a solution is a lecture page with the
-JointLang cells highlighted by the Pygments lexer.
+`pytest --nbval` compares the tours' and solutions' stored outputs cell by cell
+(the student versions have none); these tests check what nbval does not: every
+notebook runs top to bottom on a fresh ``jointlang`` kernel started in the
+notebook's own folder (as JupyterLab starts it) with no error outside the cells
+tagged ``raises-exception``; those tagged cells really do fail; a student version
+writes no file beside itself; the solution and student versions are what
+``notebooks/build.py`` makes from the nbgrader source (the executed source, and
+nbgrader's release); and ``jupyter nbconvert --to html`` of a solution is a
+lecture page with the JointLang cells highlighted by the Pygments lexer.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 ASSIGNMENTS = NOTEBOOKS / "assignments"
 SOLUTIONS = NOTEBOOKS / "solutions"
+sys.path.insert(0, str(NOTEBOOKS))
+import build  # noqa: E402  (notebooks/build.py)
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 EXPECTED_PAIRS = {
     "03_simple_trajectory.ipynb",
@@ -77,12 +80,14 @@ def test_every_notebook_is_there():
     assert {"01_language_tour.ipynb", "02_arm_model.ipynb"} <= names
     assert {p.name for p in ASSIGNMENTS.glob("*.ipynb")} == EXPECTED_PAIRS
     assert {p.name for p in SOLUTIONS.glob("*.ipynb")} == EXPECTED_PAIRS
+    assert {f"{name}.ipynb" for name in build.assignment_names()} == EXPECTED_PAIRS, \
+        "each assignment has its nbgrader source in notebooks/source/<name>/"
 
 
 @pytest.mark.parametrize("path", NOTEBOOK_PATHS, ids=_id)
 def test_notebook_runs_like_a_new_users(path: Path, monkeypatch):
     monkeypatch.setenv("JOINTLANG_SPEED", "max")
-    if path.name == "03_simple_trajectory.ipynb":
+    if path == SOLUTIONS / "03_simple_trajectory.ipynb":
         (path.parent / "assignment1.m").unlink(missing_ok=True)
     nb = nbformat.read(path, as_version=4)
     assert nb.metadata["kernelspec"] == {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
@@ -90,11 +95,15 @@ def test_notebook_runs_like_a_new_users(path: Path, monkeypatch):
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
+    files_before = sorted(p.name for p in path.parent.iterdir())
     client = NotebookClient(
         nb, kernel_name="jointlang", timeout=300, allow_errors=True, record_timing=False,
         store_widget_state=False, resources={"metadata": {"path": str(path.parent)}},
     )
     client.execute()
+    if path.parent == ASSIGNMENTS:
+        assert sorted(p.name for p in path.parent.iterdir()) == files_before, \
+            "the unfinished skeleton writes no file beside the student notebook"
 
     assert nb.metadata["language_info"]["name"] == "jointlang"
     assert nb.metadata["language_info"]["pygments_lexer"] == "jointlang"
@@ -115,7 +124,7 @@ def test_notebook_runs_like_a_new_users(path: Path, monkeypatch):
         if str(REPO) in _text(cell):
             problems.append(f"cell {index} shows an absolute path:\n{_text(cell)}")
     assert not problems, "\n\n".join(problems)
-    if path.name == "03_simple_trajectory.ipynb":
+    if path == SOLUTIONS / "03_simple_trajectory.ipynb":
         # ExportM("assignment1.m") wrote the run beside the notebook, as a MATLAB/Octave script
         script = (path.parent / "assignment1.m").read_text()
         for name in ("t", "pos", "vel", "acc", "hand"):
@@ -123,24 +132,60 @@ def test_notebook_runs_like_a_new_users(path: Path, monkeypatch):
         assert "plot(" in script
 
 
+def _shape(nb) -> list[tuple]:
+    """What a notebook is apart from its outputs (and the tags build.py adds for nbval)."""
+    return [(c.cell_type, c.get("id"), c.source,
+             {k: v for k, v in c.metadata.items() if k != "tags"},
+             [t for t in c.metadata.get("tags", []) if t not in build.STUDENT_TAGS])
+            for c in nb.cells]
+
+
+def _graded(nb) -> list:
+    return [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
+
+
 @pytest.mark.parametrize("name", sorted(EXPECTED_PAIRS))
-def test_student_and_solution_share_their_checks(name: str):
-    student = nbformat.read(ASSIGNMENTS / name, as_version=4)
+def test_the_solution_is_the_source_executed(name: str):
+    source = nbformat.read(build.source_path(name.removesuffix(".ipynb")), as_version=4)
     solution = nbformat.read(SOLUTIONS / name, as_version=4)
-    checks_student = [c for c in student.cells if "check" in _tags(c)]
-    checks_solution = [c for c in solution.cells if "check" in _tags(c)]
-    assert checks_student, "an assignment has check cells"
-    assert [c.source for c in checks_student] == [c.source for c in checks_solution], \
-        "the student version checks exactly what the solution passes"
-    assert all("assert(" in c.source for c in checks_solution), "check cells are written with assert"
-    assert not [c.source for c in checks_solution if "raises-exception" in _tags(c)], \
-        "every check cell of a solution passes"
-    assert any("raises-exception" in _tags(c) for c in checks_student), \
-        "some checks fail on the skeleton (tagged raises-exception)"
-    # the task text is the same in both versions
+    assert _shape(solution) == _shape(source), "notebooks/solutions/ drifted from notebooks/source/: run notebooks/build.py"
+    assert all(c.get("outputs") == [] for c in source.cells if c.cell_type == "code"), "sources keep no outputs"
+
+
+@pytest.fixture(scope="module")
+def fresh_releases(tmp_path_factory) -> dict[str, Path]:
+    """nbgrader's release of every source, made now (in-process: one nbgrader start-up for all)."""
+    return build.releases(build.assignment_names(), tmp_path_factory.mktemp("course"))
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_PAIRS))
+def test_the_student_version_is_the_nbgrader_release(name: str, fresh_releases):
+    release = nbformat.read(fresh_releases[name.removesuffix(".ipynb")], as_version=4)
+    student = nbformat.read(ASSIGNMENTS / name, as_version=4)
+    assert _shape(student) == _shape(release), "notebooks/assignments/ drifted from notebooks/source/: run notebooks/build.py"
+    code = [c for c in student.cells if c.cell_type == "code"]
+    assert all(c.outputs == [] and c.execution_count is None for c in code), "no stored outputs of the skeleton"
+    assert all("nbval-ignore-output" in c.metadata["tags"] for c in code)
+    assert any("not done yet" in c.source for c in code), "solutions are replaced by the stub"
+    graded = _graded(student)
+    assert graded and all("raises-exception" in c.metadata["tags"] for c in graded), \
+        "every graded check fails on the skeleton, so the untouched release scores 0"
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_PAIRS))
+def test_check_cells_use_the_check_built_ins(name: str):
+    source = nbformat.read(build.source_path(name.removesuffix(".ipynb")), as_version=4)
+    graded = _graded(source)
+    assert graded
+    for cell in graded:
+        assert "assert(" not in cell.source, cell.source
+        assert re.search(r"\b(check|checkBetween|checkMatrix)\(", cell.source), cell.source
+        points = cell.metadata["nbgrader"]["points"]
+        assert f"({points} point" in cell.source.splitlines()[0], "the first line tells the student the points"
+    # the task text is the same in the student version
+    student = nbformat.read(ASSIGNMENTS / name, as_version=4)
     assert [c.source for c in student.cells if c.cell_type == "markdown"] == \
-        [c.source for c in solution.cells if c.cell_type == "markdown"]
-    assert len(student.cells) == len(solution.cells)
+        [c.source for c in source.cells if c.cell_type == "markdown"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOK_PATHS, ids=_id)
@@ -148,6 +193,9 @@ def test_stored_outputs_come_from_the_build_script(path: Path):
     nb = nbformat.read(path, as_version=4)
     nbformat.validate(nb)
     code = [c for c in nb.cells if c.cell_type == "code"]
+    if path.parent == ASSIGNMENTS:
+        assert all(c.execution_count is None and c.outputs == [] for c in code)
+        return
     assert [c.execution_count for c in code] == list(range(1, len(code) + 1)), \
         "every cell executed once, in order (run notebooks/build.py)"
     assert "widgets" not in nb.metadata, "no widget state is stored"
@@ -171,7 +219,8 @@ def test_html_lecture_page_highlights_jointlang(tmp_path: Path):
     assert '<span class="nb">PushJointPoly</span>' in html
     assert '<span class="nb">StartTimer</span>' in html
     assert '<span class="mi">90</span>' in html
-    assert '<span class="c1">// check: where the arm ended</span>' in html
+    assert '<span class="c1">// check: where the arm ended (3 points)</span>' in html
+    assert '<span class="nb">check</span>' in html
     assert '<span class="kp">%arm</span>' in html
     # the plots of the run and the task text
     assert html.count("data:image/png;base64,") >= 3
