@@ -1,0 +1,99 @@
+"""check, checkBetween and checkMatrix, the built-ins of graded check cells, in a real jointlang kernel
+(jupyter_client): what a student sees when a check passes, when it fails, and the release's stub."""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+from jupyter_client.manager import start_new_kernel
+
+REPO = Path(__file__).resolve().parents[2]
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+STUB = '// YOUR CODE HERE\nassert(0, "not done yet: write your code here, in place of this line");'
+
+
+@pytest.fixture(scope="module")
+def client():
+    env = dict(os.environ, JOINTLANG_SPEED="max",
+               PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
+    manager, kc = start_new_kernel(kernel_name="jointlang", env=env, cwd=str(REPO))
+    yield kc
+    kc.stop_channels()
+    manager.shutdown_kernel(now=True)
+
+
+def run(kc, code: str) -> dict:
+    """stdout, stderr and the error text of one cell."""
+    msg_id = kc.execute(code)
+    out = {"stdout": "", "stderr": "", "error": ""}
+    while True:
+        msg = kc.get_iopub_msg(timeout=60)
+        if msg["parent_header"].get("msg_id") != msg_id:
+            continue
+        kind, content = msg["msg_type"], msg["content"]
+        if kind == "stream":
+            out[content["name"]] += content["text"]
+        elif kind == "error":
+            out["error"] = ANSI.sub("", "\n".join(content["traceback"]))
+        elif kind == "status" and content["execution_state"] == "idle":
+            return out
+
+
+def test_a_failing_check_says_what_went_wrong(client):
+    out = run(client, "%arm two_link_planar\ncheck(\"joint 1 final angle\", GetJointAngle(1), 90, 0.5);")
+    assert "joint 1 final angle: got 0.000, expected 90 ± 0.5" in out["error"]
+    assert "<cell>" not in out["error"] or ":2:" in out["error"], "the error points at the check's line"
+    assert "Traceback" not in out["error"]
+
+
+def test_a_passing_check_prints_one_line(client):
+    out = run(client, 'check("joint 1 final angle", 89.9, 90, 0.5);\n'
+                      'checkBetween("ticks of the approach", 42, 11, 199);\n'
+                      'checkMatrix("A", [1, 2; 3, 4], [1, 2; 3, 4.01], 0.05);')
+    assert out == {"stdout": "✓ joint 1 final angle: 89.900\n✓ ticks of the approach: 42.000\n✓ A: 2x2, within 0.05\n",
+                   "stderr": "", "error": ""}
+
+
+@pytest.mark.parametrize("code, message", [
+    ('checkMatrix("A for tf = 3", zeros(0, 0), eye(4), 1e-9);', "A for tf = 3: got a 0x0 matrix, expected 4x4"),
+    ('checkMatrix("c1", [0; 0; 30; -6], [0; 0; 30; -20.0/3], 1e-9);',
+     "c1: element (4,1) is -6.000, expected -6.66667 ± 1e-09"),
+    ('checkBetween("lowest ink, y in cm", 30, 35, 60);', "lowest ink, y in cm: got 30.000, expected between 35 and 60"),
+    ('check("x", 1, 1, -1);', "check needs a tolerance of 0 or more, not -1"),
+    ('checkBetween("x", 1, 2, 1);', "checkBetween needs low <= high, not 2 and 1"),
+    ('checkMatrix("x", [1], [1], -0.5);', "checkMatrix needs a tolerance of 0 or more, not -0.5"),
+])
+def test_check_errors_read_as_sentences(client, code, message):
+    out = run(client, code)
+    assert message in out["error"], out["error"]
+    assert "Traceback" not in out["error"] and "JointLangRuntimeError" not in out["error"]
+
+
+def test_a_nan_never_passes(client):
+    out = run(client, 'double nan = 1e308 * 10 - 1e308 * 10;\ncheck("x", nan, 1, 1e300);')
+    assert "x: got nan, expected 1 ± 1e+300" in out["error"]
+
+
+def test_the_release_stub_stops_with_not_done_yet(client):
+    out = run(client, f"matrix derivative(matrix c)\n{{\n    matrix v;\n    {STUB.replace(chr(10), chr(10) + '    ')}\n"
+                      "    return v;\n}\nderivative([1; 2])")
+    assert "not done yet: write your code here, in place of this line" in out["error"]
+    assert out["stderr"] == ""
+
+
+def test_help_shows_the_check_docs(client):
+    out = run(client, "%help checkMatrix")
+    text = out["stdout"] + out["error"]
+    assert "void checkMatrix(string what, matrix actual, matrix expected, double tol)" in text
+    assert "element furthest from its expected value" in text
+
+
+def test_the_readme_lists_the_check_built_ins():
+    from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, signature
+
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    for name in ("check", "checkBetween", "checkMatrix"):
+        assert f"| `{signature(STANDARD_BUILTINS[name])}` |" in readme
