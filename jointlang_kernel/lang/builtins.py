@@ -266,7 +266,7 @@ _TABLE = [
         "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", lambda v: None),
     _fn("assert", "int condition, string message", V,
         "assert(condition, message) stops the program with the message if the condition is false "
-        "(0); instructors use it in check cells.", lambda c, m: None),
+        "(0); check() also says what was expected and what came.", lambda c, m: None),
     _fn("check", "string what, double actual, double expected, double tol", V,
         "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
         "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
