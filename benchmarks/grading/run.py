@@ -38,15 +38,30 @@ def nbgrader(course: Path, *args: str) -> float:
     return seconds
 
 
-def autograde_seconds(course: Path, name: str, students: int) -> float:
+def submit(course: Path, name: str, student: str, solved: bool) -> None:
     release = course / "release" / name / f"{name}.ipynb"
-    solved = {c.metadata["nbgrader"]["grade_id"] for c in nbformat.read(build.source_path(name), as_version=4).cells
-              if c.metadata.get("nbgrader", {}).get("solution")}
+    tasks = {c.metadata["nbgrader"]["grade_id"] for c in nbformat.read(build.source_path(name), as_version=4).cells
+             if c.metadata.get("nbgrader", {}).get("solution")}
+    folder = course / "submitted" / student / name
+    folder.mkdir(parents=True, exist_ok=True)
+    nbformat.write(build.submission(release, name, tasks if solved else set()), folder / f"{name}.ipynb")
+
+
+def autograde_seconds(course: Path, name: str, students: int) -> float:
     for k in range(students):
-        folder = course / "submitted" / f"s{students}_{k:03d}" / name
-        folder.mkdir(parents=True, exist_ok=True)
-        nbformat.write(build.submission(release, name, solved), folder / f"{name}.ipynb")
+        submit(course, name, f"s{students}_{k:03d}", solved=True)
     return nbgrader(course, "autograde", name, "--create", f"--student=s{students}_*")
+
+
+def scores(course: Path, name: str) -> tuple[float, float, float]:
+    """(solution's score, untouched release's score, the maximum): the benchmark graded real work."""
+    from nbgrader.api import Gradebook
+
+    submit(course, name, "release", solved=False)
+    nbgrader(course, "autograde", name, "--create", "--student=release")
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gb:
+        solution = gb.find_submission(name, "s1_000")
+        return solution.score, gb.find_submission(name, "release").score, solution.max_score
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -65,14 +80,15 @@ def main(argv: list[str] | None = None) -> int:
             many = autograde_seconds(course, name, args.students)
             per = (many - one) / (args.students - 1)
             startup = one - per
-            rows.append((name, one, many, per, startup))
+            rows.append((name, one, many, per, startup, *scores(course, name)))
             total_per_submission += per
             total_startup += startup
-    print(f"| assignment | autograde 1 submission (s) | {args.students} submissions (s) | per submission (s) | start-up (s) |")
-    print("|---|---|---|---|---|")
-    for name, one, many, per, startup in rows:
-        print(f"| {name} | {one:.1f} | {many:.1f} | {per:.2f} | {startup:.1f} |")
-    print(f"| all {len(rows)} | | | {total_per_submission:.2f} | {total_startup:.1f} |")
+    print(f"| assignment | autograde 1 submission (s) | {args.students} submissions (s) | per submission (s) "
+          "| start-up (s) | solution / release / max points |")
+    print("|---|---|---|---|---|---|")
+    for name, one, many, per, startup, solution, release, most in rows:
+        print(f"| {name} | {one:.1f} | {many:.1f} | {per:.2f} | {startup:.1f} | {solution:g} / {release:g} / {most:g} |")
+    print(f"| all {len(rows)} | | | {total_per_submission:.2f} | {total_startup:.1f} | |")
     minutes = (total_startup + args.class_size * total_per_submission) / 60
     print(f"\nA class of {args.class_size}: {minutes:.0f} min to autograde all {len(rows)} assignments "
           f"({minutes / len(rows):.1f} min per assignment on average, one autograde command each, "

@@ -22,7 +22,6 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "notebooks"))
 import build  # noqa: E402  (notebooks/build.py: the course's own tooling)
 
-pytest.importorskip("nbgrader")
 from nbgrader.api import Gradebook  # noqa: E402
 
 NAME = "03_simple_trajectory"
