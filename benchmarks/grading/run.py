@@ -12,6 +12,7 @@ gives the time per submission, the rest is nbgrader's fixed start-up cost per co
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import subprocess
 import sys
@@ -22,8 +23,10 @@ from pathlib import Path
 import nbformat
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "notebooks"))
-import build  # noqa: E402  (notebooks/build.py: the course's own tooling)
+# notebooks/build.py, the course's own tooling, under a name no installed package has
+_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
+build = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(build)
 
 
 def nbgrader(course: Path, *args: str) -> float:

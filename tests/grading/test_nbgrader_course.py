@@ -2,13 +2,14 @@
 
 One assignment (03) goes the whole way, with the real ``nbgrader`` commands and the ``jointlang``
 kernel: generate_assignment, four submissions (the solution, the untouched release, a half-done
-one, and one with an endless loop and a limit-switch trip), autograde, generate_feedback; the
+one, and one with an endless loop, a limit-switch trip and kernel warnings on stderr), autograde, generate_feedback; the
 scores are read from the gradebook with nbgrader's Gradebook API.
 """
 
 from __future__ import annotations
 
 import html
+import importlib.util
 import os
 import re
 import subprocess
@@ -17,12 +18,17 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from nbgrader.api import Gradebook
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "notebooks"))
-import build  # noqa: E402  (notebooks/build.py: the course's own tooling)
+# notebooks/build.py, the course's own tooling, under a name no installed package has
+_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
+build = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(build)
 
-from nbgrader.api import Gradebook  # noqa: E402
+# the module's fixture runs four nbgrader commands (each a new Python process and kernels): on a loaded
+# machine that can pass the suite's 300 s per test
+pytestmark = pytest.mark.timeout(900)
 
 NAME = "03_simple_trajectory"
 ALL_TASKS = {"task1_A_and_b", "task2_coefficients", "task3_functions"}
@@ -35,6 +41,10 @@ c1 = A^-1 * b1;
 c2 = A^-1 * b2;"""
 # a student who edits the given program to go past joint 1's 180 deg limit switch
 TRIPPING_PROGRAM = "finish1 = 250;\n"
+# a correct derivative that also queues a move no run starts: the kernel warns on stderr after every
+# cell that calls it, graded check cells included
+SOLVED_DERIVATIVE = "    v = [c[2,1]; 2*c[3,1]; 3*c[4,1]; 0];\n"
+STRAY_PUSH = "    PushJointPoly(2, [0], 0.5);\n"
 
 
 def nbgrader(course: Path, *args: str) -> subprocess.CompletedProcess:
@@ -65,9 +75,13 @@ def course(tmp_path_factory) -> dict:
     submit(root, "bob", build.submission(release, NAME, set()))
     submit(root, "cy", build.submission(release, NAME, {"task1_A_and_b", "task2_coefficients"}))
     graded = nbgrader(root, "autograde", NAME, "--create")
+    functions = next(c.source for c in nbformat.read(build.source_path(NAME), as_version=4).cells
+                     if c.get("id") == "task3-functions")
+    assert SOLVED_DERIVATIVE in functions
     submit(root, "dee", build.submission(
         release, NAME, ALL_TASKS,
         {"task2_coefficients": ENDLESS_TASK2,
+         "task3_functions": functions.replace(SOLVED_DERIVATIVE, SOLVED_DERIVATIVE + STRAY_PUSH),
          "program": program.source.replace("SetJointAngle(1, start1);", TRIPPING_PROGRAM + "SetJointAngle(1, start1);")}))
     # a short cell timeout keeps the endless loop cheap here; the course's own is in its config
     stuck = nbgrader(root, "autograde", NAME, "--create", "--student=dee", "--Execute.timeout=8")
@@ -115,12 +129,12 @@ def test_a_half_done_submission_gets_partial_credit(course):
     assert scores(course["root"], "cy") == {**{name: 0 for name in POINTS}, "check_A_and_b": 2, "check_coefficients": 2}
 
 
-def test_an_endless_loop_and_a_limit_switch_trip_cost_their_cells_only(course):
+def test_an_endless_loop_and_a_limit_switch_trip_cost_their_cells_only_and_warnings_nothing(course):
     stuck = course["stuck"]
     assert stuck.returncode == 0, stuck.stderr
     assert "Timeout waiting for execute reply" in stuck.stderr, "the endless cell was interrupted"
     # the loop left c1, c2 empty (their check fails), the trip stopped the run (the pose check fails);
-    # every cell after them was still graded
+    # every cell after them was still graded; the stray push's warnings (stderr) cost nothing
     assert scores(course["root"], "dee") == {**POINTS, "check_coefficients": 0, "check_final_pose": 0}
     autograded = nbformat.read(course["root"] / "autograded" / "dee" / NAME / f"{NAME}.ipynb", as_version=4)
     program = next(c for c in autograded.cells if c.get("id") == "program")
