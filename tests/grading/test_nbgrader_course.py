@@ -83,8 +83,8 @@ def course(tmp_path_factory) -> dict:
         {"task2_coefficients": ENDLESS_TASK2,
          "task3_functions": functions.replace(SOLVED_DERIVATIVE, SOLVED_DERIVATIVE + STRAY_PUSH),
          "program": program.source.replace("SetJointAngle(1, start1);", TRIPPING_PROGRAM + "SetJointAngle(1, start1);")}))
-    # a short cell timeout keeps the endless loop cheap here; the course's own is in its config
-    stuck = nbgrader(root, "autograde", NAME, "--create", "--student=dee", "--Execute.timeout=8")
+    # graded on its own: only this run waits out the course's cell timeout (nbgrader_config.py)
+    stuck = nbgrader(root, "autograde", NAME, "--create", "--student=dee")
     feedback = nbgrader(root, "generate_feedback", NAME)
     return {"root": root, "release": release, "generate": generated, "autograde": graded,
             "stuck": stuck, "feedback": feedback}
