@@ -47,22 +47,6 @@ StartTimer();
 """
 
 
-class Sink:
-    def __init__(self):
-        self.out, self.figures, self.warnings = [], [], []
-
-
-@pytest.fixture
-def sink():
-    return Sink()
-
-
-@pytest.fixture
-def session(tmp_path, sink):
-    return Session("two_link_planar", write=sink.out.append, display=sink.figures.append,
-                   workdir=tmp_path, warn=sink.warnings.append)
-
-
 def test_travel_is_the_exact_integral_of_the_polynomials_between_ticks():
     """v = 1 + 2 tau on (0, 0.25]: over (0, 0.1] 0.1 + 0.01 = 0.11, over (0.1, 0.2] 0.1 + 0.03 = 0.13,
     over (0.2, 0.3] only up to 0.25: 0.05 + 0.0225 = 0.0725; then nothing."""

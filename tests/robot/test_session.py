@@ -18,22 +18,6 @@ NAMES = ["PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJo
          "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM"]
 
 
-class Sink:
-    def __init__(self):
-        self.out, self.figures, self.warnings = [], [], []
-
-
-@pytest.fixture
-def sink():
-    return Sink()
-
-
-@pytest.fixture
-def session(tmp_path, sink):
-    return Session("two_link_planar", write=sink.out.append, display=sink.figures.append,
-                   workdir=tmp_path, warn=sink.warnings.append)
-
-
 def test_every_interface_builtin_is_known_with_its_signature_and_doc(session):
     builtins = session.interpreter.builtins
     for name in NAMES:
