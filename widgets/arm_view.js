@@ -1,50 +1,75 @@
 // The JointLang arm view: a meshcat viewer driven over the kernel's own comm.
 //
 // The kernel sends meshcat commands as binary buffers of custom messages
-// ({type: "commands"}, each buffer one msgpack-packed command, the format of
-// meshcat's own websocket).  The meshcat viewer bundle is not fetched from a
-// server or a CDN: the first view on the page asks the kernel for the bundle
-// shipped in the installed `meshcat` package and injects it once as a script.
-// Every view announces itself with {type: "ready"} so the kernel replays the
-// scene and the current pose to a view rendered after they were sent.
+// ({type: "commands", keys}, each buffer one msgpack-packed command, the format
+// of meshcat's own websocket, and keys[i] the state that command overwrites).
 //
-// While the cell that shows the view still runs (say `%view` and a program in
-// one cell) the kernel cannot answer, so the first widget of a kernel also
-// carries the bundle in its state (`_bundle`), and the commands that reach the
-// model before its first view exists are kept for that view.
+// Nothing here waits on the kernel's shell channel, which is not served while a
+// cell runs (a view shown by `%view` in the cell that then runs a program, a
+// page reloaded and Run All):
+// * meshcat's viewer bundle comes in every widget's own state, gzip-compressed
+//   (`_bundle_gz`); the first view of the page inflates it with the browser's
+//   DecompressionStream and injects it once;
+// * the model keeps the latest command per state key from the moment it exists
+//   (`initialize`), so a view rendered at any time is drawn from the model.
+// Only a view of a model restored from the kernel (a reloaded page, a second
+// tab), whose model never saw the scene, asks with {type: "ready"}; the kernel
+// replays the scene when it is next idle.
 
 const BUNDLE_PROMISE = "__jointlangMeshcatBundle";
-const EARLY = "__jointlangEarlyCommands";
-const EARLY_LIMIT = 500; // messages; later ones are covered by the replay on "ready"
+const STORES = "__jointlangViewStores";
 
-function earlyStore() {
-  if (!globalThis[EARLY]) globalThis[EARLY] = new Map();
-  return globalThis[EARLY];
+function stores() {
+  if (!globalThis[STORES]) globalThis[STORES] = new Map();
+  return globalThis[STORES];
+}
+
+function under(path, prefix) {
+  return path === prefix || path.startsWith(prefix.replace(/\/+$/, "") + "/");
+}
+
+// The scene state of one model and the viewers drawing it.
+class SceneStore {
+  constructor() {
+    this.state = new Map(); // "kind|path|property" -> packed command
+    this.paths = new Map(); // same key -> path
+    this.viewers = new Set();
+  }
+
+  receive(keys, buffers) {
+    buffers.forEach((buf, i) => {
+      const key = keys && keys[i];
+      if (!key) return;
+      const [kind, path] = key;
+      if (kind === "delete") {
+        for (const [k, p] of this.paths) {
+          if (p && under(p, path)) {
+            this.state.delete(k);
+            this.paths.delete(k);
+          }
+        }
+      }
+      const name = key.join("|");
+      this.state.delete(name); // re-inserted last, as the kernel's window orders it
+      this.state.set(name, buf);
+      this.paths.set(name, path);
+    });
+    for (const viewer of this.viewers) applyBuffers(viewer, buffers);
+  }
 }
 
 function initialize({ model }) {
   const key = model.get("_key");
-  if (!key) return;
-  const kept = [];
-  earlyStore().set(key, kept);
-  const keep = (msg, buffers) => {
-    if (msg && msg.type === "commands" && kept.length < EARLY_LIMIT && earlyStore().get(key) === kept) {
-      kept.push(buffers);
-    }
+  const store = new SceneStore();
+  stores().set(key, store);
+  const onMessage = (msg, buffers) => {
+    if (msg && msg.type === "commands") store.receive(msg.keys, buffers);
   };
-  model.on("msg:custom", keep);
+  model.on("msg:custom", onMessage);
   return () => {
-    model.off("msg:custom", keep);
-    earlyStore().delete(key);
+    model.off("msg:custom", onMessage);
+    stores().delete(key);
   };
-}
-
-function takeEarly(model) {
-  const key = model.get("_key");
-  const kept = key ? earlyStore().get(key) : undefined;
-  if (!kept) return [];
-  earlyStore().delete(key);
-  return kept;
 }
 
 function injectBundle(text) {
@@ -56,37 +81,21 @@ function injectBundle(text) {
   return globalThis.MeshCat;
 }
 
+async function inflate(view) {
+  const bytes = new Uint8Array(view.buffer, view.byteOffset, view.byteLength);
+  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
+  return new Response(stream).text();
+}
+
 function loadMeshcat(model) {
-  if (globalThis.MeshCat && globalThis.MeshCat.Viewer) {
-    return Promise.resolve(globalThis.MeshCat);
-  }
-  const shipped = model.get("_bundle");
-  if (!globalThis[BUNDLE_PROMISE] && shipped && shipped.byteLength) {
-    try {
-      const bytes = new Uint8Array(shipped.buffer, shipped.byteOffset, shipped.byteLength);
-      const meshcat = injectBundle(new TextDecoder().decode(bytes));
-      if (meshcat && meshcat.Viewer) return Promise.resolve(meshcat);
-    } catch (err) {
-      console.warn("JointLang: the shipped viewer bundle did not load, asking the kernel", err);
-    }
-  }
+  if (globalThis.MeshCat && globalThis.MeshCat.Viewer) return Promise.resolve(globalThis.MeshCat);
   if (!globalThis[BUNDLE_PROMISE]) {
-    globalThis[BUNDLE_PROMISE] = new Promise((resolve, reject) => {
-      const onMessage = (msg, buffers) => {
-        if (!msg || msg.type !== "bundle") return;
-        model.off("msg:custom", onMessage);
-        try {
-          const buf = buffers[0];
-          const bytes = new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
-          const meshcat = injectBundle(new TextDecoder().decode(bytes));
-          if (meshcat && meshcat.Viewer) resolve(meshcat);
-          else reject(new Error("the meshcat bundle did not define MeshCat.Viewer"));
-        } catch (err) {
-          reject(err);
-        }
-      };
-      model.on("msg:custom", onMessage);
-      model.send({ type: "bundle" });
+    const shipped = model.get("_bundle_gz");
+    if (!shipped || !shipped.byteLength) return Promise.reject(new Error("the widget carries no viewer bundle"));
+    globalThis[BUNDLE_PROMISE] = inflate(shipped).then((text) => {
+      const meshcat = injectBundle(text);
+      if (!meshcat || !meshcat.Viewer) throw new Error("the meshcat bundle did not define MeshCat.Viewer");
+      return meshcat;
     });
     globalThis[BUNDLE_PROMISE].catch(() => {
       delete globalThis[BUNDLE_PROMISE];
@@ -115,38 +124,45 @@ function render({ model, el }) {
   box.append(pane, overlay, status);
   el.appendChild(box);
 
-  const height = () => Math.max(120, model.get("height") || 420);
-  const applyHeight = () => {
-    box.style.height = height() + "px";
-  };
-  applyHeight();
+  let viewer = null;
+  let resizeObserver = null;
+  let destroyed = false;
+  const store = stores().get(model.get("_key"));
 
-  const showOverlay = () => {
+  const height = () => Math.max(120, model.get("height") || 420);
+  const onHeight = () => {
+    box.style.height = height() + "px";
+    if (viewer) viewer.set_3d_pane_size();
+  };
+  onHeight();
+  model.on("change:height", onHeight);
+
+  const onOverlay = () => {
     const text = model.get("overlay") || "";
     overlay.textContent = text;
     overlay.style.display = text ? "block" : "none";
   };
-  showOverlay();
-  model.on("change:overlay", showOverlay);
+  onOverlay();
+  model.on("change:overlay", onOverlay);
 
-  let viewer = null;
-  let resizeObserver = null;
-  const pending = [];
-  const onMessage = (msg, buffers) => {
-    if (!msg || msg.type !== "commands") return;
-    if (viewer) applyBuffers(viewer, buffers);
-    else pending.push(buffers);
-  };
-  model.on("msg:custom", onMessage);
-
-  // A saved notebook reopened without a kernel never answers the bundle request.
+  // A saved notebook reopened without a kernel never sends the scene.
   const slow = setTimeout(() => {
     status.textContent = "waiting for the kernel\u2026 (run the cell again if the kernel was restarted)";
   }, 8000);
 
+  const drawn = {
+    handle_command_bytearray(bytes) {
+      viewer.handle_command_bytearray(bytes);
+      if (status.isConnected) {
+        clearTimeout(slow);
+        status.remove();
+      }
+    },
+  };
+
   loadMeshcat(model)
     .then((MeshCat) => {
-      clearTimeout(slow);
+      if (destroyed) return;
       viewer = new MeshCat.Viewer(pane);
       // meshcat sizes its canvas to the window height; keep it in the box.
       const setSize = viewer.set_3d_pane_size.bind(viewer);
@@ -157,27 +173,25 @@ function render({ model, el }) {
         resizeObserver = new ResizeObserver(() => viewer.set_3d_pane_size());
         resizeObserver.observe(pane);
       }
-      model.on("change:height", () => {
-        applyHeight();
-        viewer.set_3d_pane_size();
-      });
-      for (const buffers of takeEarly(model)) applyBuffers(viewer, buffers);
-      for (const buffers of pending.splice(0)) applyBuffers(viewer, buffers);
-      status.remove();
       el.jointlangViewer = viewer;
-      model.send({ type: "ready" });
+      if (!store) return;
+      const known = [...store.state.values()];
+      store.viewers.add(drawn);
+      if (known.length) applyBuffers(drawn, known);
+      else model.send({ type: "ready" });
     })
     .catch((err) => {
       clearTimeout(slow);
       status.textContent = "The 3D view could not start: " + err.message;
       status.classList.add("jointlang-arm-view-error");
     });
-  model.on("change:height", applyHeight);
 
   return () => {
+    destroyed = true;
     clearTimeout(slow);
-    model.off("msg:custom", onMessage);
-    model.off("change:overlay", showOverlay);
+    model.off("change:height", onHeight);
+    model.off("change:overlay", onOverlay);
+    if (store) store.viewers.delete(drawn);
     if (resizeObserver) resizeObserver.disconnect();
     if (viewer) {
       viewer.animate = () => {}; // ends meshcat's requestAnimationFrame loop

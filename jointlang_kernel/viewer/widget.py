@@ -1,16 +1,22 @@
 """The anywidget that carries meshcat commands over the kernel's own comm channel.
 
-No meshcat server, no port: the front end (``widgets/arm_view.js``) asks for the
-viewer bundle of the installed ``meshcat`` package over the comm, injects it
-once, and applies the packed commands this widget sends as binary buffers.
-When a view reports ``ready`` the widget replays its window's state, so a view
-opened after the scene was built -- or re-rendered when a notebook is reopened
--- still shows the arm in its current pose.
+No meshcat server, no port, and nothing the view needs travels over the
+kernel's shell channel, which is not served while a cell runs: every widget
+carries meshcat's viewer bundle, gzip-compressed, in its state (one binary
+buffer of its ``comm_open``; the browser inflates it with
+``DecompressionStream`` and injects it once per page), and each message of
+packed commands names the state key of every command, so the model in the
+browser keeps the current scene itself and a view rendered at any time -- in
+a cell that is still running, a second output of the same model -- is drawn
+without asking the kernel.  A view of a model the page restored from the kernel
+(a reloaded page, a second tab) has no such history and reports ``ready``; the
+kernel then replays its window's state when it is next idle.
 """
 
 from __future__ import annotations
 
-import os
+import gzip
+import uuid
 from functools import lru_cache
 from pathlib import Path
 
@@ -42,6 +48,12 @@ def meshcat_bundle() -> bytes:
     return (_dist() / "main.min.js").read_bytes()
 
 
+@lru_cache(maxsize=1)
+def meshcat_bundle_gzip() -> bytes:
+    """The bundle gzip-compressed (about a quarter of its size), with fixed bytes (no timestamp)."""
+    return gzip.compress(meshcat_bundle(), compresslevel=9, mtime=0)
+
+
 def bundle_licenses() -> str:
     """The license notices of the third-party code in the bundle (kept with every copy of it)."""
     notice = _dist() / "main.min.js.LICENSE.txt"
@@ -58,39 +70,31 @@ class ArmViewWidget(anywidget.AnyWidget):
 
     height = traitlets.Int(420).tag(sync=True)
     overlay = traitlets.Unicode("").tag(sync=True)
-    # The first widget of a kernel carries the viewer bundle in its state, so a view shown by a
-    # cell that is still running (the kernel cannot answer the bundle request) starts at once.
-    _bundle = traitlets.Bytes(b"").tag(sync=True)
-    # Names the model on the page, where commands that arrive before its first view are kept.
+    # meshcat's viewer bundle, gzip-compressed: every view can start without the kernel's help.
+    _bundle_gz = traitlets.Bytes(b"").tag(sync=True)
+    # Names the model's scene store on the page (the module's code is shared by every model).
     _key = traitlets.Unicode("").tag(sync=True)
-    _bundle_shipped = False
-    _count = 0
 
     def __init__(self, window: MeshcatWindow | None = None, **kwargs) -> None:
-        ArmViewWidget._count += 1
-        kwargs.setdefault("_key", f"jointlang-view-{os.getpid()}-{ArmViewWidget._count}")
-        if not ArmViewWidget._bundle_shipped:
-            kwargs.setdefault("_bundle", meshcat_bundle())
-            ArmViewWidget._bundle_shipped = True
+        kwargs.setdefault("_bundle_gz", meshcat_bundle_gzip())
+        kwargs.setdefault("_key", f"jointlang-view-{uuid.uuid4().hex}")
         super().__init__(**kwargs)
         self.window = window if window is not None else MeshcatWindow()
-        self.window.sink = self._send_commands
+        self.window.keyed_sink = self._send_commands
         self.views_ready = 0
         self.on_msg(self._on_front_end_message)
 
-    def _send_commands(self, packed: list[bytes]) -> None:
-        self.send({"type": "commands"}, buffers=packed)
+    def _send_commands(self, packed: list[bytes], keys: list) -> None:
+        self.send({"type": "commands", "keys": keys}, buffers=packed)
 
     def replay(self) -> None:
-        """Send the whole current state again (to a view that has just appeared)."""
-        state = self.window.replay()
+        """Send the whole current state again (to a view whose model has no history of it)."""
+        keys, state = self.window.replay_keyed()
         if state:
-            self.send({"type": "commands", "replay": True}, buffers=state)
+            self.send({"type": "commands", "keys": keys, "replay": True}, buffers=state)
 
     def _on_front_end_message(self, _widget, content, _buffers) -> None:
         kind = content.get("type") if isinstance(content, dict) else None
-        if kind == "bundle":
-            self.send({"type": "bundle"}, buffers=[meshcat_bundle()])
-        elif kind == "ready":
+        if kind == "ready":
             self.views_ready += 1
             self.replay()

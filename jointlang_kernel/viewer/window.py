@@ -7,7 +7,9 @@ handed to a *sink* -- the widget's comm, or a recorder in tests.  Commands are
 grouped into one message per :meth:`batch`, so a tick of a live run costs one
 comm message however many objects move.  The window also keeps the latest
 command per object path and property, so a view rendered later (or a second
-view of the same widget) is rebuilt exactly by :meth:`replay`.
+view of the same widget) is rebuilt exactly by :meth:`replay`.  A *keyed sink*
+also receives each command's state key, so a browser can keep the same state
+without the kernel's help.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ import numpy as np
 import umsgpack
 
 Sink = Callable[[list[bytes]], None]
+StateKey = tuple[str, str, str]
+KeyedSink = Callable[[list[bytes], list], None]
 
 
 def _state_key(lowered: dict) -> tuple[str, str, str] | None:
@@ -45,10 +49,11 @@ def _under(path: str, prefix: str) -> bool:
 class MeshcatWindow:
     """A meshcat window whose transport is a function taking a list of packed commands."""
 
-    def __init__(self, sink: Sink | None = None) -> None:
+    def __init__(self, sink: Sink | None = None, keyed_sink: KeyedSink | None = None) -> None:
         self._sink = sink
-        self._state: dict[tuple[str, str, str], bytes] = {}
-        self._batch: list[bytes] | None = None
+        self.keyed_sink = keyed_sink
+        self._state: dict[StateKey, bytes] = {}
+        self._batch: list[tuple[bytes, StateKey | None]] | None = None
         self._depth = 0
         self.messages_sent = 0
         self.bytes_sent = 0
@@ -58,11 +63,12 @@ class MeshcatWindow:
         """Pack one meshcat command (anything with ``lower()``), remember it, send it."""
         lowered = command.lower()
         packed = umsgpack.packb(lowered)
-        self._remember(lowered, packed)
+        key = _state_key(lowered)
+        self._remember(key, packed)
         if self._batch is not None:
-            self._batch.append(packed)
+            self._batch.append((packed, key))
         else:
-            self._emit([packed])
+            self._emit([(packed, key)])
 
     # -- batching ---------------------------------------------------------------------
     @contextmanager
@@ -86,6 +92,10 @@ class MeshcatWindow:
         """The packed commands that rebuild the current state in a fresh viewer, in order."""
         return list(self._state.values())
 
+    def replay_keyed(self) -> tuple[list, list[bytes]]:
+        """(state keys, packed commands) of :meth:`replay`, for a keyed sink."""
+        return [list(k) for k in self._state], list(self._state.values())
+
     def clear(self) -> None:
         """Forget the remembered state (the scene is being rebuilt from scratch)."""
         self._state.clear()
@@ -99,8 +109,7 @@ class MeshcatWindow:
         self._sink = sink
 
     # -- internals --------------------------------------------------------------------
-    def _remember(self, lowered: dict, packed: bytes) -> None:
-        key = _state_key(lowered)
+    def _remember(self, key: StateKey | None, packed: bytes) -> None:
         if key is None:
             return
         if key[0] == "delete":
@@ -110,11 +119,14 @@ class MeshcatWindow:
         self._state.pop(key, None)
         self._state[key] = packed
 
-    def _emit(self, packed: list[bytes]) -> None:
+    def _emit(self, commands: list[tuple[bytes, StateKey | None]]) -> None:
+        packed = [p for p, _ in commands]
         self.messages_sent += 1
         self.bytes_sent += sum(len(p) for p in packed)
         if self._sink is not None:
             self._sink(packed)
+        if self.keyed_sink is not None:
+            self.keyed_sink(packed, [list(k) if k is not None else None for _, k in commands])
 
 
 def decode(packed: bytes) -> dict:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import gzip
+
 import meshcat
 import meshcat.geometry as g
 import numpy as np
@@ -95,24 +97,30 @@ def test_widget_replays_state_to_each_view_that_reports_ready(robot):
     content, buffers = widget.sent[0]
     assert content["type"] == "commands" and content["replay"] is True
     assert buffers == widget.window.replay()
+    assert content["keys"] == widget.window.replay_keyed()[0]
     assert widget.views_ready == 1
 
 
-def test_widget_serves_the_meshcat_bundle_of_the_installed_package():
-    widget = _widget()
-    widget._on_front_end_message(widget, {"type": "bundle"}, [])
-    content, buffers = widget.sent[0]
-    assert content == {"type": "bundle"}
-    assert buffers == [meshcat_bundle()]
-    assert b"MeshCat" in buffers[0][:2000]
-
-
-def test_only_the_first_widget_of_a_kernel_carries_the_bundle_in_its_state(monkeypatch):
-    monkeypatch.setattr(ArmViewWidget, "_bundle_shipped", False)
+def test_every_widget_carries_the_compressed_bundle_of_the_installed_package():
     first, second = _widget(), _widget()
-    assert first._bundle == meshcat_bundle()
-    assert second._bundle == b""
-    assert first._key and second._key and first._key != second._key
+    assert gzip.decompress(first._bundle_gz) == meshcat_bundle()
+    assert second._bundle_gz == first._bundle_gz
+    assert b"MeshCat" in meshcat_bundle()[:2000]
+    assert len(first._bundle_gz) < len(meshcat_bundle()) / 3
+
+
+def test_each_command_travels_with_the_state_key_the_browser_keeps(robot):
+    widget = _widget()
+    view = WidgetView(robot, widget)
+    robot.observers.append(view)
+    widget.sent.clear()
+    robot.set_pose([10.0, 10.0])
+    content, buffers = widget.sent[-1]
+    assert content["type"] == "commands" and len(content["keys"]) == len(buffers)
+    assert ["set_transform", frame_path(2), ""] in content["keys"]
+    view.clear_trace()
+    content, _ = widget.sent[-1]
+    assert content["keys"] == [["delete", f"{ROOT}/trace", ""]]
 
 
 def test_widget_overlay_follows_the_limit_message(robot):
