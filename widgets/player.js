@@ -1,38 +1,43 @@
-// The self-contained replay page written by `%export html`: no kernel, no network.
-// The page inlines meshcat's viewer bundle (window.MeshCat), the scene as packed
-// meshcat commands (base64 msgpack in #jointlang-data) and the run as a meshcat
-// animation; this script builds the viewer and drives play/pause and the scrubber.
+// The replay players of a page written by `%export html` or `nbconvert --to jointlang_html`:
+// no kernel, no network.  The page inlines meshcat's viewer bundle (window.MeshCat) once;
+// each player (.jointlang-replay) holds its scene as packed meshcat commands and its run
+// as a meshcat animation (base64 msgpack in .jointlang-replay-data).  This script builds
+// one viewer per player and drives its play/pause button and scrubber.
 (function () {
   "use strict";
-  const data = JSON.parse(document.getElementById("jointlang-data").textContent);
-  const pane = document.getElementById("jointlang-pane");
-  const viewer = new MeshCat.Viewer(pane);
-  const setSize = viewer.set_3d_pane_size.bind(viewer);
-  viewer.set_3d_pane_size = (w, h) =>
-    setSize(w === undefined ? Math.max(1, pane.offsetWidth) : w, h === undefined ? Math.max(1, pane.offsetHeight) : h);
-  viewer.set_3d_pane_size();
-
   const decode = (b64) => {
     const text = atob(b64);
     const bytes = new Uint8Array(text.length);
     for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
     return bytes;
   };
-  for (const command of data.commands) viewer.handle_command_bytearray(decode(command));
 
-  const play = document.getElementById("jointlang-play");
-  const scrub = document.getElementById("jointlang-scrub");
-  const clock = document.getElementById("jointlang-time");
-  const animator = viewer.animator;
-  const duration = data.duration || 0;
-  const show = (t) => {
-    clock.textContent = "t = " + t.toFixed(2) + " s";
-  };
-  if (!data.animation || duration <= 0) {
-    play.disabled = true;
-    scrub.disabled = true;
-    show(0);
-  } else {
+  function start(root) {
+    const data = JSON.parse(root.querySelector(".jointlang-replay-data").textContent);
+    const pane = root.querySelector(".jointlang-replay-pane");
+    const viewer = new MeshCat.Viewer(pane);
+    const setSize = viewer.set_3d_pane_size.bind(viewer);
+    viewer.set_3d_pane_size = (w, h) =>
+      setSize(w === undefined ? Math.max(1, pane.offsetWidth) : w, h === undefined ? Math.max(1, pane.offsetHeight) : h);
+    viewer.set_3d_pane_size();
+    if (typeof ResizeObserver !== "undefined") new ResizeObserver(() => viewer.set_3d_pane_size()).observe(pane);
+    for (const command of data.commands) viewer.handle_command_bytearray(decode(command));
+
+    const play = root.querySelector(".jointlang-play");
+    const scrub = root.querySelector(".jointlang-scrub");
+    const clock = root.querySelector(".jointlang-time");
+    const animator = viewer.animator;
+    const duration = data.duration || 0;
+    const show = (t) => {
+      clock.textContent = "t = " + t.toFixed(2) + " s";
+    };
+    root.jointlangViewer = viewer;
+    if (!data.animation || duration <= 0) {
+      play.disabled = true;
+      scrub.disabled = true;
+      show(0);
+      return;
+    }
     viewer.handle_command_bytearray(decode(data.animation));
     // three.js applies only scheduled actions: schedule them paused, then seek.
     const seek = (t) => {
@@ -43,7 +48,7 @@
       }
       animator.seek(t);
     };
-    const start = () => {
+    const resume = () => {
       for (const action of animator.actions) action.paused = false;
       animator.play();
     };
@@ -58,7 +63,7 @@
         seek(Math.min(duration, animator.time || 0));
       } else {
         seek(Number(scrub.value) >= duration - 1e-9 ? 0 : Number(scrub.value));
-        start();
+        resume();
       }
       label();
     });
@@ -80,6 +85,15 @@
     label();
     requestAnimationFrame(follow);
   }
-  window.jointlangViewer = viewer;
+
+  for (const root of document.querySelectorAll(".jointlang-replay")) {
+    try {
+      start(root);
+      root.dataset.jointlangReady = "1";
+    } catch (err) {
+      root.dataset.jointlangReady = "error";
+      console.error("JointLang replay:", err);
+    }
+  }
   document.body.dataset.jointlangReady = "1";
 })();

@@ -22,17 +22,26 @@ from .widget import ArmViewWidget
 
 
 def view_panel(session, **kwargs):
-    """The ``%view`` panel: the 3D arm beside joint sliders and controls (an ipywidgets box)."""
-    from .panel import view_panel as build
+    """The ``%view`` panel: the 3D arm beside joint sliders and controls (an ipywidgets box).
 
-    return build(session, **kwargs)
+    Displaying it also writes its stored view (see :mod:`.publish`)."""
+    from .panel import view_panel as build
+    from .publish import publish_view_panel
+
+    box = build(session, **kwargs)
+    publish_view_panel(box)
+    return box
 
 
 def dh_editor(session):
-    """The ``%dh`` editor: an editable table of the arm's DH parameters (an ipywidgets box)."""
+    """The ``%dh`` editor: an editable table of the arm's DH parameters (an ipywidgets box);
+    displayed, it keeps the table as HTML for pages without the kernel."""
     from .dh_table import dh_editor as build
+    from .publish import publish_dh_editor
 
-    return build(session)
+    box = build(session)
+    publish_dh_editor(box, session)
+    return box
 
 
 def export_html(session, path):

@@ -115,25 +115,72 @@ def scene_commands(arm, recording, *, axes: bool = False) -> tuple[list[bytes], 
     return packed, animation, float(recording.t[-1]) - t0, dt
 
 
-def page(arm, recording, *, axes: bool = False) -> str:
-    """The HTML text of the replay page."""
+PLAYER_CSS = """
+.jointlang-replay { margin: 4px 0; border-radius: 4px; overflow: hidden; background: #10142a; color: #eee;
+  font: 14px system-ui, sans-serif; }
+.jointlang-replay-bar { display: flex; gap: 12px; align-items: center; padding: 8px 12px; background: #1d2340; }
+.jointlang-replay-bar button { min-width: 5em; }
+.jointlang-scrub { flex: 1; }
+.jointlang-replay-box { position: relative; height: 420px; }
+.jointlang-replay-pane { width: 100%; height: 100%; overflow: hidden; }
+"""
+
+
+def _json_for_script(data) -> str:
+    return json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+
+
+def replay_payload(arm, recording, *, axes: bool = False) -> dict:
+    """What a player needs to replay a run: the packed scene and its animation (base64), times."""
     commands, animation, duration, dt = scene_commands(arm, recording, axes=axes)
-    data = {
+    return {
         "arm": arm.name,
         "dt": dt,
         "duration": duration,
         "commands": [base64.b64encode(c).decode("ascii") for c in commands],
         "animation": base64.b64encode(animation).decode("ascii") if animation else None,
     }
-    payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+
+
+def player_markup(data: dict, caption: str) -> str:
+    """One replay player (bar, 3D pane and its data); ``player.js`` brings every one on a page to life."""
+    return (
+        "<div class='jointlang-replay'>"
+        "<div class='jointlang-replay-bar'>"
+        "<button class='jointlang-play' type='button'>Play</button>"
+        "<input class='jointlang-scrub' type='range' min='0' max='0' step='0.01' value='0' aria-label='time'>"
+        "<span class='jointlang-time'>t = 0.00 s</span>"
+        f"<span class='jointlang-caption'>{html.escape(caption)}</span>"
+        "</div>"
+        "<div class='jointlang-replay-box'><div class='jointlang-replay-pane'></div></div>"
+        f"<script type='application/json' class='jointlang-replay-data'>{_json_for_script(data)}</script>"
+        "</div>"
+    )
+
+
+def player_scripts() -> str:
+    """meshcat's bundle (with its licenses), the player's style and script: once per page."""
     bundle = meshcat_bundle().decode("utf-8")
     licenses = bundle_licenses().replace("</", "<\\/")
     player = (widgets_dir() / "player.js").read_text(encoding="utf-8")
-    title = f"JointLang replay: {arm.name}"
+    return (
+        f"<style>{PLAYER_CSS}</style>\n"
+        f"<script>\n{bundle}\n</script>\n"
+        f"<script type=\"text/plain\" class=\"meshcat-licenses\">\n{licenses}\n</script>\n"
+        f"<script>\n{player}\n</script>\n"
+    )
+
+
+def run_caption(arm, recording) -> str:
     if recording is not None and len(recording):
-        caption = f"{arm.name}: {duration:.2f} s, {len(recording)} samples"
-    else:
-        caption = f"{arm.name}: no run recorded yet (the arm at home)"
+        return f"{arm.name}: {float(recording.t[-1] - recording.t[0]):.2f} s, {len(recording)} samples"
+    return f"{arm.name}: no run recorded yet (the arm at home)"
+
+
+def page(arm, recording, *, axes: bool = False) -> str:
+    """The HTML text of the replay page."""
+    title = f"JointLang replay: {arm.name}"
+    player = player_markup(replay_payload(arm, recording, axes=axes), run_caption(arm, recording))
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -141,32 +188,14 @@ def page(arm, recording, *, axes: bool = False) -> str:
 <meta name="generator" content="JointLang">
 <title>{html.escape(title)}</title>
 <style>
-  html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; background: #10142a; color: #eee; }}
-  #jointlang-bar {{ display: flex; gap: 12px; align-items: center; padding: 8px 12px; background: #1d2340; }}
-  #jointlang-bar button {{ min-width: 5em; }}
-  #jointlang-scrub {{ flex: 1; }}
-  #jointlang-box {{ position: relative; height: calc(100% - 44px); }}
-  #jointlang-pane {{ width: 100%; height: 100%; overflow: hidden; }}
+  html, body {{ margin: 0; height: 100%; background: #10142a; }}
+  .jointlang-replay {{ height: 100%; margin: 0; border-radius: 0; }}
+  .jointlang-replay-box {{ height: calc(100% - 44px); }}
 </style>
 </head>
 <body>
-<div id="jointlang-bar">
-  <button id="jointlang-play" type="button">Play</button>
-  <input id="jointlang-scrub" type="range" min="0" max="0" step="0.01" value="0" aria-label="time">
-  <span id="jointlang-time">t = 0.00 s</span>
-  <span id="jointlang-caption">{html.escape(caption)}</span>
-</div>
-<div id="jointlang-box"><div id="jointlang-pane"></div></div>
-<script>
-{bundle}
-</script>
-<script type="text/plain" id="meshcat-licenses">
-{licenses}
-</script>
-<script type="application/json" id="jointlang-data">{payload}</script>
-<script>
 {player}
-</script>
+{player_scripts()}
 </body>
 </html>
 """

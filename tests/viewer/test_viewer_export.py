@@ -26,7 +26,7 @@ def _session(robot, tmp_path):
 
 
 def _data(text: str) -> dict:
-    raw = re.search(r'<script type="application/json" id="jointlang-data">(.*?)</script>', text, re.S).group(1)
+    raw = re.search(r"<script type='application/json' class='jointlang-replay-data'>(.*?)</script>", text, re.S).group(1)
     return json.loads(raw)
 
 
@@ -46,7 +46,7 @@ def test_page_is_written_into_the_working_directory_and_inlines_the_viewer(robot
 
 def test_page_keeps_the_license_notices_of_the_inlined_viewer(robot, tmp_path):
     text = export_html(_session(robot, tmp_path), "demo.html").read_text(encoding="utf-8")
-    assert '<script type="text/plain" id="meshcat-licenses">' in text
+    assert '<script type="text/plain" class="meshcat-licenses">' in text
     assert "Copyright (c) 2018 Robin Deits" in text and "Three.js Authors" in text
 
 
@@ -128,3 +128,162 @@ def test_a_run_of_another_arm_is_not_replayed_on_this_one(tmp_path):
     robot.recording = _ran(Robot("two_link_planar")).recording  # a recording left from the other arm
     with pytest.raises(JointLangError, match="recorded with the arm 'two_link_planar'"):
         export_html(_session(robot, tmp_path), "demo.html")
+
+
+# -- stored views: what a saved notebook keeps of each %view and %dh -------------------------------
+
+STORED_CELLS = [
+    "%arm two_link_planar\n%view",
+    "Trace(1);\nmatrix c1 = [0; 60; -20];\nmatrix c2 = [0; -120; 40];\n"
+    "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();",
+    "%dh",
+    "%view",
+    "matrix c = [0; -40; 13.3333];\nPushJointPoly(1, c, 2);\nStartTimer();",
+]
+
+
+@pytest.fixture(scope="module")
+def stored_notebook(tmp_path_factory):
+    """The cells above run by a real jointlang kernel (nbclient), saved and read back with nbformat."""
+    import os
+
+    import nbformat
+    from nbclient import NotebookClient
+
+    folder = tmp_path_factory.mktemp("stored")
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
+    nb.cells = [nbformat.v4.new_code_cell(src) for src in STORED_CELLS]
+    old = os.environ.get("JOINTLANG_SPEED")
+    os.environ["JOINTLANG_SPEED"] = "max"  # a module fixture cannot use monkeypatch
+    try:
+        # JupyterLab saves no widget state unless told to; neither does this client
+        NotebookClient(nb, kernel_name="jointlang", timeout=120, store_widget_state=False,
+                       resources={"metadata": {"path": str(folder)}}).execute()
+    finally:
+        if old is None:
+            os.environ.pop("JOINTLANG_SPEED", None)
+        else:
+            os.environ["JOINTLANG_SPEED"] = old
+    path = folder / "stored.ipynb"
+    nbformat.write(nb, path)
+    return path, nbformat.read(path, as_version=4)
+
+
+@pytest.fixture(autouse=True)
+def _full_speed(monkeypatch):
+    monkeypatch.setenv("JOINTLANG_SPEED", "max")
+
+
+def _stored_views(nb) -> list[dict]:
+    from jointlang_kernel.viewer.publish import REPLAY_MIME
+
+    return [o for cell in nb.cells for o in cell.outputs if REPLAY_MIME in o.get("data", {})]
+
+
+def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_notebook):
+    from jointlang_kernel.viewer.publish import REPLAY_MIME, WIDGET_VIEW_MIME
+
+    _, nb = stored_notebook
+    views = _stored_views(nb)
+    assert len(views) == 2
+    for output in views:
+        data = output["data"]
+        assert base64.b64decode(data["image/png"]).startswith(b"\x89PNG")
+        assert WIDGET_VIEW_MIME in data and "\n" not in data["text/plain"]
+    # both views are live and were replaced at the end of the last run (2 s of the program, then rest)
+    first, second = (o["data"] for o in views)
+    assert {k: v for k, v in first.items() if k != WIDGET_VIEW_MIME} == {
+        k: v for k, v in second.items() if k != WIDGET_VIEW_MIME}
+    assert re.search(r"two_link_planar: end of the last run \(t = 2\.\d\d s\), hand at", first["text/plain"])
+    assert 2.0 <= first[REPLAY_MIME]["duration"] < 3.0 and first[REPLAY_MIME]["animation"]
+
+
+def test_a_view_a_newer_one_took_over_keeps_the_end_of_its_own_last_run(tmp_path):
+    """Four %view cells: the first is detached by the fourth and keeps the 3 s run it showed."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    run = STORED_CELLS[1]
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(src) for src in ["%view", run, "%view", "%view", "%view",
+                                                               STORED_CELLS[4]]]
+    NotebookClient(nb, kernel_name="jointlang", timeout=120, store_widget_state=False,
+                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    first, *_, last = _stored_views(nb)
+    assert re.search(r"end of the last run \(t = 3\.\d\d s\)", first["data"]["text/plain"])
+    assert re.search(r"end of the last run \(t = 2\.\d\d s\)", last["data"]["text/plain"])
+
+
+def test_no_stored_output_shows_python_object_text_and_dh_keeps_its_table(stored_notebook):
+    _, nb = stored_notebook
+    texts = [str(o.get("data", {}).get("text/plain", "")) + str(o.get("text", ""))
+             for cell in nb.cells for o in cell.outputs]
+    assert texts and not [t for t in texts if "object at 0x" in t or "children=(" in t]
+    dh = [o["data"] for o in nb.cells[2].outputs if "text/html" in o.get("data", {})]
+    assert len(dh) == 1 and "<table class='jointlang-dh-table'>" in dh[0]["text/html"]
+    assert dh[0]["text/html"].count("<tr>") == 3  # header + two joints
+
+
+def test_the_picture_is_drawn_from_the_dh_frames_with_the_trace_and_the_same_bytes_twice(robot):
+    from jointlang_kernel.viewer.publish import picture_png
+
+    _ran(robot)
+    first = picture_png(robot.arm, robot.q, robot.recording)
+    assert first == picture_png(robot.arm, robot.q, robot.recording)
+    home = picture_png(robot.arm, robot.arm.home(), None)
+    assert first != home
+    from PIL import Image
+    import io
+
+    pixels = np.asarray(Image.open(io.BytesIO(first)).convert("RGB"), dtype=int)
+    blue = (pixels[..., 2] > 180) & (pixels[..., 0] < 80)  # trace dots
+    orange = (pixels[..., 0] > 200) & (pixels[..., 1] > 80) & (pixels[..., 1] < 140) & (pixels[..., 2] < 90)
+    assert blue.sum() > 50 and orange.sum() > 100
+
+
+def test_plain_nbconvert_html_shows_the_pictures_and_the_table(stored_notebook, tmp_path):
+    import subprocess
+    import sys
+
+    path, _ = stored_notebook
+    out = tmp_path / "plain.html"
+    subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "html", str(path), "--output",
+                    str(out)], check=True, capture_output=True)
+    text = out.read_text(encoding="utf-8")
+    assert len(re.findall(r'<img[^>]+src="data:image/png;base64,', text)) == 2
+    assert "jointlang-dh-table" in text
+    assert "object at 0x" not in text and "HBox(" not in text
+
+
+def _lecture_page(path, out) -> str:
+    import subprocess
+    import sys
+
+    from jointlang_kernel.viewer.lecture import ReplayHTMLExporter
+
+    exporter = f"{ReplayHTMLExporter.__module__}.{ReplayHTMLExporter.__name__}"
+    subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", exporter, str(path), "--output", str(out)],
+                   check=True, capture_output=True)
+    return out.read_text(encoding="utf-8")
+
+
+def test_lecture_page_embeds_the_bundle_once_and_a_player_per_view(stored_notebook, tmp_path):
+    path, _ = stored_notebook
+    text = _lecture_page(path, tmp_path / "lecture.html")
+    assert text.count(meshcat_bundle().decode("utf-8")[:4000]) == 1
+    assert len(re.findall(r"<div class=.jointlang-replay.>", text)) == 2
+    assert "jointlang-dh-table" in text
+    assert not re.search(r"<script[^>]+src=", text)
+
+
+def test_lecture_exporter_is_registered_under_its_nbconvert_name():
+    import tomllib
+    from pathlib import Path
+
+    from jointlang_kernel.viewer.lecture import ReplayHTMLExporter
+
+    project = tomllib.loads((Path(__file__).resolve().parents[2] / "pyproject.toml").read_text())
+    target = project["project"]["entry-points"]["nbconvert.exporters"]["jointlang_html"]
+    module, name = target.split(":")
+    assert (module, name) == (ReplayHTMLExporter.__module__, ReplayHTMLExporter.__name__)

@@ -1,0 +1,209 @@
+"""What a saved notebook keeps of its views: pictures, captions, tables, and the runs to replay.
+
+A live view is an ipywidgets model that lives in the kernel, so a notebook
+opened without it (a saved file, ``jupyter nbconvert --to html``, GitHub) would
+show only the widgets' Python text.  So each ``%view`` writes two outputs:
+
+* the panel itself -- the widget view, with a one-line caption as its
+  ``text/plain``;
+* a *stored view* -- an ``image/png`` of the arm (links, joints, hand, trace,
+  drawn with matplotlib from the DH frames), a one-line caption, and the
+  recorded run as :data:`REPLAY_MIME` (the packed scene and its meshcat
+  animation) for the lecture-page exporter (:mod:`.lecture`).  It is replaced through its
+  display id at the end of every run, so the saved notebook shows the end of the
+  last run.  Its bundle also holds the view of an empty, hidden widget: a live,
+  trusted page prefers the widget and shows nothing there (the 3D view above is
+  the live picture), while a page without the kernel's widgets -- an untrusted
+  notebook, nbconvert -- shows the picture.
+
+``%dh`` keeps its table as ``text/html`` beside the editor's widget view.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import uuid
+
+import numpy as np
+
+REPLAY_MIME = "application/vnd.jointlang.replay+json"
+WIDGET_VIEW_MIME = "application/vnd.jupyter.widget-view+json"
+PICTURE_SIZE = (7.2, 3.6)  # inches, for two views side by side
+PICTURE_DPI = 80
+
+LINK_COLOR = "#e0662a"
+JOINT_COLOR = "#3a3f4b"
+HAND_COLOR = "#d7263d"
+TRACE_COLOR = "#1a6bf2"
+
+
+# -- the picture ----------------------------------------------------------------------
+def _fmt(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def caption(arm, q, recording) -> str:
+    """One line saying what the picture shows."""
+    hand = arm.hand(q)
+    where = f"hand at ({', '.join(_fmt(v) for v in hand)}) {arm.length_unit}"
+    if recording is not None and len(recording):
+        return f"{arm.name}: end of the last run (t = {recording.duration:.2f} s), {where}"
+    return f"{arm.name}: {where} (no run yet)"
+
+
+def _dots(recording) -> np.ndarray:
+    from .trace import dot_mask
+
+    if recording is None or len(recording) == 0:
+        return np.zeros((0, 3))
+    return np.asarray(recording.hand)[dot_mask(recording, 0, len(recording))]
+
+
+def picture_png(arm, q, recording) -> bytes:
+    """The arm at pose ``q`` with the run's trace, from above (x, y) and -- when the arm leaves its
+    base plane -- from the side (x, z): PNG bytes.  The same arm, pose and recording give the
+    same bytes (Agg, no timestamp in the file)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    origins = arm.frames(q)[:, :3, 3]
+    dots = _dots(recording)
+    reach = float(sum(abs(j.a) + abs(j.d) for j in arm.joints))
+    reach += sum(max(abs(j.range[0]), abs(j.range[1])) for j in arm.joints if not j.revolute)
+    limit = 1.1 * (reach or 1.0)
+    points = np.vstack([origins, dots]) if len(dots) else origins
+    views = [(0, 1, "from above (x, y)")]
+    if np.ptp(points[:, 2]) > 1e-3 * limit or any(abs(j.alpha) > 1e-9 for j in arm.joints):
+        views.append((0, 2, "from the side (x, z)"))
+
+    figure = Figure(figsize=(PICTURE_SIZE[0] * len(views) / 2, PICTURE_SIZE[1]), dpi=PICTURE_DPI)
+    FigureCanvasAgg(figure)
+    for index, (axis_a, axis_b, title) in enumerate(views):
+        ax = figure.add_subplot(1, len(views), index + 1)
+        ax.set_title(title, fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlim(-limit, limit)
+        ax.set_ylim(-limit, limit)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, color="#dddddd", linewidth=0.6)
+        ax.plot(origins[:, axis_a], origins[:, axis_b], color=LINK_COLOR, linewidth=4, solid_capstyle="round",
+                zorder=2)
+        ax.scatter(origins[:-1, axis_a], origins[:-1, axis_b], s=36, color=JOINT_COLOR, zorder=3)
+        if len(dots):
+            ax.scatter(dots[:, axis_a], dots[:, axis_b], s=10, color=TRACE_COLOR, zorder=4, linewidths=0)
+        ax.scatter(origins[-1:, axis_a], origins[-1:, axis_b], s=44, color=HAND_COLOR, zorder=5)
+    figure.suptitle(f"{arm.name} ({arm.length_unit})", fontsize=10)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def stored_view_bundle(robot) -> dict:
+    """The mime bundle of a stored view of ``robot``: picture, caption, recorded run."""
+    from .export import replay_payload
+
+    arm, q = robot.arm, robot.q
+    recording = getattr(robot, "recording", None)
+    if recording is not None and len(recording) and (
+        recording.arm_name != arm.name or recording.n_joints != arm.n
+    ):
+        recording = None  # recorded on another arm: the picture shows the arm now
+    text = caption(arm, q, recording)
+    data = replay_payload(arm, recording)
+    data["caption"] = text
+    return {
+        "image/png": base64.b64encode(picture_png(arm, q, recording)).decode("ascii"),
+        "text/plain": text,
+        REPLAY_MIME: data,
+    }
+
+
+class StoredView:
+    """The stored-view output of one ``%view`` panel, replaced at the end of every run."""
+
+    def __init__(self, panel) -> None:
+        import ipywidgets as W
+
+        self.panel = panel
+        self.robot = panel.robot
+        self.display_id = f"jointlang-stored-view-{uuid.uuid4().hex}"
+        self.marker = W.Box(layout=W.Layout(display="none"))
+        self.shown = False
+
+    def bundle(self) -> dict:
+        data = stored_view_bundle(self.robot)
+        data[WIDGET_VIEW_MIME] = self.marker._repr_mimebundle_()[WIDGET_VIEW_MIME]
+        return data
+
+    def show(self) -> None:
+        from IPython.display import display
+
+        display(self.bundle(), raw=True, display_id=self.display_id)
+        self.shown = True
+        self.robot.observers.append(self)
+
+    # -- robot observer ---------------------------------------------------------------
+    def run_ended(self, robot) -> None:
+        if self.panel.view not in robot.observers:  # a newer %view took over this panel
+            robot.observers.remove(self)
+            return
+        from IPython.display import update_display
+
+        update_display(self.bundle(), raw=True, display_id=self.display_id)
+
+
+def panel_caption(panel) -> str:
+    arm = panel.robot.arm
+    return f"3D view of the arm '{arm.name}' ({arm.n} joints); run the cell to bring back the live view"
+
+
+def publish_view_panel(box) -> None:
+    """Make displaying the ``%view`` box write the panel and its stored view (see the module's text)."""
+    panel = box.panel
+    stored = StoredView(panel)
+
+    def display_panel() -> None:
+        from IPython.display import display
+
+        data = {WIDGET_VIEW_MIME: box._repr_mimebundle_()[WIDGET_VIEW_MIME], "text/plain": panel_caption(panel)}
+        display(data, raw=True)
+        stored.show()
+
+    box._ipython_display_ = display_panel
+    box.stored_view = stored
+
+
+# -- the DH table ---------------------------------------------------------------------
+def dh_table_html(arm) -> str:
+    """The arm's DH parameters as an HTML table (what a stored ``%dh`` output shows)."""
+    unit = arm.length_unit
+    head = ["joint", "name", "type", "θ (deg)", f"d ({unit})", f"a ({unit})", "α (deg)", "range", "home"]
+    rows = []
+    for i, j in enumerate(arm.joints, start=1):
+        cells = [str(i), j.name, j.type, _fmt(j.theta), _fmt(j.d), _fmt(j.a), _fmt(j.alpha),
+                 f"{_fmt(j.range[0])} … {_fmt(j.range[1])} {j.unit(unit)}", f"{_fmt(j.home)} {j.unit(unit)}"]
+        rows.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+    header = "<tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
+    title = html.escape(f"DH parameters of '{arm.name}' (standard DH, dt = {arm.dt:g} s)")
+    return (f"<table class='jointlang-dh-table'><caption>{title}</caption><thead>{header}</thead>"
+            f"<tbody>{''.join(rows)}</tbody></table>")
+
+
+def publish_dh_editor(box, session) -> None:
+    """Make displaying the ``%dh`` box write its widget view with the table as HTML and one text line."""
+
+    def display_editor() -> None:
+        from IPython.display import display
+
+        arm = session.robot.arm
+        data = {
+            WIDGET_VIEW_MIME: box._repr_mimebundle_()[WIDGET_VIEW_MIME],
+            "text/html": dh_table_html(arm),
+            "text/plain": f"DH editor of the arm '{arm.name}' ({arm.n} joints)",
+        }
+        display(data, raw=True)
+
+    box._ipython_display_ = display_editor
