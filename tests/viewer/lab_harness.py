@@ -175,3 +175,21 @@ def png_pixels(png: bytes):
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
+
+
+def arm_pixels(png: bytes) -> int:
+    """How many pixels show the arm's orange links (the background is a blue gradient)."""
+    import numpy as np
+
+    px = png_pixels(png)
+    r, g, b = px[..., 0], px[..., 1], px[..., 2]
+    return int(np.count_nonzero((r > 170) & (g > 60) & (g < 200) & (b < 110)))
+
+
+def changed_pixels(a: bytes, b: bytes) -> int:
+    """How many pixels differ clearly between two screenshots of the same size."""
+    import numpy as np
+
+    pa, pb = png_pixels(a), png_pixels(b)
+    assert pa.shape == pb.shape
+    return int(np.count_nonzero(np.abs(pa - pb).max(axis=-1) > 48))

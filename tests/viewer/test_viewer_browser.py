@@ -6,21 +6,30 @@ program (paced at %speed 1), a limit-switch trip and ``%export html``, and check
 from screenshots that the canvas shows the arm, that frames arrive during the run,
 that the picture changes when the program moves it, when a slider is dragged and
 when the eye is turned, that the trip's message sits over the arm until the arm is
-moved back, and that the exported page renders and scrubs offline.  Screenshots
-are kept under ``artifacts/viewer/``.  In CI (CI=true) a missing Chromium fails
-the test; only elsewhere is it skipped.
+moved back, and that the exported page renders and scrubs offline.
+
+Then every other order of events a course produces, each checked from
+screenshots taken *during* a paced run (the arm is on the canvas and the picture
+changes between frames): the page reloaded mid-session and Run All (the time from
+Run All to the first moving frame is printed), a fresh page on a kernel that
+already showed views, the same notebook in a second tab, a view first shown by
+the cell that runs a long program (JupyterLab and Notebook 7), and the lecture
+page of the saved notebook opened from ``file://`` with the network cut.
+Screenshots are kept under ``artifacts/viewer/``.  In CI (CI=true) a missing
+Chromium fails the test; only elsewhere is it skipped.
 """
 
 from __future__ import annotations
 
 import os
 import shutil
+import subprocess
+import sys
 import time
 
-import numpy as np
 import pytest
 
-from lab_harness import REPO, chromium_page, jupyterlab, notebook_json, png_pixels
+from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, jupyterlab, notebook_json
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -63,19 +72,6 @@ def _chromium() -> str:
             pytest.fail("chromium is not installed: the browser test must run in CI (.ci/run installs it)")
         pytest.skip("chromium is not installed (the browser test runs in CI)")
     return found
-
-
-def arm_pixels(png: bytes) -> int:
-    """How many pixels show the arm's orange links (the background is a blue gradient)."""
-    px = png_pixels(png)
-    r, g, b = px[..., 0], px[..., 1], px[..., 2]
-    return int(np.count_nonzero((r > 170) & (g > 60) & (g < 200) & (b < 110)))
-
-
-def changed_pixels(a: bytes, b: bytes) -> int:
-    pa, pb = png_pixels(a), png_pixels(b)
-    assert pa.shape == pb.shape
-    return int(np.count_nonzero(np.abs(pa - pb).max(axis=-1) > 48))
 
 
 def _save(name: str, png: bytes) -> None:
@@ -244,6 +240,7 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         # the exported page renders offline, with no kernel, in the same browser
         page.context.set_offline(True)
         offline = page.context.new_page()
+        offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
         requests: list[str] = []
         offline.on("request", lambda req: requests.append(req.url))
         offline.goto(exported.as_uri())
@@ -262,17 +259,170 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         assert changed_pixels(start, end) > 1500, "scrubbing the exported replay did not move the arm"
         assert all(url.startswith("file:") for url in requests), requests
         offline.close()
-    elapsed = time.monotonic() - started
-    (ARTIFACTS / "timing.txt").write_text(f"browser test: {elapsed:.1f} s\n")
+    _timing(f"renders, moves and exports in JupyterLab: {time.monotonic() - started:.1f} s")
 
 
-def test_notebook_7_shows_a_run_live_in_the_cell_that_opens_the_view(lab):
-    """`%view` and the program in one cell: the kernel is busy the whole time, yet the view
-    starts (the first widget carries the viewer bundle) and shows the scene and the frames."""
-    cells = ["%arm two_link_planar\n%speed 0.5\n%view\n" + PROGRAM]  # a 6 s run
-    (lab.root / "nb7.ipynb").write_text(notebook_json(cells, "jointlang", "jointlang"))
+
+def _timing(line: str) -> None:
+    """Print a measured figure and keep it with the screenshots."""
+    print(line)
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    with open(ARTIFACTS / "timing.txt", "a", encoding="utf-8") as out:
+        out.write(line + "\n")
+
+
+PACED = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM]  # the program's run lasts 6 s
+
+
+def _run_all(page) -> None:
+    page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
+
+
+def _kernel_busy(page) -> None:
+    page.wait_for_function(
+        "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'", timeout=30_000)
+
+
+def _view_box(page, index: int = 0):
+    return page.locator(".jointlang-arm-view-box").nth(index)
+
+
+def _assert_moving(page, name: str, *, index: int = 0, shots: int = 3, gap_ms: int = 600) -> None:
+    """Screenshots of view ``index`` during the run: the arm is drawn and the picture changes."""
+    page.locator(".jointlang-view-panel").nth(index).filter(has_text="(running)").wait_for(timeout=60_000)
+    live = []
+    for i in range(shots):
+        page.wait_for_timeout(gap_ms)
+        live.append(_view_box(page, index).screenshot())
+    _save(f"{name}.png", live[1])
+    assert all(arm_pixels(shot) > 400 for shot in live), f"{name}: the arm is missing from the canvas during the run"
+    assert all(changed_pixels(a, b) > 300 for a, b in zip(live, live[1:])), f"{name}: no frames during the run"
+
+
+def _first_moving_frame(page, started: float, timeout: float = 30.0) -> float:
+    """Seconds from ``started`` until the view shows the arm in a picture that differs from the one before."""
+    before = None
+    while time.monotonic() - started < timeout:
+        box = _view_box(page)
+        if box.count() and page.evaluate("!!document.querySelector('.jointlang-arm-view canvas')"):
+            try:
+                shot = box.screenshot(timeout=5_000)
+            except Exception:  # the output was replaced while Run All cleared it
+                before = None
+                continue
+            if before is not None and arm_pixels(shot) > 400 and changed_pixels(before, shot) > 300:
+                return time.monotonic() - started
+            before = shot if arm_pixels(shot) > 400 else None
+        page.wait_for_timeout(100)
+    raise AssertionError(f"no moving frame within {timeout:.0f} s of Run All")
+
+
+def test_every_order_of_events_shows_the_run_live(lab):
+    """Reload then Run All; a fresh page on a kernel with views; a second tab; then the lecture page."""
+    started = time.monotonic()
+    (lab.root / "orders.ipynb").write_text(notebook_json(PACED, "jointlang", "jointlang"))
     with chromium_page(lab.chromium) as page:
-        page.goto(lab.url("notebooks/nb7.ipynb"))
+        errors: list[str] = []
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.goto(lab.url("lab/tree/orders.ipynb"))
+        _wait_for_kernel(page)
+
+        # fresh page, fresh kernel
+        _run_all(page)
+        _kernel_busy(page)
+        page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+        _assert_moving(page, "8-fresh-page-fresh-kernel")
+        _wait_for_cell(page, 1)
+        page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+
+        # the page reloaded mid-session (the kernel has shown views), then Run All
+        page.reload()
+        _wait_for_kernel(page)
+        page.wait_for_function(
+            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=60_000)
+        clicked = time.monotonic()
+        _run_all(page)
+        first = _first_moving_frame(page, clicked)
+        _timing(f"reloaded page, Run All -> first moving frame: {first:.2f} s")
+        _assert_moving(page, "9-reloaded-run-all")
+        _wait_for_cell(page, 1)
+
+        # the same notebook in a second tab: its own Run All moves its view, and the first tab's
+        # view (still live in the kernel) follows the same run
+        second = page.context.new_page()
+        second.on("pageerror", lambda exc: errors.append(str(exc)))
+        second.goto(lab.url("lab/tree/orders.ipynb"))
+        _wait_for_kernel(second)
+        second.wait_for_function(
+            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=60_000)
+        _run_all(second)
+        _kernel_busy(second)
+        second.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+        _assert_moving(second, "10-second-tab")
+        _assert_moving(page, "10-first-tab-during-second-tabs-run", shots=2)
+        _wait_for_cell(second, 1)
+        second.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+        second.wait_for_timeout(1500)
+        second.close()
+
+        # a fresh page on a kernel that already showed views: the old outputs' views come back
+        # from the kernel, and a new run moves them
+        fresh = page.context.new_page()
+        fresh.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.close()
+        fresh.goto(lab.url("lab/tree/orders.ipynb"))
+        _wait_for_kernel(fresh)
+        fresh.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+        fresh.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+        _start_cell(fresh, 1)
+        _kernel_busy(fresh)
+        _assert_moving(fresh, "11-fresh-page-old-kernel")
+        _wait_for_cell(fresh, 1)
+        assert not errors, f"page errors: {errors}"
+        fresh.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+        fresh.wait_for_timeout(1500)
+
+        # the saved notebook keeps a stored view per %view; its lecture page replays them offline
+        saved = lab.root / "orders.ipynb"
+        lecture = lab.root / "orders-lecture.html"
+        subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to",
+                        "jointlang_kernel.viewer.lecture.ReplayHTMLExporter", str(saved), "--output", str(lecture)],
+                       check=True, capture_output=True, env={**os.environ, "PYTHONPATH": str(REPO)})
+        fresh.context.set_offline(True)
+        offline = fresh.context.new_page()
+        requests: list[str] = []
+        offline.on("request", lambda req: requests.append(req.url))
+        offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
+        offline.goto(lecture.as_uri())
+        offline.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
+        players = offline.locator(".jointlang-replay")
+        assert players.count() >= 1
+        for k in range(players.count()):
+            player = players.nth(k)
+            assert player.get_attribute("data-jointlang-ready") == "1"
+            player.scroll_into_view_if_needed()
+            player.locator(".jointlang-play").click()
+            shots = []
+            for _ in range(3):
+                offline.wait_for_timeout(700)
+                shots.append(player.locator(".jointlang-replay-box").screenshot())
+            _save(f"12-lecture-view-{k}.png", shots[1])
+            assert all(arm_pixels(s) > 400 for s in shots), f"lecture view {k}: no arm"
+            assert all(changed_pixels(a, b) > 300 for a, b in zip(shots, shots[1:])), f"lecture view {k}: no motion"
+        assert all(url.startswith("file:") for url in requests), requests
+    _timing(f"every order of events in JupyterLab: {time.monotonic() - started:.1f} s")
+
+
+@pytest.mark.parametrize("app", ["lab", "notebooks"], ids=["jupyterlab", "notebook7"])
+def test_a_view_first_shown_by_the_cell_that_runs_a_long_program_moves(lab, app):
+    """`%view` and the program in one cell: the kernel is busy the whole time, yet the view
+    starts (its widget carries the viewer bundle, its model keeps the scene) and shows the frames."""
+    started = time.monotonic()
+    cells = ["%arm two_link_planar\n%speed 0.5\n%view\n" + PROGRAM]  # a 6 s run
+    name = f"busy-{app}.ipynb"
+    (lab.root / name).write_text(notebook_json(cells, "jointlang", "jointlang"))
+    with chromium_page(lab.chromium) as page:
+        page.goto(lab.url(f"{app}/{'tree/' if app == 'lab' else ''}{name}"))
         _wait_for_kernel(page)
         _start_cell(page, 0)
         page.wait_for_function(
@@ -280,16 +430,9 @@ def test_notebook_7_shows_a_run_live_in_the_cell_that_opens_the_view(lab):
             " && !document.querySelector('.jointlang-arm-view-status')",
             timeout=60_000,
         )
-        busy = "document.querySelector('.jointlang-view-panel').innerText.includes('(running)')"
-        live = []
-        for _ in range(3):
-            page.wait_for_timeout(600)
-            live.append((page.evaluate(busy), page.locator(".jointlang-arm-view-box").first.screenshot()))
+        busy = page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status")
+        _assert_moving(page, f"6-{app}-busy-cell-during-run")
         _wait_for_cell(page, 0)
-        done = _view_shot(page)
-        _save("6-notebook7-during-run.png", live[1][1])
-        _save("7-notebook7-after-run.png", done)
-        assert live[1][0], "the panel did not report the run in progress"
-        assert all(arm_pixels(shot) > 400 for _, shot in live), "the arm is missing while the cell runs"
-        assert changed_pixels(live[0][1], live[1][1]) > 300, "no frames during the run"
-        assert arm_pixels(done) > 400
+        assert busy == "busy", "the view should have started while the cell was running"
+        assert arm_pixels(_view_shot(page)) > 400
+    _timing(f"view shown by a busy cell ({app}): {time.monotonic() - started:.1f} s")
