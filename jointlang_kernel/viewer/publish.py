@@ -24,6 +24,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import logging
 import uuid
 
 import numpy as np
@@ -101,8 +102,22 @@ def picture_png(arm, q, recording) -> bytes:
     return buffer.getvalue()
 
 
+_last_bundle: tuple[tuple, dict] | None = None
+
+
 def stored_view_bundle(robot) -> dict:
-    """The mime bundle of a stored view of ``robot``: picture, caption, recorded run."""
+    """The mime bundle of a stored view of ``robot``: picture, caption, recorded run.
+
+    Every live view of a robot stores the same bundle at the end of a run, so the last one is kept."""
+    global _last_bundle
+    recording = getattr(robot, "recording", None)
+    key = (id(robot), id(robot.arm), tuple(robot.q), id(recording), len(recording) if recording is not None else -1)
+    if _last_bundle is None or _last_bundle[0] != key:
+        _last_bundle = (key, _bundle_of(robot))
+    return dict(_last_bundle[1])
+
+
+def _bundle_of(robot) -> dict:
     from .export import replay_payload
 
     arm, q = robot.arm, robot.q
@@ -152,7 +167,12 @@ class StoredView:
             return
         from IPython.display import update_display
 
-        update_display(self.bundle(), raw=True, display_id=self.display_id)
+        try:
+            bundle = self.bundle()
+        except Exception:  # the stored picture must never break the student's run
+            logging.getLogger(__name__).warning("the stored view could not be drawn", exc_info=True)
+            return
+        update_display(bundle, raw=True, display_id=self.display_id)
 
 
 def panel_caption(panel) -> str:

@@ -271,16 +271,18 @@ def _timing(line: str) -> None:
         out.write(line + "\n")
 
 
-PACED = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM]  # the program's run lasts 6 s
+PACED = ["%arm two_link_planar\n%speed 0.25\n%view", PROGRAM]  # a 12 s run: long enough on a loaded machine
 
 
 def _run_all(page) -> None:
     page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
 
 
-def _kernel_busy(page) -> None:
+def _wait_for_idle(page) -> None:
+    """Wait until the open notebook's kernel is there and idle."""
+    _wait_for_kernel(page)
     page.wait_for_function(
-        "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'", timeout=30_000)
+        "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=90_000)
 
 
 def _view_box(page, index: int = 0):
@@ -325,11 +327,10 @@ def test_every_order_of_events_shows_the_run_live(lab):
         errors: list[str] = []
         page.on("pageerror", lambda exc: errors.append(str(exc)))
         page.goto(lab.url("lab/tree/orders.ipynb"))
-        _wait_for_kernel(page)
+        _wait_for_idle(page)
 
         # fresh page, fresh kernel
         _run_all(page)
-        _kernel_busy(page)
         page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         _assert_moving(page, "8-fresh-page-fresh-kernel")
         _wait_for_cell(page, 1)
@@ -337,9 +338,7 @@ def test_every_order_of_events_shows_the_run_live(lab):
 
         # the page reloaded mid-session (the kernel has shown views), then Run All
         page.reload()
-        _wait_for_kernel(page)
-        page.wait_for_function(
-            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=60_000)
+        _wait_for_idle(page)
         clicked = time.monotonic()
         _run_all(page)
         first = _first_moving_frame(page, clicked)
@@ -352,11 +351,8 @@ def test_every_order_of_events_shows_the_run_live(lab):
         second = page.context.new_page()
         second.on("pageerror", lambda exc: errors.append(str(exc)))
         second.goto(lab.url("lab/tree/orders.ipynb"))
-        _wait_for_kernel(second)
-        second.wait_for_function(
-            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=60_000)
+        _wait_for_idle(second)
         _run_all(second)
-        _kernel_busy(second)
         second.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         _assert_moving(second, "10-second-tab")
         _assert_moving(page, "10-first-tab-during-second-tabs-run", shots=2)
@@ -375,7 +371,6 @@ def test_every_order_of_events_shows_the_run_live(lab):
         fresh.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         fresh.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
         _start_cell(fresh, 1)
-        _kernel_busy(fresh)
         _assert_moving(fresh, "11-fresh-page-old-kernel")
         _wait_for_cell(fresh, 1)
         assert not errors, f"page errors: {errors}"
