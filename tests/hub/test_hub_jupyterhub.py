@@ -14,6 +14,7 @@ the worktree's code through ``PYTHONPATH`` and its ``share/jupyter``).  In CI
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -54,6 +55,7 @@ def _hub_config(tmp: Path, port: int, hub_port: int, api_port: int) -> str:
         "JUPYTER_PATH": str(REPO / "share" / "jupyter"),
         "JUPYTERLAB_SETTINGS_DIR": str(tmp / "lab-settings"),
         "JUPYTERLAB_WORKSPACES_DIR": str(tmp / "lab-workspaces"),
+        "JUPYTER_CONFIG_DIR": str(tmp / "user-config"),
     }
     return f"""
 c.JupyterHub.bind_url = "http://127.0.0.1:{port}"
@@ -70,8 +72,7 @@ c.SimpleLocalProcessSpawner.home_dir_template = {str(home)!r}
 c.Spawner.cmd = [{sys.executable!r}, "-m", "jupyterhub.singleuser"]
 c.Spawner.default_url = "/lab"
 c.Spawner.ip = "127.0.0.1"
-c.Spawner.args = ["--allow-root", "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=",
-                  "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+c.Spawner.args = ["--allow-root"]
 c.Spawner.environment = {env!r}
 c.Spawner.start_timeout = 180
 c.Spawner.http_timeout = 180
@@ -120,6 +121,11 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
     tmp = Path(tempfile.mkdtemp(prefix="jointlang-hub-"))
     port, hub_port, api_port = free_port(), free_port(), free_port()
     (tmp / "jupyterhub_config.py").write_text(_hub_config(tmp, port, hub_port, api_port))
+    # the test reads JupyterLab's state through window.jupyterapp; no news or update checks
+    (tmp / "user-config").mkdir()
+    (tmp / "user-config" / "jupyter_server_config.json").write_text(json.dumps({"LabApp": {
+        "expose_app_in_browser": True, "news_url": "",
+        "check_for_updates_class": "jupyterlab.NeverCheckForUpdate"}}))
     home = tmp / "home" / USER
     home.mkdir(parents=True)
     (home / "arm.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
@@ -150,7 +156,7 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             page.fill("input[name=username]", USER)
             page.fill("input[name=password]", "any password")
             page.click("#login_submit")
-            page.wait_for_url(f"{base}/user/{USER}/lab*", timeout=180_000)
+            page.wait_for_url(f"{base}/user/{USER}/**", timeout=180_000)
             page.goto(f"{base}/user/{USER}/lab/tree/arm.ipynb")
             _wait_for_kernel(page)
             assert page.evaluate(

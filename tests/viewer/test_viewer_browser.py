@@ -271,11 +271,12 @@ def _timing(line: str) -> None:
         out.write(line + "\n")
 
 
-PACED = ["%arm two_link_planar\n%speed 0.25\n%view", PROGRAM]  # a 12 s run: long enough on a loaded machine
+PACED = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM]  # the program runs 6 s
 
 
 def _run_all(page) -> None:
-    page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    """Start Run All (without waiting for the command's promise, which ends with the last cell)."""
+    page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
 
 
 def _wait_for_idle(page) -> None:
@@ -355,7 +356,9 @@ def test_every_order_of_events_shows_the_run_live(lab):
         _run_all(second)
         second.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         _assert_moving(second, "10-second-tab")
+        page.bring_to_front()  # a hidden tab gets no animation frames
         _assert_moving(page, "10-first-tab-during-second-tabs-run", shots=2)
+        second.bring_to_front()
         _wait_for_cell(second, 1)
         second.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
         second.wait_for_timeout(1500)
