@@ -74,7 +74,9 @@
     });
     const follow = () => {
       if (animator.playing) {
-        const t = Math.min(duration, animator.time || 0);
+        // three.js pauses every clamped action when its clip ends: the replay is at the run's end
+        const finished = animator.actions.length > 0 && animator.actions.every((action) => action.paused);
+        const t = finished ? duration : Math.min(duration, animator.time || 0);
         scrub.value = String(t);
         show(t);
       }

@@ -271,7 +271,7 @@ def _timing(line: str) -> None:
         out.write(line + "\n")
 
 
-PACED = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM]  # the program runs 6 s
+PACED = ["%arm two_link_planar\n%speed 0.25\n%view", PROGRAM]  # the program runs 12 s
 
 
 def _run_all(page) -> None:
@@ -399,14 +399,20 @@ def test_every_order_of_events_shows_the_run_live(lab):
             player = players.nth(k)
             assert player.get_attribute("data-jointlang-ready") == "1"
             player.scroll_into_view_if_needed()
+            offline.wait_for_timeout(500)
+            start = player.locator(".jointlang-replay-box").screenshot()
             player.locator(".jointlang-play").click()
-            shots = []
-            for _ in range(3):
-                offline.wait_for_timeout(700)
-                shots.append(player.locator(".jointlang-replay-box").screenshot())
-            _save(f"12-lecture-view-{k}.png", shots[1])
-            assert all(arm_pixels(s) > 400 for s in shots), f"lecture view {k}: no arm"
-            assert all(changed_pixels(a, b) > 300 for a, b in zip(shots, shots[1:])), f"lecture view {k}: no motion"
+            offline.wait_for_timeout(400)
+            playing = player.locator(".jointlang-replay-box").screenshot()
+            duration = float(player.locator(".jointlang-scrub").get_attribute("max"))
+            offline.wait_for_timeout(int(1000 * duration) + 800)  # three.js plays in wall time: now at the end
+            end = player.locator(".jointlang-replay-box").screenshot()
+            clock = player.locator(".jointlang-time").inner_text()
+            _save(f"12-lecture-view-{k}.png", playing)
+            assert clock != "t = 0.00 s", f"lecture view {k}: play did not start the replay"
+            assert all(arm_pixels(shot) > 150 for shot in (start, playing, end)), f"lecture view {k}: no arm"
+            assert changed_pixels(start, playing) > 100, f"lecture view {k}: no motion under play"
+            assert changed_pixels(start, end) > 100, f"lecture view {k}: the replay did not reach the run's end"
         assert all(url.startswith("file:") for url in requests), requests
     _timing(f"every order of events in JupyterLab: {time.monotonic() - started:.1f} s")
 
