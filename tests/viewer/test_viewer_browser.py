@@ -246,13 +246,13 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         offline.goto(exported.as_uri())
         offline.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
         offline.wait_for_timeout(800)
-        start = offline.locator("#jointlang-box").screenshot()
+        start = offline.locator(".jointlang-replay-box").screenshot()
         offline.evaluate(
-            "() => { const s = document.getElementById('jointlang-scrub'); s.value = s.max;"
+            "() => { const s = document.querySelector('.jointlang-scrub'); s.value = s.max;"
             " s.dispatchEvent(new Event('input')); }"
         )
         offline.wait_for_timeout(800)
-        end = offline.locator("#jointlang-box").screenshot()
+        end = offline.locator(".jointlang-replay-box").screenshot()
         _save("5-export-start.png", start)
         _save("5-export-end.png", end)
         assert arm_pixels(start) > 400 and arm_pixels(end) > 400
@@ -422,7 +422,7 @@ def test_a_view_first_shown_by_the_cell_that_runs_a_long_program_moves(lab, app)
     """`%view` and the program in one cell: the kernel is busy the whole time, yet the view
     starts (its widget carries the viewer bundle, its model keeps the scene) and shows the frames."""
     started = time.monotonic()
-    cells = ["%arm two_link_planar\n%speed 0.5\n%view\n" + PROGRAM]  # a 6 s run
+    cells = ["%arm two_link_planar\n%speed 0.25\n%view\n" + PROGRAM]  # a 12 s run
     name = f"busy-{app}.ipynb"
     (lab.root / name).write_text(notebook_json(cells, "jointlang", "jointlang"))
     with chromium_page(lab.chromium) as page:
