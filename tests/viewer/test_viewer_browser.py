@@ -281,9 +281,10 @@ def _run_all(page) -> None:
 
 def _wait_for_idle(page) -> None:
     """Wait until the open notebook's kernel is there and idle."""
-    _wait_for_kernel(page)
     page.wait_for_function(
-        "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'", timeout=90_000)
+        "(() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
+        " const s = w && w.sessionContext && w.sessionContext.session;"
+        " return !!(s && s.kernel && s.kernel.status === 'idle'); })()", timeout=90_000)
 
 
 def _view_box(page, index: int = 0):
@@ -327,7 +328,7 @@ def test_every_order_of_events_shows_the_run_live(lab):
     with chromium_page(lab.chromium) as page:
         errors: list[str] = []
         page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.goto(lab.url("lab/tree/orders.ipynb"))
+        page.goto(lab.url("lab/tree/orders.ipynb") + "&reset")
         _wait_for_idle(page)
 
         # fresh page, fresh kernel
@@ -351,7 +352,7 @@ def test_every_order_of_events_shows_the_run_live(lab):
         # view (still live in the kernel) follows the same run
         second = page.context.new_page()
         second.on("pageerror", lambda exc: errors.append(str(exc)))
-        second.goto(lab.url("lab/tree/orders.ipynb"))
+        second.goto(lab.url("lab/tree/orders.ipynb") + "&reset")
         _wait_for_idle(second)
         _run_all(second)
         second.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
@@ -369,7 +370,7 @@ def test_every_order_of_events_shows_the_run_live(lab):
         fresh = page.context.new_page()
         fresh.on("pageerror", lambda exc: errors.append(str(exc)))
         page.close()
-        fresh.goto(lab.url("lab/tree/orders.ipynb"))
+        fresh.goto(lab.url("lab/tree/orders.ipynb") + "&reset")
         _wait_for_kernel(fresh)
         fresh.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         fresh.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
@@ -426,17 +427,19 @@ def test_a_view_first_shown_by_the_cell_that_runs_a_long_program_moves(lab, app)
     name = f"busy-{app}.ipynb"
     (lab.root / name).write_text(notebook_json(cells, "jointlang", "jointlang"))
     with chromium_page(lab.chromium) as page:
-        page.goto(lab.url(f"{app}/{'tree/' if app == 'lab' else ''}{name}"))
-        _wait_for_kernel(page)
+        page.goto(lab.url(f"{app}/{'tree/' if app == 'lab' else ''}{name}") + ("&reset" if app == "lab" else ""))
+        _wait_for_idle(page)
         _start_cell(page, 0)
         page.wait_for_function(
             "document.querySelector('.jointlang-arm-view canvas')"
             " && !document.querySelector('.jointlang-arm-view-status')",
             timeout=60_000,
         )
-        busy = page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status")
+        # the cell has no execution count until its reply: the view started while it ran
+        running = page.evaluate(
+            "window.jupyterapp.shell.currentWidget.content.widgets[0].model.executionCount === null")
         _assert_moving(page, f"6-{app}-busy-cell-during-run")
         _wait_for_cell(page, 0)
-        assert busy == "busy", "the view should have started while the cell was running"
+        assert running, "the view should have started while the cell was running"
         assert arm_pixels(_view_shot(page)) > 400
     _timing(f"view shown by a busy cell ({app}): {time.monotonic() - started:.1f} s")
