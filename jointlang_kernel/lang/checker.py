@@ -17,6 +17,7 @@ from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
 from jointlang_kernel.lang.keywords import KEYWORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
+from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang.types import Type, article
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
@@ -102,10 +103,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.top = self.ctx
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
         self._statement: N.Expr | None = None       # the expression of the statement being checked
+        self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
     # ---- errors ----------------------------------------------------------------------------
     def error(self, message: str, span: Span, hint: str | None = None) -> JointLangCompileError:
         return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
+
+    def warning(self, message: str, span: Span, hint: str | None = None) -> None:
+        self.warnings.append(JointLangWarning(message, span, hint=hint, source=self.source, filename=self.filename))
 
     # ---- entry -----------------------------------------------------------------------------
     def check(self, program: N.Program) -> Unit:
@@ -284,12 +289,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def visit_If(self, s: N.If) -> None:
         self._cond(s.cond, "if")
+        self._empty_body(s.then, s.cond, "if")
         self._sub(s.then)
         if s.orelse is not None:
             self._sub(s.orelse)
 
     def visit_While(self, s: N.While) -> None:
         self._cond(s.cond, "while")
+        self._empty_body(s.body, s.cond, "while")
         self._loop_body(s.body)
 
     def visit_For(self, s: N.For) -> None:
@@ -302,6 +309,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self._cond(s.cond, "for")
         if s.step is not None:
             self._statement_expr(s.step)
+        self._empty_body(s.body, s.step or s.cond or s.init, "for")
         self._loop_body(s.body)
         self.ctx.scopes.pop()
 
@@ -338,7 +346,18 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         else:
             self._stmt(s)
 
+    def _empty_body(self, body: N.Node, before: N.Node | None, word: str) -> None:
+        """``if (x > 5);``: a ';' right after the parentheses (on their line, as gcc and clang
+        warn) is the whole body, and the block below runs every time."""
+        if isinstance(body, N.Empty) and (before is None or before.span.end_line == body.span.line):
+            self.warning(f"the ';' right after '{word} (...)' is its whole body, so it does nothing", body.span,
+                         hint=f"remove the ';' so that the statement or {{ ... }} that follows belongs to the '{word}'")
+
     def _cond(self, e: N.Expr, word: str) -> None:
+        if isinstance(e, N.Assign) and e.op == "=":
+            what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "an element"
+            self.warning(f"the condition of '{word}' assigns to {what} ('=') instead of comparing",
+                         self._operator_span(e), hint="to compare, write '=='")
         t = self._expr(e)
         if not _numeric(t):
             hint = ("to test every element, compare them one by one, e.g. A[1,1] > 0; "
@@ -593,6 +612,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 return M
             return D
         raise self.error(f"unknown operator '{op}'", where)  # pragma: no cover
+
+    def _operator_span(self, e: N.Assign) -> Span:
+        """Where the '=' of an assignment stands (between its target and its value)."""
+        line = e.target.span.end_line or e.target.span.line
+        if line == e.value.span.line:
+            text = self.source.split("\n")[line - 1]
+            col = text.find(e.op, (e.target.span.end_col or e.target.span.col) - 1, e.value.span.col - 1)
+            if col >= 0:
+                return Span(line, col + 1, line, col + 1 + len(e.op))
+        return e.span
 
     def _args_text(self, e: N.Call) -> str | None:
         """The arguments of a call as the student typed them (when they are on one line)."""

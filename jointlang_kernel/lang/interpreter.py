@@ -102,6 +102,10 @@ class Interpreter:
                 return
             self._warned.add(place)
             note.located(*found)
+        self._show_warning(note)
+
+    def _show_warning(self, note: JointLangWarning) -> None:
+        """Run-time and compile-time warnings take one channel: the warn callback, else stderr."""
         text = note.render()
         if self._warn is not None:
             self._warn(text)
@@ -144,7 +148,8 @@ class Interpreter:
         try:
             program = parse(source, filename, cell=cell)
             env = self._env.copy()
-            unit = Checker(env, self.builtins, source, filename, cell=cell).check(program)
+            checker = Checker(env, self.builtins, source, filename, cell=cell)
+            unit = checker.check(program)
             code_name = f"{_CODE_PREFIX}{next(_counter)}>"
             code = compile_unit(unit, env.functions, self.builtins, code_name)
         except JointLangError:
@@ -157,14 +162,16 @@ class Interpreter:
             raise JointLangCompileError("the compiler failed on this program",
                                         hint="this is a problem in JointLang itself; please report the program",
                                         source=source, filename=filename) from None
-        return program, env, unit, code, code_name
+        return program, env, unit, code, code_name, checker.warnings
 
     def check(self, source: str, filename: str = "<cell>") -> None:
         """Parse, check and compile without running or changing the environment."""
         self._compile(source, filename, False)
 
     def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
-        program, env, unit, code, code_name = self._compile(source, filename, cell)
+        program, env, unit, code, code_name, warnings = self._compile(source, filename, cell)
+        for note in warnings:
+            self._show_warning(note)
         self._env = env
         self._units[code_name] = (source, filename)
         self._warned: set[tuple[Span, str]] = set()

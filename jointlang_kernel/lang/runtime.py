@@ -24,6 +24,14 @@ class JointLangWarning(JointLangError):
 
     kind = "warning"
 
+    def headline(self) -> str:
+        """``warning: FILE:LINE:COL: MESSAGE``: every line JointLang warns with starts with
+        ``warning: `` (a graded notebook's nbgrader configuration lets such stderr pass)."""
+        where = self.filename or ""
+        if self.span is not None:
+            where = f"{where}:{self.span.line}:{self.span.col}" if where else f"{self.span.line}:{self.span.col}"
+        return f"warning: {where}: {self.message}" if where else f"warning: {self.message}"
+
 
 def _print_warning(message: str) -> None:
     print(f"warning: {message}", file=sys.stderr)

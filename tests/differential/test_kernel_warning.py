@@ -36,6 +36,6 @@ def test_the_kernel_shows_the_rcond_warning_on_stderr_and_the_cell_succeeds(tmp_
     assert reply["content"]["status"] == "ok", reply["content"]
     assert streams["stdout"] == "after 2\n"
     lines = streams["stderr"].splitlines()
-    assert lines[0].endswith(":2:12: warning: the 2x2 matrix is close to singular or badly scaled, so the result "
+    assert lines[0].startswith("warning: ") and lines[0].endswith(":2:12: the 2x2 matrix is close to singular or badly scaled, so the result "
                              "may be inaccurate (RCOND = 5.551115e-17)"), streams["stderr"]
     assert lines[1].endswith("| matrix x = inv(C);") and lines[2].endswith("|            ^^^^^^"), streams["stderr"]

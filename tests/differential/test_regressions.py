@@ -97,7 +97,7 @@ def test_a_nearly_singular_inverse_or_solve_warns_with_rcond_at_the_call(line, c
     assert out == "still running 2\n"
     assert len(warnings) == 1, warnings
     first, source_line, caret = warnings[0].splitlines()
-    assert first == (f"prog.jc:2:{col}: warning: the 2x2 matrix is close to singular or badly scaled, "
+    assert first == (f"warning: prog.jc:2:{col}: the 2x2 matrix is close to singular or badly scaled, "
                      "so the result may be inaccurate (RCOND = 5.551115e-17)")
     assert line in source_line and caret.index("^") == source_line.index(line[col - 1:]), warnings[0]
 
@@ -111,7 +111,7 @@ def test_a_well_conditioned_or_merely_large_matrix_does_not_warn():
 def test_a_warning_in_a_loop_is_shown_once_per_place():
     _, warnings = run(NEARLY_SINGULAR + "for (int k = 0; k < 50; k++) {\n    matrix x = inv(C);\n"
                       "    matrix y = C^-1 * [1; k];\n}")
-    assert [w.split(": warning")[0] for w in warnings] == ["prog.jc:3:16", "prog.jc:4:16"], warnings
+    assert [w.split(": the")[0] for w in warnings] == ["warning: prog.jc:3:16", "warning: prog.jc:4:16"], warnings
 
 
 def test_an_exactly_singular_matrix_is_still_an_error():
@@ -126,7 +126,7 @@ def test_the_cli_prints_the_warning_on_stderr_and_the_output_on_stdout(tmp_path)
                           text=True, timeout=120, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x has 2 rows\n"
-    assert proc.stderr.startswith(f"{prog}:2:12: warning: the 2x2 matrix is close to singular"), proc.stderr
+    assert proc.stderr.startswith(f"warning: {prog}:2:12: the 2x2 matrix is close to singular"), proc.stderr
     assert "RCOND = 5.551115e-17" in proc.stderr
 
 
