@@ -87,6 +87,9 @@ class Unit:
     main_py: str | None
 
 
+_COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
+
+
 def _numeric(t: Type) -> bool:
     return t in (I, D)
 
@@ -191,7 +194,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                                  hint="declare each variable once; to change it, assign to it")
             if d.init is not None:
                 self._expr(d.init)
-                self._assignable(decl.type, d.init, f"'{d.name}'")
+                d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             g = GlobalVar(d.name, decl.type, "jg_" + d.name, d.span.line)
             self.env.globals[d.name] = g
             self.declared_here.add(d.name)
@@ -211,7 +214,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                                  hint="declare each variable once; to change it, assign to it")
             if d.init is not None:
                 self._expr(d.init)
-                self._assignable(decl.type, d.init, f"'{d.name}'")
+                d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             py = "jv_" + d.name
             k = 1
             while py in self.ctx.used:
@@ -288,14 +291,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self._local_decl(s)
 
     def visit_If(self, s: N.If) -> None:
-        self._cond(s.cond, "if")
+        s.cond = self._cond(s.cond, "if")
         self._empty_body(s.then, s.cond, "if")
         self._sub(s.then)
         if s.orelse is not None:
             self._sub(s.orelse)
 
     def visit_While(self, s: N.While) -> None:
-        self._cond(s.cond, "while")
+        s.cond = self._cond(s.cond, "while")
         self._empty_body(s.body, s.cond, "while")
         self._loop_body(s.body)
 
@@ -306,7 +309,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         elif s.init is not None:
             self._statement_expr(s.init.expr)
         if s.cond is not None:
-            self._cond(s.cond, "for")
+            s.cond = self._cond(s.cond, "for")
         if s.step is not None:
             self._statement_expr(s.step)
         self._empty_body(s.body, s.step or s.cond or s.init, "for")
@@ -353,16 +356,17 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self.warning(f"the ';' right after '{word} (...)' is its whole body, so it does nothing", body.span,
                          hint=f"remove the ';' so that the statement or {{ ... }} that follows belongs to the '{word}'")
 
-    def _cond(self, e: N.Expr, word: str) -> None:
+    def _cond(self, e: N.Expr, word: str) -> N.Expr:
         if isinstance(e, N.Assign) and e.op == "=":
             what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "an element"
             self.warning(f"the condition of '{word}' assigns to {what} ('=') instead of comparing",
                          self._operator_span(e), hint="to compare, write '=='")
         t = self._expr(e)
+        if t is M:
+            return self._number(e, f"the condition of '{word}'")
         if not _numeric(t):
-            hint = ("to test every element, compare them one by one, e.g. A[1,1] > 0; "
-                    "to test a size, use rows(A) or cols(A)") if t is M else None
-            raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span, hint=hint)
+            raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span)
+        return e
 
     def visit_Return(self, s: N.Return) -> None:
         f = self.ctx.func
@@ -378,22 +382,32 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"function '{f.name}' must return {article(f.returns)}", s.span,
                              hint=f"write 'return value;' with {article(f.returns)} value")
         self._expr(s.value)
+        if _numeric(f.returns):
+            s.value = self._number(s.value, f"the value returned by '{f.name}' ({article(f.returns)})")
         t = s.value.ty
         if not (t is f.returns or (_numeric(t) and _numeric(f.returns))):
             raise self.error(f"function '{f.name}' must return {article(f.returns)}, but this is {article(t)}",
                              s.value.span)
 
     # ---- expressions -----------------------------------------------------------------------
-    def _assignable(self, target: Type, value: N.Expr, what: str) -> None:
+    def _assignable(self, target: Type, value: N.Expr, what: str) -> N.Expr:
+        """value as stored in a place of type target (a matrix in a number: MATLAB's 1x1 rule)."""
         t = value.ty
         if t is target or (_numeric(t) and _numeric(target)):
-            return
-        hint = None
-        if target is M and _numeric(t):
-            hint = "write [x] for a 1x1 matrix"
-        elif _numeric(target) and t is M:
-            hint = "pick one element, e.g. A[1,1]"
+            return value
+        if _numeric(target) and t is M:
+            return self._number(value, f"{what} ({article(target)})")
+        hint = "write [x] for a 1x1 matrix" if target is M and _numeric(t) else None
         raise self.error(f"cannot store {article(t)} in {what}, which is {article(target)}", value.span, hint=hint)
+
+    def _number(self, e: N.Expr, needed_by: str) -> N.Expr:
+        """e where one number is needed: a matrix is taken as MATLAB takes it (a 1x1 matrix is
+        a scalar), with its size checked when the program runs."""
+        if e.ty is not M:
+            return e
+        wrapped = N.AsNumber(e.span, e, needed_by)
+        wrapped.ty = D
+        return wrapped
 
     def _lookup(self, name: str) -> Var | None:
         for scope in reversed(self.ctx.scopes):
@@ -475,6 +489,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Unary(self, e: N.Unary) -> Type:
         t = self._expr(e.operand)
         if e.op == "!":
+            e.operand = self._number(e.operand, "'!'")
+            t = e.operand.ty
             if not _numeric(t):
                 raise self.error(f"'!' needs a number, not {article(t)}", e.span,
                                  hint="a matrix is not true or false; test its elements or its size" if t is M else None)
@@ -488,11 +504,15 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if e.type not in (I, D):
             raise self.error(f"JointLang has no ({e.type}) cast; only (int) and (double)", e.type_span,
                              hint="a cast converts a number: (int) x or (double) n")
-        t = self._expr(e.operand)
+        self._expr(e.operand)
+        e.operand = self._number(e.operand, f"the ({e.type}) cast")
+        t = e.operand.ty
         if not _numeric(t):
-            hint = "pick one element, e.g. (int) A[1,1]" if t is M else None
-            raise self.error(f"cannot cast {article(t)} to {e.type}; a cast converts a number", e.operand.span, hint=hint)
+            raise self.error(f"cannot cast {article(t)} to {e.type}; a cast converts a number", e.operand.span)
         return e.type
+
+    def visit_AsNumber(self, e: N.AsNumber) -> Type:
+        return D
 
     def visit_Transpose(self, e: N.Transpose) -> Type:
         t = self._expr(e.operand)
@@ -525,12 +545,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Assign(self, e: N.Assign) -> Type:
         vt = self._expr(e.value)
         t = self._target(e.target, vt)
+        if _numeric(t) and vt is M and e.op != "=":
+            e.value = self._number(e.value, f"'{e.op}'")
+            vt = D
         what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
         if e.op == "=":
             if isinstance(e.target, N.Index) and not _numeric(vt):
-                raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span,
-                                 hint="to place a block of values, build the matrix with [ ... ] instead" if vt is M else None)
-            self._assignable(t, e.value, what)
+                if vt is not M:
+                    raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span)
+                what = "the matrix element"
+            e.value = self._assignable(t, e.value, what)
         else:
             fake = N.Binary(e.span, e.op[0], e.target, e.value, e.span)
             e.op_ty = self._binary_types(fake, t, vt)
@@ -547,8 +571,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
         if len(e.args) not in (1, 2):
             raise self.error(f"a matrix takes one index v[k] or two A[i,j], not {len(e.args)}", e.span)
-        for a in e.args:
-            at = self._expr(a)
+        for k, a in enumerate(e.args):
+            self._expr(a)
+            a = e.args[k] = self._number(a, "an index")
+            at = a.ty
             if not _numeric(at):
                 raise self.error(f"an index must be a number, not {article(at)}", a.span)
         return D
@@ -556,6 +582,13 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)
         rt = self._expr(e.right)
+        if S not in (lt, rt):
+            if e.op in _COMPARISONS or e.op in ("&&", "||"):   # a 1x1 matrix compares as its number
+                e.left = self._number(e.left, f"the left side of '{e.op}'")
+                e.right = self._number(e.right, f"the right side of '{e.op}'")
+            elif e.op in ("/", "^"):
+                e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
+            lt, rt = e.left.ty, e.right.ty
         return self._binary_types(e, lt, rt)
 
     def _binary_types(self, e: N.Binary, lt: Type, rt: Type) -> Type:
@@ -653,7 +686,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             if len(e.args) not in (1, 2):
                 raise self.error(f"assert takes a condition and a message, not {len(e.args)} values", e.span,
                                  hint='assert(x > 0, "x must be positive");')
-            self._cond(e.args[0], "assert")
+            e.args[0] = self._cond(e.args[0], "assert")
             if len(e.args) == 2 and self._expr(e.args[1]) is not S:
                 raise self.error("the message of assert must be a string", e.args[1].span)
             return V
@@ -680,7 +713,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"'{name}' takes {want} {arguments}, but {len(e.args)} were given", e.span,
                              hint=f"'{name}' is {signature}")
         for k, (a, (pt, pn)) in enumerate(zip(e.args, params), 1):
-            at = self._expr(a)
+            self._expr(a)
+            if _numeric(pt):
+                a = e.args[k - 1] = self._number(a, f"argument {k} of '{name}' ({pn})")
+            at = a.ty
             if not (at is pt or (_numeric(at) and _numeric(pt))):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
                                  a.span, hint=f"'{name}' is {signature}")
@@ -690,7 +726,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         e.kind = "printf"
         if not e.args:
             raise self.error("printf needs a format string", e.span, hint='printf("x = %f\\n", x);')
-        types = [self._expr(a) for a in e.args]
+        for a in e.args:
+            self._expr(a)
+        e.args[1:] = [self._number(a, f"argument {k} of printf") for k, a in enumerate(e.args[1:], 2)]
+        types = [a.ty for a in e.args]
         if types[0] is not S:
             raise self.error(f"the first argument of printf must be a format string, not {article(types[0])}",
                              e.args[0].span, hint='printf("%f\\n", x);')

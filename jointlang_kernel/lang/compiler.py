@@ -364,6 +364,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         inverse = _call(helper("spow"), [left, _const(-1, e.span)], e.span)
         return self._arith("*", inverse, D, right, e.right.ty, e.span, e.op_span)
 
+    def visit_AsNumber(self, e: N.AsNumber) -> ast.expr:
+        return _call(helper("scalar"), [self._value(e.operand), _const(e.needed_by, e.span)], e.span)
+
     def visit_Transpose(self, e: N.Transpose) -> ast.expr:
         operand = self._value(e.operand)
         return _call(helper("mtranspose"), [operand], e.span) if e.ty is M else operand

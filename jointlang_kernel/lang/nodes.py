@@ -77,6 +77,15 @@ class Binary(Expr):
 
 
 @dataclass(eq=False)
+class AsNumber(Expr):
+    """A matrix where a number is needed, taken as MATLAB takes a 1x1 matrix: the checker puts
+    it in, the run time checks the size."""
+    operand: Expr
+    needed_by: str                 # what needs the number, for the size error: "'len2' (a double)"
+    ty: Type | None = None
+
+
+@dataclass(eq=False)
 class Transpose(Expr):
     operand: Expr
     ty: Type | None = None

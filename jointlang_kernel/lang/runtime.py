@@ -119,15 +119,27 @@ def spow(a, b) -> float:
 
 # ---- matrix arithmetic -------------------------------------------------------------------
 
+def scalar(a: np.ndarray, needed_by: str) -> float:
+    """A matrix where a number is needed: a 1x1 matrix is its element (MATLAB's rule)."""
+    if a.shape == (1, 1):
+        return float(a[0, 0])
+    raise JointLangRuntimeError(f"{needed_by} needs one number, but this is a {size(a)} matrix",
+                                hint="only a 1x1 matrix stands for a number (as in MATLAB); pick one element, e.g. A[1,1]")
+
+
+def _one_by_one(x) -> bool:
+    return is_matrix(x) and x.shape == (1, 1)
+
+
 def madd(a, b) -> np.ndarray:
-    if is_matrix(a) and is_matrix(b) and a.shape != b.shape:
+    if is_matrix(a) and is_matrix(b) and a.shape != b.shape and not (_one_by_one(a) or _one_by_one(b)):
         raise JointLangRuntimeError(f"matrix sizes do not match for '+': {size(a)} and {size(b)}",
                                     hint="'+' and '-' need two matrices of the same size, or a matrix and a scalar")
     return np.add(a, b, dtype=np.float64)
 
 
 def msub(a, b) -> np.ndarray:
-    if is_matrix(a) and is_matrix(b) and a.shape != b.shape:
+    if is_matrix(a) and is_matrix(b) and a.shape != b.shape and not (_one_by_one(a) or _one_by_one(b)):
         raise JointLangRuntimeError(f"matrix sizes do not match for '-': {size(a)} and {size(b)}",
                                     hint="'+' and '-' need two matrices of the same size, or a matrix and a scalar")
     return np.subtract(a, b, dtype=np.float64)
@@ -145,6 +157,8 @@ def _product_mismatch(a: np.ndarray, b: np.ndarray) -> JointLangRuntimeError:
 def mmul(a, b) -> np.ndarray:
     if a.__class__ is _ND and b.__class__ is _ND:
         if a.shape[1] != b.shape[0]:
+            if a.shape == (1, 1) or b.shape == (1, 1):      # a 1x1 factor scales, as in MATLAB
+                return np.multiply(a, b, dtype=np.float64)
             raise _product_mismatch(a, b)
         check_elements(a.shape[0], b.shape[1])  # an outer product can be far larger than its factors
         return a @ b

@@ -49,7 +49,6 @@ def test_the_program_prints_what_gcc_prints(tmp_path, name):
 
 @pytest.mark.parametrize("source, message", [
     ("int k = (string) 3;", "JointLang has no (string) cast; only (int) and (double)"),
-    ("matrix A = [1 2]; int k = (int) A;", "cannot cast a matrix to int; a cast converts a number"),
     ('int k = (int) "3";', "cannot cast a string to int; a cast converts a number"),
 ])
 def test_a_cast_jointlang_does_not_have_is_a_clear_error(source, message):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from jointlang_kernel.lang.interpreter import Interpreter
+from jointlang_kernel.errors import JointLangRuntimeError
 
 
 def value(expr: str, setup: str = "") -> np.ndarray:
@@ -73,17 +74,8 @@ def test_matrix_runtime_errors_say_what_is_wrong(run, src, message):
 
 
 @pytest.mark.parametrize("src, message, hint_part", [
-    ("matrix A = [1 2]; matrix B = A / A;", "'/' cannot divide by a matrix", "A^-1 * b"),
-    ("matrix A = [1 2]; matrix B = 2 / A;", "'/' cannot divide by a matrix", "A / s"),
-    ("matrix A = [1 2]; int t = A < A;", "matrices cannot be compared with '<'", "A[1,1]"),
-    ("matrix A = [1 2]; if (A == A) {}", "matrices cannot be compared with '=='", "norm(A - B)"),
-    ("matrix A = [1 2]; if (A) {}", "the condition of 'if' must be a number, not a matrix", "rows(A)"),
-    ("matrix A = [1 2]; int t = A && 1;", "'&&' needs numbers on both sides, not a matrix", None),
     ("matrix A = [1 2]; matrix B = A % 2;", "'%' cannot be used with matrices", None),
-    ("matrix A = [1 2]; matrix B = 2 ^ A;", "the exponent of '^' must be a number, not a matrix", None),
-    ("matrix A = [1 2]; double x = A;", "cannot store a matrix in 'x', which is a double", "A[1,1]"),
     ("matrix A; A = 3;", "cannot store an int in 'A', which is a matrix", "[x]"),
-    ("matrix A = [1 2]; A[1] = [3 4];", "a matrix element holds one number, not a matrix", None),
     ("double d = 2; double e = d[1];", "only a matrix can be indexed; this is a double", None),
     ("matrix A = [1 2]; double e = A[1, 1, 1];", "a matrix takes one index v[k] or two A[i,j], not 3", None),
     ("matrix A = [1 \"a\"];", "a matrix holds numbers; a string cannot be an element", None),
@@ -97,6 +89,42 @@ def test_statically_certain_matrix_misuse_is_rejected_before_running(run, src, m
     assert info.value.message == message
     if hint_part:
         assert hint_part in info.value.hint
+
+
+@pytest.mark.parametrize("src, message, col", [
+    ("matrix A = [1 2]; matrix B = A / A;", "the divisor of '/' needs one number, but this is a 1x2 matrix", 34),
+    ("matrix A = [1 2]; double b = 2 / A;", "the divisor of '/' needs one number, but this is a 1x2 matrix", 34),
+    ("matrix A = [1 2]; int t = A < A;", "the left side of '<' needs one number, but this is a 1x2 matrix", 27),
+    ("matrix A = [1 2]; if (A == A) {}", "the left side of '==' needs one number, but this is a 1x2 matrix", 23),
+    ("matrix A = [1 2]; if (A) {}", "the condition of 'if' needs one number, but this is a 1x2 matrix", 23),
+    ("matrix A = [1 2]; int t = A && 1;", "the left side of '&&' needs one number, but this is a 1x2 matrix", 27),
+    ("matrix A = [1 2]; double b = 2 ^ A;", "the exponent of '^' needs one number, but this is a 1x2 matrix", 34),
+    ("matrix A = [1 2]; double x = A;", "'x' (a double) needs one number, but this is a 1x2 matrix", 30),
+    ("matrix A = [1 2]; A[1] = [3 4];", "the matrix element (a double) needs one number, but this is a 1x2 matrix", 26),
+    ("matrix v = [1; 2]; double n = sqrt(v' * v) + sqrt(v * v');",
+     "argument 1 of 'sqrt' (x) needs one number, but this is a 2x2 matrix", 51),
+    ("matrix A = [1 2]; double e = A[A];", "an index needs one number, but this is a 1x2 matrix", 32),
+])
+def test_a_matrix_that_is_not_1x1_where_a_number_is_needed_fails_naming_its_size(run, src, message, col):
+    err = run.error(src)
+    assert isinstance(err, JointLangRuntimeError)
+    assert err.message == message
+    assert (err.span.line, err.span.col) == (1, col)
+    assert "1x1" in err.hint
+
+
+@pytest.mark.parametrize("src, out", [
+    ("matrix v = [1; 2; 3]; double len2 = v' * v; printf(\"%g\\n\", len2);", "14\n"),
+    ("matrix v = [1; 2; 3]; int n = v' * v / 4; printf(\"%d\\n\", n);", "3\n"),
+    ("matrix v = [1; 2]; if (v' * v > 4) printf(\"long\\n\");", "long\n"),
+    ("matrix s = [2]; disp(s * [1 2; 3 4]);", "   2   4\n   6   8\n"),
+    ("matrix s = [2]; disp([1 2; 3 4] * s - s);", "   0   2\n   4   6\n"),
+    ("matrix v = [3; 4]; printf(\"%g %g\\n\", sqrt(v' * v), v' * v);", "5 25\n"),
+    ("matrix v = [3; 4]; double x = 1; x += v' * v; while (v' * v > x) x++; printf(\"%g\\n\", x);", "26\n"),
+    ("double f(matrix v) { return v' * v; } printf(\"%g %d\\n\", f([1; 1]), (int) ([1 1] * [1; 1]));", "2 2\n"),
+])
+def test_a_1x1_matrix_is_a_number_wherever_matlab_takes_one(run, src, out):
+    assert run(src) == out
 
 
 def test_matrix_builtins(run):

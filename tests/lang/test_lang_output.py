@@ -33,7 +33,6 @@ def test_printf_prints_any_scalar_type(run):
     ('printf("%q", 3);', "'%q' is not a printf conversion; use %d %i %f %e %g %s %c or %%"),
     ('printf("50%");', "the format string ends with a lone '%'; write '%%' to print a percent sign"),
     ('printf(3);', "the first argument of printf must be a format string, not an int"),
-    ('matrix A; printf("%f", A);', "printf cannot print a matrix"),
 ])
 def test_printf_literal_format_is_checked_before_running(run, src, message):
     err = run.error(src)
