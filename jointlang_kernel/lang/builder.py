@@ -232,6 +232,8 @@ class Builder(Transformer):
 
     def number(self, children):
         tok = children[0]
+        if tok[:2] in ("0x", "0X"):          # C's hexadecimal int, 0x1F is 31
+            return N.Num(self._tok(tok), int(tok, 16)), tok.start_pos, tok.end_pos
         value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
         if type(value) is int and tok[0] == "0" and len(tok) > 1:
             self._leading_zero(tok, value)

@@ -15,7 +15,7 @@ from typing import Mapping
 from jointlang_kernel.errors import JointLangCompileError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
-from jointlang_kernel.lang.keywords import KEYWORDS
+from jointlang_kernel.lang.keywords import KEYWORDS, MATLAB_WORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
 from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang.types import Type, article
@@ -292,14 +292,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def visit_If(self, s: N.If) -> None:
         s.cond = self._cond(s.cond, "if")
-        self._empty_body(s.then, s.cond, "if")
+        self._empty_body(s.then, "if")
         self._sub(s.then)
         if s.orelse is not None:
             self._sub(s.orelse)
 
     def visit_While(self, s: N.While) -> None:
         s.cond = self._cond(s.cond, "while")
-        self._empty_body(s.body, s.cond, "while")
+        self._empty_body(s.body, "while")
         self._loop_body(s.body)
 
     def visit_For(self, s: N.For) -> None:
@@ -312,7 +312,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             s.cond = self._cond(s.cond, "for")
         if s.step is not None:
             self._statement_expr(s.step)
-        self._empty_body(s.body, s.step or s.cond or s.init, "for")
+        self._empty_body(s.body, "for")
         self._loop_body(s.body)
         self.ctx.scopes.pop()
 
@@ -349,10 +349,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         else:
             self._stmt(s)
 
-    def _empty_body(self, body: N.Node, before: N.Node | None, word: str) -> None:
-        """``if (x > 5);``: a ';' right after the parentheses (on their line, as gcc and clang
-        warn) is the whole body, and the block below runs every time."""
-        if isinstance(body, N.Empty) and (before is None or before.span.end_line == body.span.line):
+    def _empty_body(self, body: N.Node, word: str) -> None:
+        """``if (x > 5);``: the ';' is the whole body, and the block below runs every time.  A
+        loop's ';' apart from the ')' (``for (...) ;``, or on a line of its own) is C's way to say
+        an empty loop body is meant, and does not warn."""
+        if not isinstance(body, N.Empty):
+            return
+        stuck = body.span.col > 1 and self.source.split("\n")[body.span.line - 1][body.span.col - 2] == ")"
+        if word == "if" or stuck:
             self.warning(f"the ';' right after '{word} (...)' is its whole body, so it does nothing", body.span,
                          hint=f"remove the ';' so that the statement or {{ ... }} that follows belongs to the '{word}'")
 
@@ -431,7 +435,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if name in self.source_globals and name not in self.declared_here:
             return self.error(f"'{name}' is used before its declaration at line {self.source_globals[name]}", span,
                               hint="move the declaration above its first use")
-        if close:
+        if name in MATLAB_WORDS:
+            hint = MATLAB_WORDS[name]
+        elif close:
             hint = f"did you mean '{close[0]}'?"
         else:
             hint = f"declare it first, e.g. '{as_type or 'double'} {name};'"

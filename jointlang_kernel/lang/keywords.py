@@ -15,3 +15,12 @@ C_ONLY_WORDS = {
     "switch": "use 'if' / 'else if' / 'else'",
     "do": "use a 'while' loop",
 }
+
+# MATLAB words a student may reach for (not reserved: 'end' can still name a variable); a
+# program that fails to parse around one is told the JointLang way.
+MATLAB_WORDS = {
+    "elseif": "write 'else if (...) { ... }' as in C",
+    "end": "JointLang closes a block with '}' (and opens it with '{' after 'if (...)', 'for (...)', "
+           "'while (...)' or a function's parameters)",
+    "function": "write a function as in C, its return type first: 'double f(double x) { return 2 * x; }'",
+}

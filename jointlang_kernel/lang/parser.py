@@ -17,6 +17,7 @@ from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builder import Builder, missing_rules
+from jointlang_kernel.lang.keywords import MATLAB_WORDS
 from jointlang_kernel.lang.source import Positions, prepare
 from jointlang_kernel.lang.syntax_errors import explain
 
@@ -114,6 +115,9 @@ def parse(source: str, filename: str = "<cell>", *, cell: bool = False) -> N.Pro
     if first_problem is not None:
         raise first_problem.located(None, source, filename)
     if program.final is not None and not cell:
+        if isinstance(program.final, N.Name) and program.final.name == "end":
+            raise JointLangSyntaxError("'end' does not close a block in JointLang (it is MATLAB's)", program.final.span,
+                                       hint=MATLAB_WORDS["end"], source=source, filename=filename)
         end = program.final.span
         raise JointLangSyntaxError("missing ';' at the end of the statement",
                                    Span(end.end_line, end.end_col, end.end_line, end.end_col + 1),

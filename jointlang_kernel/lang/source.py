@@ -54,7 +54,7 @@ class Prepared:
 
 _CLOSER = {")": "(", "]": "[", "}": "{"}
 IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_NUMBER = re.compile(r"(\d+\.(?![*/^])\d*|\.\d+|\d+)([eE][+-]?\d+)?")   # 2.*A is 2 .* A
+_NUMBER = re.compile(r"0[xX][0-9a-fA-F]+|(\d+\.(?![*/^])\d*|\.\d+|\d+)([eE][+-]?\d+)?")   # 2.*A is 2 .* A
 
 
 def prepare(source: str) -> Prepared:

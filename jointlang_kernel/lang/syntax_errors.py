@@ -10,13 +10,14 @@ could use left out.
 
 from __future__ import annotations
 
+import re
 from typing import Mapping
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from jointlang_kernel.errors import JointLangSyntaxError
-from jointlang_kernel.lang.keywords import C_ONLY_WORDS
+from jointlang_kernel.lang.keywords import C_ONLY_WORDS, MATLAB_WORDS
 from jointlang_kernel.lang.source import IDENT, Positions, Prepared, prepare
 from jointlang_kernel.lang.types import TYPE_NAMES
 
@@ -104,6 +105,51 @@ def _percent_on_line(text: str, source: str, at: int) -> bool:
     return False
 
 
+_MATLAB_END = re.compile(r"^[ \t]*(end)[ \t]*;?[ \t]*$", re.M)
+
+
+def _single_quoted(tok: Token, expected: set[str], text_of, source: str) -> tuple | None:
+    """(message, start, end, hint) for a MATLAB string 'text' or a C character 'A' where an
+    expression should start (JointLang reads a ' there as a misplaced transpose)."""
+    if tok.type == "$END" or str(tok) != "'" or "NAME" not in expected:
+        return None
+    line_end = source.find("\n", tok.start_pos)
+    close = source.find("'", tok.start_pos + 1, len(source) if line_end < 0 else line_end)
+    if close < 0:
+        return None
+    inside = source[tok.start_pos + 1:close]
+    if len(inside) == 1 or (len(inside) == 2 and inside[0] == "\\"):
+        code = f", e.g. {ord(inside)}" if len(inside) == 1 else ""
+        return (f"JointLang has no character literals like '{inside}'", tok.start_pos, close + 1,
+                f'use a string "{inside}", or the character\'s number{code}')
+    return ("strings are written in double quotes in JointLang, not single quotes", tok.start_pos, close + 1,
+            f'write "{inside}"')
+
+
+def _for_comma(prep: Prepared, start: int) -> int | None:
+    """The first ',' at the top of the 'for (' the error is in, when no ';' came before it:
+    C's three parts written with commas."""
+    inner = prepare(prep.text[:start]).open
+    if not inner or inner[-1][0] != "(":
+        return None
+    paren = inner[-1][1]
+    head = prep.text[:paren].rstrip()
+    if not (head.endswith("for") and (len(head) == 3 or not (head[-4].isalnum() or head[-4] == "_"))):
+        return None
+    depth = 0
+    for k in range(paren + 1, min(start + 1, len(prep.text))):
+        c = prep.text[k]
+        if c in "([{":
+            depth += 1
+        elif c in ")]}":
+            depth -= 1
+        elif c == ";" and depth == 0:
+            return None
+        elif c == "," and depth == 0:
+            return k
+    return None
+
+
 def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, filename: str,
             terminals: Mapping[str, str]) -> JointLangSyntaxError:
     """The JointLangSyntaxError for lark's ``exc`` on ``source``; ``terminals`` maps each terminal
@@ -136,6 +182,9 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
             "|": "the logical 'or' is '||'",
             "'": "strings use double quotes: \"text\"",
         }.get(ch)
+        if ch == "?":
+            return err("JointLang has no conditional operator '? :'", exc.pos_in_stream,
+                       hint="write it as an if: 'if (x > 2) { y = 1; } else { y = 0; }'")
         return err(f"unexpected character '{ch}'", exc.pos_in_stream, hint=hint)
 
     if isinstance(exc, UnexpectedEOF):
@@ -150,13 +199,33 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
     if comment is not None:
         return err("'%' does not start a comment in JointLang", comment, comment + 1, hint=_COMMENT_HINT)
 
+    quoted = _single_quoted(tok, expected, text_of, source)
+    if quoted is not None:
+        return err(*quoted)
+
+    start = len(source) if tok.type == "$END" else tok.start_pos
+    stmt_start = max(prep.text.rfind(ch, 0, start) for ch in ";{}") + 1
+    if prep.text[stmt_start:start].strip() == "end":
+        off = prep.text.index("end", stmt_start)
+        return err("'end' does not close a block in JointLang (it is MATLAB's)", off, off + 3,
+                   hint=MATLAB_WORDS["end"])
+
+    for_comma = _for_comma(prep, start)
+    if for_comma is not None:
+        return err("the three parts of a 'for' are separated by ';', not ','", for_comma, for_comma + 1,
+                   hint="for (int i = 0; i < 3; i++) { ... }")
+
     if tok.type == "$END" and prep.open:
         ch, off = prep.open[-1]
+        if ch == "{":
+            matlab_end = _MATLAB_END.search(prep.text, off)
+            if matlab_end is not None:
+                return err("'end' does not close a block in JointLang (it is MATLAB's)", matlab_end.start(1),
+                           matlab_end.end(1), hint=MATLAB_WORDS["end"])
         want = {"(": ")", "[": "]", "{": "}"}[ch]
         what = {"{": "block", "(": "parenthesis", "[": "bracket"}[ch]
         return err(f"this '{ch}' is never closed", off, hint=f"add '{want}' to close the {what}")
 
-    start = len(source) if tok.type == "$END" else tok.start_pos
     semi = any(text_of(t) == ";" for t in expected)
     prev_end = _previous_token_end(prep.text, start)
     if semi and prev_end is not None:
@@ -176,8 +245,11 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
                    hint="an 'else' must directly follow the statement or block of an 'if'")
 
     # the first word of the statement the error is in: 'switch (x) {', 'do {' ...
-    stmt_start = max(prep.text.rfind(ch, 0, start) for ch in ";{}") + 1
     first = IDENT.match(prep.text[stmt_start:start].lstrip())
+    if first and first.group() in MATLAB_WORDS:
+        off = stmt_start + (len(prep.text[stmt_start:start]) - len(prep.text[stmt_start:start].lstrip()))
+        word = first.group()
+        return err(f"'{word}' is MATLAB's, not JointLang's", off, off + len(word), hint=MATLAB_WORDS[word])
     if first and first.group() in C_ONLY_WORDS:
         off = stmt_start + (len(prep.text[stmt_start:start]) - len(prep.text[stmt_start:start].lstrip()))
         return err(f"'{first.group()}' is not part of JointLang", off, off + len(first.group()),
@@ -197,6 +269,9 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
                        hint="an 'else' must directly follow the statement or block of an 'if'")
         if word in C_ONLY_WORDS:
             return err(f"'{word}' is not part of JointLang", word_start, prev_end, hint=C_ONLY_WORDS[word])
+        if word.lower() in TYPE_NAMES and word != word.lower():
+            return err(f"'{word}' is not a type; JointLang's types are written in lower case", word_start, prev_end,
+                       hint=f"write '{word.lower()} {tok}'")
     if tok.type == "NAME" and str(tok) in C_ONLY_WORDS:
         return err(f"'{tok}' is not part of JointLang", tok.start_pos, tok.end_pos, hint=C_ONLY_WORDS[str(tok)])
 
