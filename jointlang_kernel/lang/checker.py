@@ -38,6 +38,9 @@ class FuncSig:
     params: list[tuple[Type, str]]
     py: str
     line: int
+    source: str = ""                           # the source (cell) that defined it, to check it again
+    filename: str = ""
+    uses: frozenset[str] = frozenset()         # the functions and global variables its body names
 
     @property
     def signature(self) -> str:
@@ -70,6 +73,7 @@ class _Context:
     func: N.FuncDef | None
     used: set[str] = field(default_factory=set)
     assigned_globals: set[str] = field(default_factory=set)
+    uses: set[str] = field(default_factory=set)       # functions called and globals named
     scopes: list[dict[str, Var]] = field(default_factory=list)
     loops: int = 0
 
@@ -85,6 +89,7 @@ class Unit:
     top_locals_assigned: set[str]
     has_main: bool
     main_py: str | None
+    redefined: dict[str, str] = field(default_factory=dict)   # name -> what it is now, when that changed
 
 
 _COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
@@ -105,6 +110,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.ctx: _Context = _Context(None)
         self.top = self.ctx
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
+        self.declared_here: set[str] = set()
         self._statement: N.Expr | None = None       # the expression of the statement being checked
         self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
@@ -117,6 +123,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     # ---- entry -----------------------------------------------------------------------------
     def check(self, program: N.Program) -> Unit:
+        before = (dict(self.env.functions), dict(self.env.globals))
         funcs = [it for it in program.items if isinstance(it, N.FuncDef)]
         self._collect_signatures(funcs)
         for it in program.items:
@@ -140,7 +147,32 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         main = self.env.functions.get("main")
         has_main = any(f.name == "main" for f in funcs)
         return Unit(program, funcs, statements, new_globals, self.top.assigned_globals, has_main,
-                    main.py if has_main and main else None)
+                    main.py if has_main and main else None, self._redefined(*before))
+
+    def _redefined(self, functions: dict[str, FuncSig], globals_: dict[str, GlobalVar]) -> dict[str, str]:
+        """The names this source gave a new signature or type (or turned from a function into
+        a variable, or back): what earlier functions that use them must be checked against."""
+        def shape(name, fs, gs):
+            if name in fs:
+                return ("function", fs[name].returns, tuple(t for t, _ in fs[name].params))
+            return ("variable", gs[name].type) if name in gs else None
+
+        out = {}
+        for name in (set(functions) | set(globals_)) & (set(self.env.functions) | set(self.env.globals)):
+            if shape(name, functions, globals_) != shape(name, self.env.functions, self.env.globals):
+                if name in self.env.functions:
+                    out[name] = f"'{name}' is now {self.env.functions[name].signature}"
+                else:
+                    out[name] = f"'{name}' is now {article(self.env.globals[name].type)} variable"
+        return out
+
+    def check_again(self, f: N.FuncDef) -> None:
+        """Check an earlier source's function against today's environment (a name it uses was
+        redefined); raises its first error as a JointLangCompileError."""
+        old = self.env.functions[f.name]
+        self.env.functions[f.name] = FuncSig(old.name, old.returns, old.params, old.py, old.line, old.source,
+                                             old.filename)      # a copy: _function records its new uses
+        self._function(f)
 
     # ---- declarations ----------------------------------------------------------------------
     def _check_new_name(self, name: str, span: Span, what: str) -> None:
@@ -176,7 +208,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 raise self.error("main() must not take parameters", f.params[0].span,
                                  hint="write 'void main() { ... }'")
             self.env.functions[f.name] = FuncSig(f.name, f.returns, [(p.type, p.name) for p in f.params],
-                                                 "jf_" + f.name, f.name_span.line)
+                                                 "jf_" + f.name, f.name_span.line, self.source, self.filename)
 
     def _global_decl(self, decl: N.VarDecl) -> list[GlobalVar]:
         if decl.type is V:
@@ -243,6 +275,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                              hint=f"add 'return ...;' so that every path through '{f.name}' returns {article(f.returns)}")
         f.locals = sorted(self.ctx.used)
         f.globals_assigned = set(self.ctx.assigned_globals)
+        sig = self.env.functions.get(f.name)
+        if sig is not None and sig.source is self.source:
+            sig.uses = frozenset(self.ctx.uses)
         self.ctx = outer
 
     def _returns(self, s: N.Node | None) -> bool:
@@ -421,6 +456,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if g is not None:
             if name in self.source_globals and name not in self.declared_here:
                 return None
+            self.ctx.uses.add(name)
             return Var(g.type, g.py, "global", g.line)
         return None
 
@@ -699,6 +735,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if name in self.env.functions:
             sig = self.env.functions[name]
             e.kind = "function"
+            self.ctx.uses.add(name)
             params = sig.params
             lo = hi = len(params)
             returns, signature = sig.returns, sig.signature

@@ -15,7 +15,8 @@ from jointlang_kernel.errors import JointLangCompileError, JointLangError, Joint
 from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
-from jointlang_kernel.lang.checker import Checker, Environment
+from jointlang_kernel.lang import nodes as N
+from jointlang_kernel.lang.checker import Checker, Environment, FuncSig, Unit
 from jointlang_kernel.lang.compiler import compile_unit
 from jointlang_kernel.lang.display import format_value
 from jointlang_kernel.lang.helpers import TOP, helper_globals
@@ -150,6 +151,7 @@ class Interpreter:
             env = self._env.copy()
             checker = Checker(env, self.builtins, source, filename, cell=cell)
             unit = checker.check(program)
+            redone = self._check_callers_again(unit, env) if unit.redefined else []
             code_name = f"{_CODE_PREFIX}{next(_counter)}>"
             code = compile_unit(unit, env.functions, self.builtins, code_name)
         except JointLangError:
@@ -162,17 +164,57 @@ class Interpreter:
             raise JointLangCompileError("the compiler failed on this program",
                                         hint="this is a problem in JointLang itself; please report the program",
                                         source=source, filename=filename) from None
-        return program, env, unit, code, code_name, checker.warnings
+        return program, env, unit, code, code_name, checker.warnings, redone
+
+    def _check_callers_again(self, unit: Unit, env: Environment) -> list:
+        """Functions of earlier sources that use a name this one redefined, checked again: each
+        becomes (code, code_name, source, filename) to install, or, when it no longer fits,
+        (None, error, sig) so that calling it says why."""
+        here = {f.name for f in unit.functions}
+        out = []
+        for name, sig in sorted(env.functions.items()):
+            changed = sorted(sig.uses & unit.redefined.keys())
+            if name in here or not changed or not sig.source:
+                continue
+            f = next(it for it in parse(sig.source, sig.filename, cell=True).items
+                     if isinstance(it, N.FuncDef) and it.name == name)
+            try:
+                Checker(env, self.builtins, sig.source, sig.filename, cell=True).check_again(f)
+            except JointLangCompileError as problem:
+                env.functions[name] = sig
+                now = "; ".join(unit.redefined[n] for n in changed)
+                stale = JointLangRuntimeError(
+                    f"'{name}' (defined in {sig.filename}) no longer fits what it uses: {now}",
+                    hint=f"at {problem.headline().split(': error: ')[0]}: {problem.message}; "
+                         f"change '{name}' to fit, and run its cell again")
+                out.append((None, stale, sig))
+                continue
+            code_name = f"{_CODE_PREFIX}{next(_counter)}>"
+            again = Unit(N.Program(f.span, [f]), [f], [], [], set(), False, None)
+            out.append((compile_unit(again, env.functions, self.builtins, code_name), code_name, sig))
+        return out
+
+    def _install_checked_again(self, redone: list) -> None:
+        g = self._globals
+        for code, found, sig in redone:
+            if code is None:
+                g[sig.py] = _failing(found)
+                note = JointLangWarning(found.message, hint=found.hint)
+                self._show_warning(note)
+            else:
+                self._units[found] = (sig.source, sig.filename)
+                exec(code, g)
 
     def check(self, source: str, filename: str = "<cell>") -> None:
         """Parse, check and compile without running or changing the environment."""
         self._compile(source, filename, False)
 
     def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
-        program, env, unit, code, code_name, warnings = self._compile(source, filename, cell)
+        program, env, unit, code, code_name, warnings, redone = self._compile(source, filename, cell)
         for note in warnings:
             self._show_warning(note)
         self._env = env
+        self._install_checked_again(redone)
         self._units[code_name] = (source, filename)
         self._warned: set[tuple[Span, str]] = set()
         g = self._globals
@@ -244,6 +286,13 @@ class Interpreter:
         unit = self._units.get(code.co_filename)
         span = _position(code, lasti) if unit is not None else None
         return (span, *unit) if span is not None else None
+
+
+def _failing(error: JointLangRuntimeError):
+    """What a function that no longer fits is replaced by: calling it raises why."""
+    def call(*args):
+        raise JointLangRuntimeError(error.message, hint=error.hint)
+    return call
 
 
 def _stack_depth() -> int:

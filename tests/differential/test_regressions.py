@@ -186,7 +186,6 @@ def test_a_leading_zero_literal_is_octal_or_a_clear_error():
         assert out == "8\n"
 
 
-@pytest.mark.xfail(strict=True, reason="re-checking callers when a function's signature changes in a later cell")
 def test_a_caller_of_a_function_redefined_with_a_new_signature_gets_a_clear_error():
     interp = Interpreter(write=lambda text: None)
     cells = ["double f(double x) { return x + 1; }", "double g() { return f(1); }",

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from jointlang_kernel.errors import JointLangCompileError
+from jointlang_kernel.errors import JointLangCompileError, JointLangRuntimeError
 from jointlang_kernel.lang.interpreter import Interpreter
 from jointlang_kernel.lang.keywords import KEYWORDS
 from jointlang_kernel.lang.parser import completeness
@@ -97,3 +97,71 @@ def test_completeness_indents_inside_open_blocks():
 def test_keywords_are_the_reserved_words():
     assert {"int", "double", "string", "matrix", "void", "if", "else", "while", "for", "break", "continue",
             "return"} == set(KEYWORDS)
+
+
+class Notebook:
+    """Cells run one after another in one interpreter, as a kernel runs them."""
+
+    def __init__(self):
+        self.out: list[str] = []
+        self.warnings: list[str] = []
+        self.interp = Interpreter(write=self.out.append, warn=self.warnings.append)
+        self.count = 0
+
+    def run(self, source: str) -> str:
+        self.count += 1
+        self.out.clear()
+        self.interp.execute(source, f"cell{self.count}", cell=True)
+        return "".join(self.out)
+
+
+def test_a_caller_that_still_fits_a_redefined_function_follows_its_new_signature():
+    nb = Notebook()
+    nb.run("double f(double x) { return x / 2; }")
+    nb.run("double g() { return f(3); }")
+    assert nb.run('printf("%g\\n", g());') == "1.5\n"
+    nb.run("double f(int n) { return n / 2; }")          # int division now: g's 3 is passed as an int
+    assert nb.run('printf("%g\\n", g());') == "1\n"
+    assert nb.warnings == []
+
+
+def test_a_caller_that_no_longer_fits_fails_when_called_naming_itself_its_cell_and_the_new_signature():
+    nb = Notebook()
+    nb.run("double f(double x) { return x + 1; }")
+    nb.run("double g() { return f(1); }")
+    nb.run("double other() { return 5; }")
+    nb.run("matrix f(int a, int b) { return zeros(a, b); }")
+    assert len(nb.warnings) == 1 and nb.warnings[0].startswith("warning: 'g' (defined in cell2) no longer fits")
+    assert nb.run('printf("%g\\n", other());') == "5\n"
+    with pytest.raises(JointLangRuntimeError) as info:
+        nb.run("double y = g();")
+    err = info.value
+    assert err.headline() == ("cell6:1:12: error: 'g' (defined in cell2) no longer fits what it uses: "
+                              "'f' is now matrix f(int a, int b)")
+    assert err.hint == ("at cell2:1:21: 'f' takes 2 arguments, but 1 were given; "
+                        "change 'g' to fit, and run its cell again")
+    nb.run("double f(double x) { return x * 3; }")          # the old shape back: g fits again
+    assert nb.run('printf("%g\\n", g());') == "3\n"
+
+
+def test_a_caller_fixed_in_its_own_cell_works_again():
+    nb = Notebook()
+    nb.run("double f(double x) { return x + 1; }")
+    nb.run("double g() { return f(1); }")
+    nb.run("double f(double x, double y) { return x + y; }")
+    nb.run("double g() { return f(1, 2); }")
+    assert nb.run('printf("%g\\n", g());') == "3\n"
+
+
+def test_a_global_redeclared_with_a_new_type_rechecks_the_functions_that_use_it():
+    nb = Notebook()
+    nb.run("double scale = 2;")
+    nb.run("double twice(double x) { return scale * x; }")
+    nb.run("int scale = 3;")
+    assert nb.run('printf("%g\\n", twice(1.5));') == "4.5\n"
+    nb.run('string scale = "big";')
+    with pytest.raises(JointLangRuntimeError) as info:
+        nb.run("twice(1);")
+    assert info.value.message == ("'twice' (defined in cell2) no longer fits what it uses: "
+                                  "'scale' is now a string variable")
+    assert "'*' cannot be used with a string" in info.value.hint
