@@ -1,5 +1,5 @@
-"""The nearly-singular warning reaches a notebook through the real kernel: on the stderr stream,
-with LINE:COL and the caret, while the cell goes on and succeeds."""
+"""Warnings reach a notebook through the real kernel: on the stderr stream, starting with
+``warning: ``, with LINE:COL and the caret, while the cell goes on and succeeds."""
 
 from __future__ import annotations
 
@@ -11,31 +11,45 @@ from jupyter_client.manager import start_new_kernel
 REPO = Path(__file__).resolve().parents[2]
 
 
-def test_the_kernel_shows_the_rcond_warning_on_stderr_and_the_cell_succeeds(tmp_path):
+def _run_cell(kc, code: str) -> tuple[dict, dict]:
+    msg_id = kc.execute(code)
+    reply = kc.get_shell_msg(timeout=120)
+    while reply["parent_header"].get("msg_id") != msg_id:
+        reply = kc.get_shell_msg(timeout=120)
+    streams = {"stdout": "", "stderr": ""}
+    while True:
+        msg = kc.get_iopub_msg(timeout=120)
+        if msg["parent_header"].get("msg_id") != msg_id:
+            continue
+        if msg["msg_type"] == "stream":
+            streams[msg["content"]["name"]] += msg["content"]["text"]
+        if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
+            break
+    return reply, streams
+
+
+def test_the_kernel_shows_run_time_and_compile_time_warnings_on_stderr_and_the_cells_succeed(tmp_path):
     env = dict(os.environ, JOINTLANG_SPEED="max", IPYTHONDIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p))
     km, kc = start_new_kernel(kernel_name="jointlang", env=env, cwd=str(tmp_path))
     try:
-        code = 'matrix C = [1 1; 1 1 + 2^-52];\nmatrix x = inv(C);\nprintf("after %d\\n", rows(x));'
-        msg_id = kc.execute(code)
-        reply = kc.get_shell_msg(timeout=120)
-        while reply["parent_header"].get("msg_id") != msg_id:
-            reply = kc.get_shell_msg(timeout=120)
-        streams = {"stdout": "", "stderr": ""}
-        while True:
-            msg = kc.get_iopub_msg(timeout=120)
-            if msg["parent_header"].get("msg_id") != msg_id:
-                continue
-            if msg["msg_type"] == "stream":
-                streams[msg["content"]["name"]] += msg["content"]["text"]
-            if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
-                break
+        reply, streams = _run_cell(kc, 'matrix C = [1 1; 1 1 + 2^-52];\nmatrix x = inv(C);\n'
+                                       'printf("after %d\\n", rows(x));')
+        warned, warned_streams = _run_cell(kc, 'int k = 1;\nif (k = 2) printf("k is %d\\n", k);')
     finally:
         kc.stop_channels()
         km.shutdown_kernel(now=True)
     assert reply["content"]["status"] == "ok", reply["content"]
     assert streams["stdout"] == "after 2\n"
     lines = streams["stderr"].splitlines()
-    assert lines[0].startswith("warning: ") and lines[0].endswith(":2:12: the 2x2 matrix is close to singular or badly scaled, so the result "
-                             "may be inaccurate (RCOND = 5.551115e-17)"), streams["stderr"]
+    assert lines[0].startswith("warning: ") and lines[0].endswith(
+        ":2:12: the 2x2 matrix is close to singular or badly scaled, so the result "
+        "may be inaccurate (RCOND = 5.551115e-17)"), streams["stderr"]
     assert lines[1].endswith("| matrix x = inv(C);") and lines[2].endswith("|            ^^^^^^"), streams["stderr"]
+
+    assert warned["content"]["status"] == "ok", warned["content"]
+    assert warned_streams["stdout"] == "k is 2\n"
+    lines = warned_streams["stderr"].splitlines()
+    assert lines[0].startswith("warning: ") and lines[0].endswith(
+        ":2:7: the condition of 'if' assigns to 'k' ('=') instead of comparing"), warned_streams["stderr"]
+    assert lines[1].endswith("| if (k = 2) printf(\"k is %d\\n\", k);") and lines[2].endswith("|       ^")
