@@ -206,8 +206,10 @@ class Interpreter:
                 exec(code, g)
 
     def check(self, source: str, filename: str = "<cell>") -> None:
-        """Parse, check and compile without running or changing the environment."""
-        self._compile(source, filename, False)
+        """Parse, check and compile without running or changing the environment; the
+        compile-time warnings are shown, as a run would show them."""
+        for note in self._compile(source, filename, False)[5]:
+            self._show_warning(note)
 
     def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
         program, env, unit, code, code_name, warnings, redone = self._compile(source, filename, cell)

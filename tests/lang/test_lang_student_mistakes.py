@@ -121,3 +121,11 @@ def test_the_cli_prints_compile_time_warnings_on_stderr_and_runs_the_program(tmp
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x is 5\n"
     assert proc.stderr.startswith(f"warning: {prog}:2:7: the condition of 'if' assigns to 'x'"), proc.stderr
+
+
+def test_check_shows_the_compile_time_warnings_without_running():
+    out: list[str] = []
+    warnings: list[str] = []
+    Interpreter(write=out.append, warn=warnings.append).check('int x = 1;\nwhile (x = 0) printf("never");\n', "p.jc")
+    assert out == [] and [w.splitlines()[0] for w in warnings] == [
+        "warning: p.jc:2:10: the condition of 'while' assigns to 'x' ('=') instead of comparing"]
