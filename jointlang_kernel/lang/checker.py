@@ -93,6 +93,8 @@ class Unit:
 
 
 _COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
+_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false; compare elements, e.g. A[1,1] > 0, sizes with rows(A) "
+                     "and cols(A), or two matrices with norm(A - B) < 1e-9")
 
 
 def _numeric(t: Type) -> bool:
@@ -402,7 +404,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                          self._operator_span(e), hint="to compare, write '=='")
         t = self._expr(e)
         if t is M:
-            return self._number(e, f"the condition of '{word}'")
+            return self._number(e, f"the condition of '{word}'", _MATRIX_TEST_HINT)
         if not _numeric(t):
             raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span)
         return e
@@ -439,12 +441,12 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         hint = "write [x] for a 1x1 matrix" if target is M and _numeric(t) else None
         raise self.error(f"cannot store {article(t)} in {what}, which is {article(target)}", value.span, hint=hint)
 
-    def _number(self, e: N.Expr, needed_by: str) -> N.Expr:
+    def _number(self, e: N.Expr, needed_by: str, hint: str | None = None) -> N.Expr:
         """e where one number is needed: a matrix is taken as MATLAB takes it (a 1x1 matrix is
         a scalar), with its size checked when the program runs."""
         if e.ty is not M:
             return e
-        wrapped = N.AsNumber(e.span, e, needed_by)
+        wrapped = N.AsNumber(e.span, e, needed_by, hint)
         wrapped.ty = D
         return wrapped
 
@@ -626,8 +628,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         rt = self._expr(e.right)
         if S not in (lt, rt):
             if e.op in _COMPARISONS or e.op in ("&&", "||"):   # a 1x1 matrix compares as its number
-                e.left = self._number(e.left, f"the left side of '{e.op}'")
-                e.right = self._number(e.right, f"the right side of '{e.op}'")
+                e.left = self._number(e.left, f"the left side of '{e.op}'", _MATRIX_TEST_HINT)
+                e.right = self._number(e.right, f"the right side of '{e.op}'", _MATRIX_TEST_HINT)
             elif e.op in ("/", "^"):
                 e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
             lt, rt = e.left.ty, e.right.ty

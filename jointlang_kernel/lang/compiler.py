@@ -365,7 +365,10 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return self._arith("*", inverse, D, right, e.right.ty, e.span, e.op_span)
 
     def visit_AsNumber(self, e: N.AsNumber) -> ast.expr:
-        return _call(helper("scalar"), [self._value(e.operand), _const(e.needed_by, e.span)], e.span)
+        args = [self._value(e.operand), _const(e.needed_by, e.span)]
+        if e.hint is not None:
+            args.append(_const(e.hint, e.span))
+        return _call(helper("scalar"), args, e.span)
 
     def visit_Transpose(self, e: N.Transpose) -> ast.expr:
         operand = self._value(e.operand)

@@ -82,6 +82,7 @@ class AsNumber(Expr):
     it in, the run time checks the size."""
     operand: Expr
     needed_by: str                 # what needs the number, for the size error: "'len2' (a double)"
+    hint: str | None = None        # what to write instead, when the place suggests it
     ty: Type | None = None
 
 

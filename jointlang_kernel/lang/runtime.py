@@ -119,12 +119,13 @@ def spow(a, b) -> float:
 
 # ---- matrix arithmetic -------------------------------------------------------------------
 
-def scalar(a: np.ndarray, needed_by: str) -> float:
+def scalar(a: np.ndarray, needed_by: str, hint: str | None = None) -> float:
     """A matrix where a number is needed: a 1x1 matrix is its element (MATLAB's rule)."""
     if a.shape == (1, 1):
         return float(a[0, 0])
     raise JointLangRuntimeError(f"{needed_by} needs one number, but this is a {size(a)} matrix",
-                                hint="only a 1x1 matrix stands for a number (as in MATLAB); pick one element, e.g. A[1,1]")
+                                hint=hint or "only a 1x1 matrix stands for a number (as in MATLAB); "
+                                             "pick one element, e.g. A[1,1]")
 
 
 def _one_by_one(x) -> bool:

@@ -111,6 +111,8 @@ def test_a_matrix_that_is_not_1x1_where_a_number_is_needed_fails_naming_its_size
     assert err.message == message
     assert (err.span.line, err.span.col) == (1, col)
     assert "1x1" in err.hint
+    if "side of" in message or "condition" in message:
+        assert "norm(A - B)" in err.hint
 
 
 @pytest.mark.parametrize("src, out", [
