@@ -16,7 +16,7 @@ from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.checker import Checker, Environment, FuncSig, Unit
+from jointlang_kernel.lang.checker import Checker, Environment, Unit
 from jointlang_kernel.lang.compiler import compile_unit
 from jointlang_kernel.lang.display import format_value
 from jointlang_kernel.lang.helpers import TOP, helper_globals
