@@ -15,8 +15,9 @@ from typing import Mapping
 from jointlang_kernel.errors import JointLangCompileError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
-from jointlang_kernel.lang.keywords import KEYWORDS
+from jointlang_kernel.lang.keywords import KEYWORDS, MATLAB_WORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
+from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang.types import Type, article
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
@@ -37,6 +38,9 @@ class FuncSig:
     params: list[tuple[Type, str]]
     py: str
     line: int
+    source: str = ""                           # the source (cell) that defined it, to check it again
+    filename: str = ""
+    uses: frozenset[str] = frozenset()         # the functions and global variables its body names
 
     @property
     def signature(self) -> str:
@@ -69,6 +73,7 @@ class _Context:
     func: N.FuncDef | None
     used: set[str] = field(default_factory=set)
     assigned_globals: set[str] = field(default_factory=set)
+    uses: set[str] = field(default_factory=set)       # functions called and globals named
     scopes: list[dict[str, Var]] = field(default_factory=list)
     loops: int = 0
 
@@ -84,6 +89,12 @@ class Unit:
     top_locals_assigned: set[str]
     has_main: bool
     main_py: str | None
+    redefined: dict[str, str] = field(default_factory=dict)   # name -> what it is now, when that changed
+
+
+_COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
+_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false; compare elements, e.g. A[1,1] > 0, sizes with rows(A) "
+                     "and cols(A), or two matrices with norm(A - B) < 1e-9")
 
 
 def _numeric(t: Type) -> bool:
@@ -101,14 +112,20 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.ctx: _Context = _Context(None)
         self.top = self.ctx
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
+        self.declared_here: set[str] = set()
         self._statement: N.Expr | None = None       # the expression of the statement being checked
+        self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
     # ---- errors ----------------------------------------------------------------------------
     def error(self, message: str, span: Span, hint: str | None = None) -> JointLangCompileError:
         return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
 
+    def warning(self, message: str, span: Span, hint: str | None = None) -> None:
+        self.warnings.append(JointLangWarning(message, span, hint=hint, source=self.source, filename=self.filename))
+
     # ---- entry -----------------------------------------------------------------------------
     def check(self, program: N.Program) -> Unit:
+        before = (dict(self.env.functions), dict(self.env.globals))
         funcs = [it for it in program.items if isinstance(it, N.FuncDef)]
         self._collect_signatures(funcs)
         for it in program.items:
@@ -132,7 +149,32 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         main = self.env.functions.get("main")
         has_main = any(f.name == "main" for f in funcs)
         return Unit(program, funcs, statements, new_globals, self.top.assigned_globals, has_main,
-                    main.py if has_main and main else None)
+                    main.py if has_main and main else None, self._redefined(*before))
+
+    def _redefined(self, functions: dict[str, FuncSig], globals_: dict[str, GlobalVar]) -> dict[str, str]:
+        """The names this source gave a new signature or type (or turned from a function into
+        a variable, or back): what earlier functions that use them must be checked against."""
+        def shape(name, fs, gs):
+            if name in fs:
+                return ("function", fs[name].returns, tuple(t for t, _ in fs[name].params))
+            return ("variable", gs[name].type) if name in gs else None
+
+        out = {}
+        for name in (set(functions) | set(globals_)) & (set(self.env.functions) | set(self.env.globals)):
+            if shape(name, functions, globals_) != shape(name, self.env.functions, self.env.globals):
+                if name in self.env.functions:
+                    out[name] = f"'{name}' is now {self.env.functions[name].signature}"
+                else:
+                    out[name] = f"'{name}' is now {article(self.env.globals[name].type)} variable"
+        return out
+
+    def check_again(self, f: N.FuncDef) -> None:
+        """Check an earlier source's function against today's environment (a name it uses was
+        redefined); raises its first error as a JointLangCompileError."""
+        old = self.env.functions[f.name]
+        self.env.functions[f.name] = FuncSig(old.name, old.returns, old.params, old.py, old.line, old.source,
+                                             old.filename)      # a copy: _function records its new uses
+        self._function(f)
 
     # ---- declarations ----------------------------------------------------------------------
     def _check_new_name(self, name: str, span: Span, what: str) -> None:
@@ -168,7 +210,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 raise self.error("main() must not take parameters", f.params[0].span,
                                  hint="write 'void main() { ... }'")
             self.env.functions[f.name] = FuncSig(f.name, f.returns, [(p.type, p.name) for p in f.params],
-                                                 "jf_" + f.name, f.name_span.line)
+                                                 "jf_" + f.name, f.name_span.line, self.source, self.filename)
 
     def _global_decl(self, decl: N.VarDecl) -> list[GlobalVar]:
         if decl.type is V:
@@ -186,7 +228,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                                  hint="declare each variable once; to change it, assign to it")
             if d.init is not None:
                 self._expr(d.init)
-                self._assignable(decl.type, d.init, f"'{d.name}'")
+                d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             g = GlobalVar(d.name, decl.type, "jg_" + d.name, d.span.line)
             self.env.globals[d.name] = g
             self.declared_here.add(d.name)
@@ -206,7 +248,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                                  hint="declare each variable once; to change it, assign to it")
             if d.init is not None:
                 self._expr(d.init)
-                self._assignable(decl.type, d.init, f"'{d.name}'")
+                d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             py = "jv_" + d.name
             k = 1
             while py in self.ctx.used:
@@ -235,6 +277,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                              hint=f"add 'return ...;' so that every path through '{f.name}' returns {article(f.returns)}")
         f.locals = sorted(self.ctx.used)
         f.globals_assigned = set(self.ctx.assigned_globals)
+        sig = self.env.functions.get(f.name)
+        if sig is not None and sig.source is self.source:
+            sig.uses = frozenset(self.ctx.uses)
         self.ctx = outer
 
     def _returns(self, s: N.Node | None) -> bool:
@@ -283,13 +328,15 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self._local_decl(s)
 
     def visit_If(self, s: N.If) -> None:
-        self._cond(s.cond, "if")
+        s.cond = self._cond(s.cond, "if")
+        self._empty_body(s.then, "if")
         self._sub(s.then)
         if s.orelse is not None:
             self._sub(s.orelse)
 
     def visit_While(self, s: N.While) -> None:
-        self._cond(s.cond, "while")
+        s.cond = self._cond(s.cond, "while")
+        self._empty_body(s.body, "while")
         self._loop_body(s.body)
 
     def visit_For(self, s: N.For) -> None:
@@ -299,9 +346,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         elif s.init is not None:
             self._statement_expr(s.init.expr)
         if s.cond is not None:
-            self._cond(s.cond, "for")
+            s.cond = self._cond(s.cond, "for")
         if s.step is not None:
             self._statement_expr(s.step)
+        self._empty_body(s.body, "for")
         self._loop_body(s.body)
         self.ctx.scopes.pop()
 
@@ -338,12 +386,28 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         else:
             self._stmt(s)
 
-    def _cond(self, e: N.Expr, word: str) -> None:
+    def _empty_body(self, body: N.Node, word: str) -> None:
+        """``if (x > 5);``: the ';' is the whole body, and the block below runs every time.  A
+        loop's ';' apart from the ')' (``for (...) ;``, or on a line of its own) is C's way to say
+        an empty loop body is meant, and does not warn."""
+        if not isinstance(body, N.Empty):
+            return
+        stuck = body.span.col > 1 and self.source.split("\n")[body.span.line - 1][body.span.col - 2] == ")"
+        if word == "if" or stuck:
+            self.warning(f"the ';' right after '{word} (...)' is its whole body, so it does nothing", body.span,
+                         hint=f"remove the ';' so that the statement or {{ ... }} that follows belongs to the '{word}'")
+
+    def _cond(self, e: N.Expr, word: str) -> N.Expr:
+        if isinstance(e, N.Assign) and e.op == "=":
+            what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "an element"
+            self.warning(f"the condition of '{word}' assigns to {what} ('=') instead of comparing",
+                         self._operator_span(e), hint="to compare, write '=='")
         t = self._expr(e)
+        if t is M:
+            return self._number(e, f"the condition of '{word}'", _MATRIX_TEST_HINT)
         if not _numeric(t):
-            hint = ("to test every element, compare them one by one, e.g. A[1,1] > 0; "
-                    "to test a size, use rows(A) or cols(A)") if t is M else None
-            raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span, hint=hint)
+            raise self.error(f"the condition of '{word}' must be a number, not {article(t)}", e.span)
+        return e
 
     def visit_Return(self, s: N.Return) -> None:
         f = self.ctx.func
@@ -359,22 +423,32 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"function '{f.name}' must return {article(f.returns)}", s.span,
                              hint=f"write 'return value;' with {article(f.returns)} value")
         self._expr(s.value)
+        if _numeric(f.returns):
+            s.value = self._number(s.value, f"the value returned by '{f.name}' ({article(f.returns)})")
         t = s.value.ty
         if not (t is f.returns or (_numeric(t) and _numeric(f.returns))):
             raise self.error(f"function '{f.name}' must return {article(f.returns)}, but this is {article(t)}",
                              s.value.span)
 
     # ---- expressions -----------------------------------------------------------------------
-    def _assignable(self, target: Type, value: N.Expr, what: str) -> None:
+    def _assignable(self, target: Type, value: N.Expr, what: str) -> N.Expr:
+        """value as stored in a place of type target (a matrix in a number: MATLAB's 1x1 rule)."""
         t = value.ty
         if t is target or (_numeric(t) and _numeric(target)):
-            return
-        hint = None
-        if target is M and _numeric(t):
-            hint = "write [x] for a 1x1 matrix"
-        elif _numeric(target) and t is M:
-            hint = "pick one element, e.g. A[1,1]"
+            return value
+        if _numeric(target) and t is M:
+            return self._number(value, f"{what} ({article(target)})")
+        hint = "write [x] for a 1x1 matrix" if target is M and _numeric(t) else None
         raise self.error(f"cannot store {article(t)} in {what}, which is {article(target)}", value.span, hint=hint)
+
+    def _number(self, e: N.Expr, needed_by: str, hint: str | None = None) -> N.Expr:
+        """e where one number is needed: a matrix is taken as MATLAB takes it (a 1x1 matrix is
+        a scalar), with its size checked when the program runs."""
+        if e.ty is not M:
+            return e
+        wrapped = N.AsNumber(e.span, e, needed_by, hint)
+        wrapped.ty = D
+        return wrapped
 
     def _lookup(self, name: str) -> Var | None:
         for scope in reversed(self.ctx.scopes):
@@ -384,6 +458,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if g is not None:
             if name in self.source_globals and name not in self.declared_here:
                 return None
+            self.ctx.uses.add(name)
             return Var(g.type, g.py, "global", g.line)
         return None
 
@@ -398,7 +473,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if name in self.source_globals and name not in self.declared_here:
             return self.error(f"'{name}' is used before its declaration at line {self.source_globals[name]}", span,
                               hint="move the declaration above its first use")
-        if close:
+        if name in MATLAB_WORDS:
+            hint = MATLAB_WORDS[name]
+        elif close:
             hint = f"did you mean '{close[0]}'?"
         else:
             hint = f"declare it first, e.g. '{as_type or 'double'} {name};'"
@@ -456,6 +533,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Unary(self, e: N.Unary) -> Type:
         t = self._expr(e.operand)
         if e.op == "!":
+            e.operand = self._number(e.operand, "'!'")
+            t = e.operand.ty
             if not _numeric(t):
                 raise self.error(f"'!' needs a number, not {article(t)}", e.span,
                                  hint="a matrix is not true or false; test its elements or its size" if t is M else None)
@@ -469,11 +548,15 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if e.type not in (I, D):
             raise self.error(f"JointLang has no ({e.type}) cast; only (int) and (double)", e.type_span,
                              hint="a cast converts a number: (int) x or (double) n")
-        t = self._expr(e.operand)
+        self._expr(e.operand)
+        e.operand = self._number(e.operand, f"the ({e.type}) cast")
+        t = e.operand.ty
         if not _numeric(t):
-            hint = "pick one element, e.g. (int) A[1,1]" if t is M else None
-            raise self.error(f"cannot cast {article(t)} to {e.type}; a cast converts a number", e.operand.span, hint=hint)
+            raise self.error(f"cannot cast {article(t)} to {e.type}; a cast converts a number", e.operand.span)
         return e.type
+
+    def visit_AsNumber(self, e: N.AsNumber) -> Type:
+        return D
 
     def visit_Transpose(self, e: N.Transpose) -> Type:
         t = self._expr(e.operand)
@@ -506,12 +589,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Assign(self, e: N.Assign) -> Type:
         vt = self._expr(e.value)
         t = self._target(e.target, vt)
+        if _numeric(t) and vt is M and e.op != "=":
+            e.value = self._number(e.value, f"'{e.op}'")
+            vt = D
         what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
         if e.op == "=":
             if isinstance(e.target, N.Index) and not _numeric(vt):
-                raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span,
-                                 hint="to place a block of values, build the matrix with [ ... ] instead" if vt is M else None)
-            self._assignable(t, e.value, what)
+                if vt is not M:
+                    raise self.error(f"a matrix element holds one number, not {article(vt)}", e.value.span)
+                what = "the matrix element"
+            e.value = self._assignable(t, e.value, what)
         else:
             fake = N.Binary(e.span, e.op[0], e.target, e.value, e.span)
             e.op_ty = self._binary_types(fake, t, vt)
@@ -528,8 +615,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
         if len(e.args) not in (1, 2):
             raise self.error(f"a matrix takes one index v[k] or two A[i,j], not {len(e.args)}", e.span)
-        for a in e.args:
-            at = self._expr(a)
+        for k, a in enumerate(e.args):
+            self._expr(a)
+            a = e.args[k] = self._number(a, "an index")
+            at = a.ty
             if not _numeric(at):
                 raise self.error(f"an index must be a number, not {article(at)}", a.span)
         return D
@@ -537,6 +626,13 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)
         rt = self._expr(e.right)
+        if S not in (lt, rt):
+            if e.op in _COMPARISONS or e.op in ("&&", "||"):   # a 1x1 matrix compares as its number
+                e.left = self._number(e.left, f"the left side of '{e.op}'", _MATRIX_TEST_HINT)
+                e.right = self._number(e.right, f"the right side of '{e.op}'", _MATRIX_TEST_HINT)
+            elif e.op in ("/", "^"):
+                e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
+            lt, rt = e.left.ty, e.right.ty
         return self._binary_types(e, lt, rt)
 
     def _binary_types(self, e: N.Binary, lt: Type, rt: Type) -> Type:
@@ -594,6 +690,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return D
         raise self.error(f"unknown operator '{op}'", where)  # pragma: no cover
 
+    def _operator_span(self, e: N.Assign) -> Span:
+        """Where the '=' of an assignment stands (between its target and its value)."""
+        line = e.target.span.end_line or e.target.span.line
+        if line == e.value.span.line:
+            text = self.source.split("\n")[line - 1]
+            col = text.find(e.op, (e.target.span.end_col or e.target.span.col) - 1, e.value.span.col - 1)
+            if col >= 0:
+                return Span(line, col + 1, line, col + 1 + len(e.op))
+        return e.span
+
     def _args_text(self, e: N.Call) -> str | None:
         """The arguments of a call as the student typed them (when they are on one line)."""
         if not e.args:
@@ -624,13 +730,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             if len(e.args) not in (1, 2):
                 raise self.error(f"assert takes a condition and a message, not {len(e.args)} values", e.span,
                                  hint='assert(x > 0, "x must be positive");')
-            self._cond(e.args[0], "assert")
+            e.args[0] = self._cond(e.args[0], "assert")
             if len(e.args) == 2 and self._expr(e.args[1]) is not S:
                 raise self.error("the message of assert must be a string", e.args[1].span)
             return V
         if name in self.env.functions:
             sig = self.env.functions[name]
             e.kind = "function"
+            self.ctx.uses.add(name)
             params = sig.params
             lo = hi = len(params)
             returns, signature = sig.returns, sig.signature
@@ -651,7 +758,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"'{name}' takes {want} {arguments}, but {len(e.args)} were given", e.span,
                              hint=f"'{name}' is {signature}")
         for k, (a, (pt, pn)) in enumerate(zip(e.args, params), 1):
-            at = self._expr(a)
+            self._expr(a)
+            if _numeric(pt):
+                a = e.args[k - 1] = self._number(a, f"argument {k} of '{name}' ({pn})")
+            at = a.ty
             if not (at is pt or (_numeric(at) and _numeric(pt))):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
                                  a.span, hint=f"'{name}' is {signature}")
@@ -661,7 +771,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         e.kind = "printf"
         if not e.args:
             raise self.error("printf needs a format string", e.span, hint='printf("x = %f\\n", x);')
-        types = [self._expr(a) for a in e.args]
+        for a in e.args:
+            self._expr(a)
+        e.args[1:] = [self._number(a, f"argument {k} of printf") for k, a in enumerate(e.args[1:], 2)]
+        types = [a.ty for a in e.args]
         if types[0] is not S:
             raise self.error(f"the first argument of printf must be a format string, not {article(types[0])}",
                              e.args[0].span, hint='printf("%f\\n", x);')

@@ -364,6 +364,12 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         inverse = _call(helper("spow"), [left, _const(-1, e.span)], e.span)
         return self._arith("*", inverse, D, right, e.right.ty, e.span, e.op_span)
 
+    def visit_AsNumber(self, e: N.AsNumber) -> ast.expr:
+        args = [self._value(e.operand), _const(e.needed_by, e.span)]
+        if e.hint is not None:
+            args.append(_const(e.hint, e.span))
+        return _call(helper("scalar"), args, e.span)
+
     def visit_Transpose(self, e: N.Transpose) -> ast.expr:
         operand = self._value(e.operand)
         return _call(helper("mtranspose"), [operand], e.span) if e.ty is M else operand

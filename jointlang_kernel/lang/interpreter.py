@@ -15,7 +15,8 @@ from jointlang_kernel.errors import JointLangCompileError, JointLangError, Joint
 from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
-from jointlang_kernel.lang.checker import Checker, Environment
+from jointlang_kernel.lang import nodes as N
+from jointlang_kernel.lang.checker import Checker, Environment, Unit
 from jointlang_kernel.lang.compiler import compile_unit
 from jointlang_kernel.lang.display import format_value
 from jointlang_kernel.lang.helpers import TOP, helper_globals
@@ -102,6 +103,10 @@ class Interpreter:
                 return
             self._warned.add(place)
             note.located(*found)
+        self._show_warning(note)
+
+    def _show_warning(self, note: JointLangWarning) -> None:
+        """Run-time and compile-time warnings take one channel: the warn callback, else stderr."""
         text = note.render()
         if self._warn is not None:
             self._warn(text)
@@ -144,7 +149,9 @@ class Interpreter:
         try:
             program = parse(source, filename, cell=cell)
             env = self._env.copy()
-            unit = Checker(env, self.builtins, source, filename, cell=cell).check(program)
+            checker = Checker(env, self.builtins, source, filename, cell=cell)
+            unit = checker.check(program)
+            redone = self._check_callers_again(unit, env) if unit.redefined else []
             code_name = f"{_CODE_PREFIX}{next(_counter)}>"
             code = compile_unit(unit, env.functions, self.builtins, code_name)
         except JointLangError:
@@ -157,15 +164,59 @@ class Interpreter:
             raise JointLangCompileError("the compiler failed on this program",
                                         hint="this is a problem in JointLang itself; please report the program",
                                         source=source, filename=filename) from None
-        return program, env, unit, code, code_name
+        return program, env, unit, code, code_name, checker.warnings, redone
+
+    def _check_callers_again(self, unit: Unit, env: Environment) -> list:
+        """Functions of earlier sources that use a name this one redefined, checked again: each
+        becomes (code, code_name, source, filename) to install, or, when it no longer fits,
+        (None, error, sig) so that calling it says why."""
+        here = {f.name for f in unit.functions}
+        out = []
+        for name, sig in sorted(env.functions.items()):
+            changed = sorted(sig.uses & unit.redefined.keys())
+            if name in here or not changed or not sig.source:
+                continue
+            f = next(it for it in parse(sig.source, sig.filename, cell=True).items
+                     if isinstance(it, N.FuncDef) and it.name == name)
+            try:
+                Checker(env, self.builtins, sig.source, sig.filename, cell=True).check_again(f)
+            except JointLangCompileError as problem:
+                env.functions[name] = sig
+                now = "; ".join(unit.redefined[n] for n in changed)
+                stale = JointLangRuntimeError(
+                    f"'{name}' (defined in {sig.filename}) no longer fits what it uses: {now}",
+                    hint=f"at {problem.headline().split(': error: ')[0]}: {problem.message}; "
+                         f"change '{name}' to fit, and run its cell again")
+                out.append((None, stale, sig))
+                continue
+            code_name = f"{_CODE_PREFIX}{next(_counter)}>"
+            again = Unit(N.Program(f.span, [f]), [f], [], [], set(), False, None)
+            out.append((compile_unit(again, env.functions, self.builtins, code_name), code_name, sig))
+        return out
+
+    def _install_checked_again(self, redone: list) -> None:
+        g = self._globals
+        for code, found, sig in redone:
+            if code is None:
+                g[sig.py] = _failing(found)
+                note = JointLangWarning(found.message, hint=found.hint)
+                self._show_warning(note)
+            else:
+                self._units[found] = (sig.source, sig.filename)
+                exec(code, g)
 
     def check(self, source: str, filename: str = "<cell>") -> None:
-        """Parse, check and compile without running or changing the environment."""
-        self._compile(source, filename, False)
+        """Parse, check and compile without running or changing the environment; the
+        compile-time warnings are shown, as a run would show them."""
+        for note in self._compile(source, filename, False)[5]:
+            self._show_warning(note)
 
     def execute(self, source: str, filename: str = "<cell>", *, cell: bool = False) -> ExecResult:
-        program, env, unit, code, code_name = self._compile(source, filename, cell)
+        program, env, unit, code, code_name, warnings, redone = self._compile(source, filename, cell)
+        for note in warnings:
+            self._show_warning(note)
         self._env = env
+        self._install_checked_again(redone)
         self._units[code_name] = (source, filename)
         self._warned: set[tuple[Span, str]] = set()
         g = self._globals
@@ -237,6 +288,13 @@ class Interpreter:
         unit = self._units.get(code.co_filename)
         span = _position(code, lasti) if unit is not None else None
         return (span, *unit) if span is not None else None
+
+
+def _failing(error: JointLangRuntimeError):
+    """What a function that no longer fits is replaced by: calling it raises why."""
+    def call(*args):
+        raise JointLangRuntimeError(error.message, hint=error.hint)
+    return call
 
 
 def _stack_depth() -> int:
