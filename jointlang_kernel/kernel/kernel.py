@@ -22,21 +22,16 @@ as one "internal error" line, and the session (variables, arm, recording) is kep
 
 from __future__ import annotations
 
-import base64
-import io
-import os
 import re
-import sys
 import threading
 from typing import Any
 
 from ipykernel.ipkernel import IPythonKernel
 
 from jointlang_kernel import __version__
-from jointlang_kernel.errors import JointLangError
-from jointlang_kernel.kernel.cells import code_only, split_cell
-from jointlang_kernel.kernel.magics import MAGICS, run_magic
-from jointlang_kernel.kernel.output import ThrottledWriter
+from jointlang_kernel.kernel.cells import code_only
+from jointlang_kernel.kernel.magics import MAGICS
+from jointlang_kernel.kernel.runner import CellRunner
 from jointlang_kernel.kernel.tracebacks import colour_traceback
 from jointlang_kernel.pacing import Pacing
 
@@ -56,10 +51,6 @@ WARM_UP_DELAY = 0.1     # seconds after the first kernel_info reply
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
 
-def _is_figure(obj: Any) -> bool:
-    return type(obj).__module__.startswith("matplotlib") and hasattr(obj, "savefig")
-
-
 class JointLangKernel(IPythonKernel):
     """Runs notebook cells as JointLang against one persistent session."""
 
@@ -74,97 +65,44 @@ class JointLangKernel(IPythonKernel):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.help_links = []        # the help is in the kernel: %help, %lsmagic, Shift-Tab
-        self.pacing = Pacing()      # %speed, JOINTLANG_SPEED and the live view -> robot.pace
-        self._session = None
-        self._session_lock = threading.Lock()
-        self._building: threading.Event | None = None
-        self._build_error: BaseException | None = None
+        self.cells = CellRunner(log=self.log)   # the session, the magics' host, the cell processing
         self._warm_up_started = False
-        self.output = ThrottledWriter(self.write, notice_sink=self.warn)
 
     # ------------------------------------------------------------------ session
 
     @property
     def jl_session(self):
-        """The one session of this kernel. It is built on a background thread (signals reach
-        only the main thread, so an interrupt while the first cell waits cannot leave the
-        interpreter's or matplotlib's modules half imported); the caller waits for it."""
-        while self._session is None:
-            self._start_build().wait()
-            if self._session is None and self._build_error is not None:
-                raise self._build_error
-        return self._session
+        """The one session of this kernel (the caller waits while it is being built)."""
+        return self.cells.jl_session
 
-    def _start_build(self) -> threading.Event:
-        """Start building the session unless a build is under way; the event of that build."""
-        with self._session_lock:
-            if self._building is None:
-                self._building = threading.Event()
-                threading.Thread(target=self._build, args=(self._building,), name="jointlang-session",
-                                 daemon=True).start()
-            return self._building
+    @property
+    def _session(self):
+        return self.cells.session_if_built()
 
-    def _build(self, done: threading.Event) -> None:
-        try:
-            from jointlang_kernel.lang.parser import warm_up
-            from jointlang_kernel.session import Session
+    @_session.setter
+    def _session(self, session) -> None:
+        self.cells._session = session
 
-            warm_up()
-            self._session = Session(
-                write=self.output, display=self.display, workdir=os.getcwd(),
-                warn=lambda m: self.warn(m + "\n"),
-            )
-            self._build_error = None
-            self.pacing.apply(self._session.robot)
-        except BaseException as exc:    # reported by the request that needs the session
-            self._build_error = exc
-            self.log.warning("building the JointLang session failed", exc_info=True)
-        finally:
-            with self._session_lock:
-                self._building = None
-            done.set()
+    @property
+    def pacing(self) -> Pacing:
+        return self.cells.pacing
+
+    @pacing.setter
+    def pacing(self, pacing: Pacing) -> None:
+        self.cells.pacing = pacing
+
+    @property
+    def output(self):
+        return self.cells.output
 
     async def kernel_info_request(self, stream, ident, parent):
         await super().kernel_info_request(stream, ident, parent)
         if not self._warm_up_started:
             # shortly after the first reply, so the front end's start-up traffic is not slowed
             self._warm_up_started = True
-            timer = threading.Timer(WARM_UP_DELAY, self._start_build)
+            timer = threading.Timer(WARM_UP_DELAY, self.cells.start_build)
             timer.daemon = True
             timer.start()
-
-    # ------------------------------------------------------------- magic host
-
-    def write(self, text: str) -> None:
-        sys.stdout.write(text)
-
-    def warn(self, text: str) -> None:
-        sys.stderr.write(text)
-
-    def display(self, obj: Any) -> None:
-        """Show a matplotlib figure as PNG (with a text alt) or anything else through IPython."""
-        sys.stdout.flush()
-        sys.stderr.flush()
-        if _is_figure(obj):
-            buffer = io.BytesIO()
-            obj.savefig(buffer, format="png", bbox_inches="tight")
-            title = ""
-            if getattr(obj, "_suptitle", None) is not None:
-                title = obj._suptitle.get_text()
-            elif obj.axes and obj.axes[0].get_title():
-                title = obj.axes[0].get_title()
-            width, height = obj.get_size_inches() * obj.dpi
-            alt = f"<Figure {int(width)}x{int(height)}" + (f": {title}>" if title else ">")
-            self.shell.display_pub.publish(
-                {"image/png": base64.b64encode(buffer.getvalue()).decode("ascii"), "text/plain": alt},
-                metadata={},
-            )
-            if "matplotlib.pyplot" in sys.modules:
-                sys.modules["matplotlib.pyplot"].close(obj)
-            return
-        from IPython.display import display
-
-        display(obj)
 
     # -------------------------------------------------------------- protocol
 
@@ -201,66 +139,17 @@ class JointLangKernel(IPythonKernel):
         return reply
 
     def run_cell(self, code: str, *, count: int, silent: bool = False) -> dict:
-        """Run the cell's magics and code in order; the reply content (status, error fields)."""
-        filename = f"In[{count}]"
-        self.output.start_cell()
-        try:
-            for segment in split_cell(code):
-                if segment.kind == "magic":
-                    run_magic(self, segment.text, lineno=segment.line, col=segment.col, source=code)
-                    continue
-                session = self.jl_session
-                result = session.execute(segment.padded(), filename, cell=True)
-                if not silent:
-                    self._publish_result(result, count)
-            return {"status": "ok"}
-        except JointLangError as err:
-            if err.filename == "<cell>":
-                err.filename = filename
-            return self._error(type(err).__name__, err.message, err.render())
-        except KeyboardInterrupt:
-            err = JointLangError(
-                "the cell was interrupted",
-                hint="variables assigned before the interrupt keep their values",
-            )
-            return self._error("Interrupted", err.message, err.render())
-        except Exception as exc:  # a bug in the package, not the student's doing
-            self.log.error("internal error while running a cell", exc_info=True)
-            detail = str(exc).strip().split("\n")[0][:200]
-            text = (
-                f"internal error: {type(exc).__name__}: {detail}\n"
-                "hint: this is a bug in JointLang, not in your code; your variables and the arm are kept"
-            )
-            return self._error("InternalError", detail, text)
-        finally:
-            self.output.finish()
+        """Run the cell through the shared cell runner; the reply content (status, error fields)."""
+        def show_result(data: dict) -> None:
+            self.send_response(self.iopub_socket, "execute_result",
+                               {"execution_count": count, "data": data, "metadata": {}})
 
-    def _error(self, ename: str, evalue: str, text: str) -> dict:
-        self.output.finish()        # throttled output's tail comes before the error, not after it
-        content = {"ename": ename, "evalue": evalue, "traceback": colour_traceback(text)}
-        sys.stdout.flush()
-        sys.stderr.flush()
+        failed = self.cells.run_cell(code, f"In[{count}]", silent=silent, show_result=show_result)
+        if failed is None:
+            return {"status": "ok"}
+        content = {"ename": failed.ename, "evalue": failed.evalue, "traceback": colour_traceback(failed.text)}
         self.send_response(self.iopub_socket, "error", content)
         return {"status": "error", **content}
-
-    def _publish_result(self, result: Any, count: int) -> None:
-        value = getattr(result, "value", None)
-        vtype = getattr(result, "type", None)
-        if value is None or vtype is None or str(vtype) == "void":
-            return
-        from jointlang_kernel.lang.display import format_value, html_value
-
-        data = {"text/plain": format_value(value, vtype)}
-        html = html_value(value, vtype)
-        if html:
-            data["text/html"] = html
-        sys.stdout.flush()
-        sys.stderr.flush()
-        self.send_response(
-            self.iopub_socket,
-            "execute_result",
-            {"execution_count": count, "data": data, "metadata": {}},
-        )
 
     def _user_expressions(self, expressions: dict) -> dict:
         """Variables by name (no code is run for a user expression)."""
