@@ -47,7 +47,6 @@ LANGUAGE_INFO = {
     "nbconvert_exporter": "script",
 }
 
-WARM_UP_DELAY = 0.1     # seconds after the first kernel_info reply
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
 
@@ -66,7 +65,7 @@ class JointLangKernel(IPythonKernel):
         super().__init__(**kwargs)
         self.help_links = []        # the help is in the kernel: %help, %lsmagic, Shift-Tab
         self.cells = CellRunner(log=self.log)   # the session, the magics' host, the cell processing
-        self._warm_up_started = False
+        self.cells.start_build()    # while the rest of start-up and the front end's handshake go on
 
     # ------------------------------------------------------------------ session
 
@@ -94,15 +93,6 @@ class JointLangKernel(IPythonKernel):
     @property
     def output(self):
         return self.cells.output
-
-    async def kernel_info_request(self, stream, ident, parent):
-        await super().kernel_info_request(stream, ident, parent)
-        if not self._warm_up_started:
-            # shortly after the first reply, so the front end's start-up traffic is not slowed
-            self._warm_up_started = True
-            timer = threading.Timer(WARM_UP_DELAY, self.cells.start_build)
-            timer.daemon = True
-            timer.start()
 
     # -------------------------------------------------------------- protocol
 
