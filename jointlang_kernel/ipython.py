@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from jointlang_kernel.errors import JointLangError
-from jointlang_kernel.kernel.runner import CellError, CellRunner
+from jointlang_kernel.kernel.runner import CellError, CellRunner, process_runner
 from jointlang_kernel.kernel.tracebacks import colour_traceback
 
 __all__ = ["load_ipython_extension", "Run", "variables", "get_variable", "set_variable", "recording",
@@ -40,16 +40,9 @@ __all__ = ["load_ipython_extension", "Run", "variables", "get_variable", "set_va
 CELL_USAGE = "%%jointlang [--out NAME]"
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
-_runner: CellRunner | None = None
-
-
 def _cells() -> CellRunner:
     """This process's one cell runner (and with it its one session), started on first use."""
-    global _runner
-    if _runner is None:
-        _runner = CellRunner()
-        _runner.start_build()
-    return _runner
+    return process_runner()
 
 
 def session():

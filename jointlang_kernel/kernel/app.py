@@ -15,6 +15,10 @@ def main(argv: list[str] | None = None) -> None:
     # the session build the first cell waits for.
     sys.modules.setdefault("regex", None)  # type: ignore[arg-type]
 
+    from jointlang_kernel.kernel.runner import process_runner
+
+    process_runner()    # the session's build (numpy, lark, the language) starts beside ipykernel's imports
+
     from ipykernel.kernelapp import IPKernelApp
 
     from jointlang_kernel.kernel.kernel import JointLangKernel

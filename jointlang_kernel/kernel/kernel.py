@@ -10,10 +10,11 @@ the executing request, ``IPython.display.display`` for ipywidgets and anywidget
 views, the history database, and signal-based interrupts. The IPython shell never
 sees a cell. (The alternative, ipykernel's bare ``Kernel`` with the comm manager
 wired by hand, would save nothing at start-up -- both import ipykernel's machinery --
-and would re-implement display and history.) Start-up stays close to the IPython kernel's because everything
-JointLang-specific (lark, numpy, matplotlib, the interpreter, the robot) is imported
-after start-up, on a background thread that builds the session shortly after the
-first ``kernel_info`` has been answered (or at once when a request needs it earlier).
+and would re-implement display and history.) The cell processing -- magics, output,
+figures, results, errors -- is :class:`~jointlang_kernel.kernel.runner.CellRunner`'s, shared
+with the IPython extension; this module only puts its outcome into Jupyter messages. The
+session (lark, numpy, the interpreter, the robot) is built on a background thread started by
+the entry point before ipykernel is imported, so the two sets of imports run side by side.
 
 Every error a student can cause reaches the front end as the ``JointLangError``'s
 ``render()`` text; an unexpected exception inside the package is logged and shown
@@ -23,7 +24,6 @@ as one "internal error" line, and the session (variables, arm, recording) is kep
 from __future__ import annotations
 
 import re
-import threading
 from typing import Any
 
 from ipykernel.ipkernel import IPythonKernel
@@ -31,7 +31,7 @@ from ipykernel.ipkernel import IPythonKernel
 from jointlang_kernel import __version__
 from jointlang_kernel.kernel.cells import code_only
 from jointlang_kernel.kernel.magics import MAGICS
-from jointlang_kernel.kernel.runner import CellRunner
+from jointlang_kernel.kernel.runner import process_runner
 from jointlang_kernel.kernel.tracebacks import colour_traceback
 from jointlang_kernel.pacing import Pacing
 
@@ -64,8 +64,8 @@ class JointLangKernel(IPythonKernel):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.help_links = []        # the help is in the kernel: %help, %lsmagic, Shift-Tab
-        self.cells = CellRunner(log=self.log)   # the session, the magics' host, the cell processing
-        self.cells.start_build()    # while the rest of start-up and the front end's handshake go on
+        self.cells = process_runner()   # the session (being built already), the magics' host, the cell processing
+        self.cells.log = self.log
 
     # ------------------------------------------------------------------ session
 

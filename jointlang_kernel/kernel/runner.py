@@ -29,7 +29,7 @@ from jointlang_kernel.kernel.magics import run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
 from jointlang_kernel.pacing import Pacing
 
-__all__ = ["CellRunner", "CellError", "result_data"]
+__all__ = ["CellRunner", "CellError", "result_data", "process_runner"]
 
 
 @dataclass(frozen=True)
@@ -199,3 +199,17 @@ class CellRunner:
         self.output.finish()        # throttled output's tail comes before the error, not after it
         _flush()
         return CellError(ename, evalue, text)
+
+
+_PROCESS_RUNNER: CellRunner | None = None
+
+
+def process_runner() -> CellRunner:
+    """This process's one cell runner (one session per kernel process), its session build
+    started by the first call: the kernel's entry point calls it before importing ipykernel,
+    so the session's imports run while ipykernel's do."""
+    global _PROCESS_RUNNER
+    if _PROCESS_RUNNER is None:
+        _PROCESS_RUNNER = CellRunner()
+        _PROCESS_RUNNER.start_build()
+    return _PROCESS_RUNNER
