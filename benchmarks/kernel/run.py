@@ -6,8 +6,8 @@ the same machine load:
 
 * start-up: from ``start_kernel()`` to the first ``kernel_info_reply``;
 * first cell: the round trip of the first trivial cell right after start-up
-  (JointLang builds its session -- interpreter, arm, robot -- in the background
-  after the first reply; a cell sent at once waits for the rest of that);
+  (JointLang builds its session -- interpreter, arm, robot -- on a background
+  thread from process start; a cell sent at once waits for the rest of that);
 * trivial cell: the median round trip (request to ``idle``) of a trivial cell
   after warm-up.
 
