@@ -22,6 +22,7 @@ variable ``NAME`` after the cell.
 
 from __future__ import annotations
 
+import logging
 import math
 import re
 import shlex
@@ -41,8 +42,13 @@ CELL_USAGE = "%%jointlang [--out NAME]"
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
 def _cells() -> CellRunner:
-    """This process's one cell runner (and with it its one session), started on first use."""
-    return process_runner()
+    """This process's one cell runner (and with it its one session), started on first use. The
+    details of an internal error go to the ``jointlang`` logger, not into the notebook (the cell
+    shows one "internal error" line): a user's code may add a handler to see them."""
+    runner = process_runner()
+    if not runner.log.handlers:
+        runner.log.addHandler(logging.NullHandler())
+    return runner
 
 
 def session():

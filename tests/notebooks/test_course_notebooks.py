@@ -69,7 +69,8 @@ def _text(cell) -> str:
     return "".join(parts)
 
 
-NOTEBOOK_PATHS = all_notebooks()
+# a notebook on the python3 kernel (JointLang through the IPython extension) is run by tests/extension
+NOTEBOOK_PATHS = [p for p in all_notebooks() if nbformat.read(p, as_version=4).metadata["kernelspec"]["name"] != "python3"]
 
 
 def test_every_notebook_is_there():
