@@ -10,6 +10,9 @@ def main(argv: list[str] | None = None) -> None:
     # The Python debugger cannot step through JointLang, and kernel.json says so; keeping
     # debugpy out saves its import at start-up and its "frozen modules" warning on stderr.
     sys.modules.setdefault("debugpy", None)  # type: ignore[arg-type]
+    # JointLang answers completion requests itself; IPython's completer, which the kernel's shell
+    # still builds, imports jedi when it can (a seventh of ipykernel's import time) and copes without.
+    sys.modules.setdefault("jedi", None)  # type: ignore[arg-type]
     # lark imports the third-party `regex` module whenever it is installed, though JointLang's grammar
     # uses only `re`; nothing else in this process needs it, and its import is a sizeable part of
     # the session build the first cell waits for.
