@@ -68,9 +68,8 @@ def result_data(result: Any) -> dict | None:
 class CellRunner:
     """One session and everything a cell needs around it; the magics' host."""
 
-    def __init__(self, log: logging.Logger | None = None, workdir: str | None = None) -> None:
+    def __init__(self, log: logging.Logger | None = None) -> None:
         self.log = log or logging.getLogger("jointlang")
-        self.workdir = workdir
         self.pacing = Pacing()      # %speed, JOINTLANG_SPEED and the live view -> robot.pace
         self._session = None
         self._session_lock = threading.Lock()
@@ -105,7 +104,7 @@ class CellRunner:
 
             warm_up()
             self._session = Session(
-                write=self.output, display=self.display, workdir=self.workdir or os.getcwd(),
+                write=self.output, display=self.display, workdir=os.getcwd(),
                 warn=lambda m: self.warn(m + "\n"),
             )
             self._build_error = None
