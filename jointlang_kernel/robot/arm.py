@@ -104,6 +104,9 @@ class Arm:
     paper: Paper | None = None
     source: str = ""
     description: str = field(default="", compare=False)
+    table_z: float = 0.0              # height of the table plane in the base frame
+    grip_tolerance: float = 2.0       # how near the hand must be to an object's top centre to grip it
+    link_radii: tuple[float, ...] = ()  # capsule radius of each link for collisions (empty: all 0)
 
     @property
     def n(self) -> int:

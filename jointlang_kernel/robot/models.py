@@ -40,7 +40,8 @@ DEFAULTS = {
     REVOLUTE: {"range": (-180.0, 180.0), "max_accel": 180.0},
     PRISMATIC: {"range": (0.0, 100.0), "max_accel": 100.0},
 }
-TOP_KEYS = {"name", "length_unit", "dt", "description", "joints", "paper"}
+TOP_KEYS = {"name", "length_unit", "dt", "description", "joints", "paper", "table_z", "grip_tolerance", "link_radii"}
+DEFAULT_GRIP_TOLERANCE = 2.0
 JOINT_KEYS = {"name", "type", "theta", "d", "a", "alpha", "range", "max_accel", "home"}
 PAPER_KEYS = {"origin", "normal", "u", "extent", "tolerance"}
 
@@ -106,6 +107,11 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
         raise fail("missing field 'joints'", hint="add one [[joints]] table per joint")
     joints = tuple(_joint(t, i + 1, where) for i, t in enumerate(tables))
     paper = _paper(data["paper"], where) if "paper" in data else None
+    table_z = _number(data.get("table_z", 0.0), lambda m: fail(f"field 'table_z' {m}"))
+    grip = _number(data.get("grip_tolerance", DEFAULT_GRIP_TOLERANCE), lambda m: fail(f"field 'grip_tolerance' {m}"))
+    if grip < 0:
+        raise fail(f"field 'grip_tolerance' must be 0 or more, got {grip:g}")
+    radii = _link_radii(data.get("link_radii", 0.0), len(joints), fail)
     return Arm(
         name=data["name"],
         length_unit=data["length_unit"],
@@ -114,7 +120,21 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
         paper=paper,
         source=filename,
         description=description,
+        table_z=table_z,
+        grip_tolerance=grip,
+        link_radii=radii,
     )
+
+
+def _link_radii(value, count: int, fail) -> tuple[float, ...]:
+    """``link_radii``: one number for every link, or a list with one per joint (link i ends at frame i)."""
+    values = value if isinstance(value, list) else [value] * count
+    if len(values) != count:
+        raise fail(f"field 'link_radii' must have one radius per joint ({count}), got {len(values)}")
+    radii = tuple(_number(v, lambda m: fail(f"field 'link_radii' {m}")) for v in values)
+    if any(r < 0 for r in radii):
+        raise fail("field 'link_radii' must not be negative")
+    return radii
 
 
 def _number(value, fail) -> float:
@@ -226,6 +246,12 @@ def arm_to_toml(arm: Arm) -> str:
     lines = [f"name = {_quote(arm.name)}", f"length_unit = {_quote(arm.length_unit)}", f"dt = {_fmt(arm.dt)}"]
     if arm.description:
         lines.append(f"description = {_quote(arm.description)}")
+    if arm.table_z != 0.0:
+        lines.append(f"table_z = {_fmt(arm.table_z)}")
+    if arm.grip_tolerance != DEFAULT_GRIP_TOLERANCE:
+        lines.append(f"grip_tolerance = {_fmt(arm.grip_tolerance)}")
+    if any(arm.link_radii):
+        lines.append("link_radii = [" + ", ".join(_fmt(r) for r in arm.link_radii) + "]")
     for j in arm.joints:
         lines += [
             "",
