@@ -11,15 +11,18 @@ itself in as a :class:`ProgramHost`; this module never imports the session.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Callable, Protocol
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.builtins import Builtin, Param
 from jointlang_kernel.lang.types import Type
+from jointlang_kernel.robot import vision
+from jointlang_kernel.robot.camera import camera_for, gray
 from jointlang_kernel.robot.controller import EPS
 from jointlang_kernel.robot.simulator import ticks_within
+from jointlang_kernel.robot.workspace import OBSTACLE_COLOR, color_rgb
 
 if TYPE_CHECKING:  # pragma: no cover
     from jointlang_kernel.robot.robot import Robot
@@ -32,6 +35,7 @@ class ProgramHost(Protocol):
     def request_plot(self) -> None: ...              # Plot()
     def request_export(self, path: str) -> None: ... # ExportM(path)
     def warn_at_call(self, message: str) -> None: ... # a warning at the built-in call running now
+    display: "Callable[[object], None] | None"         # shows a matplotlib figure (ImShow), or None
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 
@@ -95,6 +99,58 @@ DOCS = {
         "are created): the data t, pos, vel, acc, the commanded cmd_pos and cmd_vel, and hand, then the same "
         "plots in MATLAB code. Called during a run (or before it starts), the file is written when the run ends."
     ),
+    "PlaceBox": (
+        "Put a movable box on the table: (x, y) the centre of its bottom face, w its width (along its own x), "
+        "l its length, h its height (the arm's length unit), turned yaw degrees counterclockwise about the "
+        'vertical; color one of "red", "green", "blue", "yellow", "orange", "black", "white", "gray". '
+        "Returns its id (1, 2, ... over objects and obstacles, in order of placement)."
+    ),
+    "PlaceCylinder": (
+        "Put a movable upright cylinder of radius r and height h on the table, centred at (x, y), in a colour "
+        "as for PlaceBox. Returns its id."
+    ),
+    "PlaceObstacle": (
+        "Put a fixed box (dark gray) on the table, as PlaceBox without a colour. A link or the held object "
+        "touching it stops the run like a limit switch. Returns its id."
+    ),
+    "GetObjectPosition": (
+        "The centre of the bottom face of object (or obstacle) id now, as a 3x1 matrix [x; y; z] in the base frame."
+    ),
+    "GetCameraImage": (
+        "What the camera sees now: a rows-by-cols matrix of gray levels 0-255 (MATLAB's rgb2gray weights), "
+        'row 1 at the top; GetCameraImage("red"), ("green") or ("blue") one colour channel. The table is '
+        "light gray, obstacles dark gray, the arm blue-gray; top faces in full colour, side faces at 4/5. "
+        "Nearer things hide what is behind them, the arm too: move it out of the way before looking."
+    ),
+    "GetCameraMatrix": (
+        "The camera's 3x4 projection matrix P: [u; v; 1] is proportional to P*[x; y; z; 1], u the column and "
+        "v the row (1-based, in pixels, the centre of a pixel at whole numbers), x, y, z in the base frame."
+    ),
+    "PixelToTable": "The 3x1 point of the table plane seen at pixel (u, v) (u the column, v the row).",
+    "Threshold": "1 where img > t, else 0 (a binary image of the same size).",
+    "Label": (
+        "Number the 8-connected regions of the non-zero pixels of a binary image 1, 2, ... in scan order "
+        "(row by row from the top, left to right); background pixels are 0."
+    ),
+    "NumRegions": "The number of regions in a label matrix from Label() (its largest label).",
+    "RegionArea": "The area of region k of a label matrix, in pixels.",
+    "RegionCentroid": "The centroid [u; v] of region k of a label matrix: its mean column and mean row (1-based).",
+    "RegionOrientation": (
+        "The orientation of region k in degrees, in (-90, 90]: the angle of the major axis of the ellipse with "
+        "the same second moments, counterclockwise from the u axis as the image is shown (rows grow downward), "
+        "as MATLAB's regionprops measures it."
+    ),
+    "Conv2": (
+        "The 2-D convolution of img with kernel, the same size as img, as MATLAB's conv2(img, kernel, 'same'): "
+        "the kernel is flipped, pixels outside the image are 0."
+    ),
+    "ImShow": "Show a matrix as a gray image (0 black, 255 white; a 0/1 image 0 black, 1 white).",
+    "Grip": (
+        "Grip(1) closes the gripper: if the hand (as GetHandPosition) is within the arm's grip tolerance of a "
+        "movable object's top centre, it takes hold of it and the object moves rigidly with the hand. "
+        "Grip(0) opens it: the held object is set down on the table straight below where it is."
+    ),
+    "Holding": "The id of the object the gripper holds, or 0.",
 }
 
 
@@ -142,6 +198,41 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         robot.start()
         host.timer_started()
 
+    def place_box(x, y, w, l, h, yaw, color):
+        return robot.place("box", x, y, (w, l, h), yaw, color_rgb(color), True)
+
+    def place_cylinder(x, y, r, h, color):
+        return robot.place("cylinder", x, y, (r, r, h), 0.0, color_rgb(color), True)
+
+    def place_obstacle(x, y, w, l, h, yaw):
+        return robot.place("box", x, y, (w, l, h), yaw, OBSTACLE_COLOR, False)
+
+    def object_position(ident):
+        return np.array(robot.workspace.get(_int_arg(ident, "the object id")).position).reshape(3, 1)
+
+    def camera():
+        return camera_for(robot.workspace.camera, robot.arm)
+
+    def camera_image(channel="gray"):
+        rgb = camera().render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+        channels = {"red": 0, "green": 1, "blue": 2}
+        if channel == "gray":
+            return gray(rgb)
+        if channel not in channels:
+            raise JointLangRuntimeError(f"there is no channel '{channel}'",
+                                        hint='use "red", "green" or "blue", or no argument for the gray image')
+        return rgb[..., channels[channel]].astype(float)
+
+    def pixel_to_table(u, v):
+        return camera().pixel_to_table(u, v).reshape(3, 1)
+
+    def region(f):
+        return lambda labels, k: f(labels, _int_arg(k, "the region number"))
+
+    def show(img):
+        if host.display is not None:
+            host.display(vision.image_figure(img))
+
     def table():
         yield "PushJointPoly", (Param("joint", I), Param("c", M), Param("duration", D)), V, push
         yield "StartTimer", (), V, start
@@ -156,5 +247,24 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         yield "Trace", (Param("on", I),), V, lambda on: robot.set_trace(bool(on))
         yield "Plot", (), V, host.request_plot
         yield "ExportM", (Param("path", S),), V, host.request_export
+        yield "PlaceBox", tuple(Param(n, D) for n in ("x", "y", "w", "l", "h", "yaw")) + (Param("color", S),), I, place_box
+        yield "PlaceCylinder", tuple(Param(n, D) for n in ("x", "y", "r", "h")) + (Param("color", S),), I, place_cylinder
+        yield "PlaceObstacle", tuple(Param(n, D) for n in ("x", "y", "w", "l", "h", "yaw")), I, place_obstacle
+        yield "GetObjectPosition", (Param("id", I),), M, object_position
+        yield "GetCameraImage", (Param("channel", S),), M, camera_image
+        yield "GetCameraMatrix", (), M, lambda: camera().matrix.copy()
+        yield "PixelToTable", (Param("u", D), Param("v", D)), M, pixel_to_table
+        yield "Threshold", (Param("img", M), Param("t", D)), M, vision.threshold
+        yield "Label", (Param("binary", M),), M, vision.label
+        yield "NumRegions", (Param("labels", M),), I, vision.num_regions
+        yield "RegionArea", (Param("labels", M), Param("k", I)), D, region(vision.region_area)
+        yield "RegionCentroid", (Param("labels", M), Param("k", I)), M, region(vision.region_centroid)
+        yield "RegionOrientation", (Param("labels", M), Param("k", I)), D, region(vision.region_orientation)
+        yield "Conv2", (Param("img", M), Param("kernel", M)), M, vision.conv2
+        yield "ImShow", (Param("img", M),), V, show
+        yield "Grip", (Param("close", I),), V, lambda close: robot.grip(bool(close))
+        yield "Holding", (), I, lambda: robot.workspace.held
 
-    return {name: Builtin(name, params, ret, DOCS[name], func) for name, params, ret, func in table()}
+    optional = {"GetCameraImage": 0}   # how many parameters are required where not all are
+    return {name: Builtin(name, params, ret, DOCS[name], func, optional.get(name))
+            for name, params, ret, func in table()}

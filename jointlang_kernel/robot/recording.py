@@ -50,6 +50,8 @@ class Recording:
     _cmd_pos: np.ndarray = field(default=None, repr=False)
     _held: np.ndarray = field(default=None, repr=False)
     max_accel: tuple[float, ...] = ()
+    object_kinds: list[str] = field(default_factory=list)   # "object 1 (box)", "obstacle 2 (box)", ... by id
+    _objects: np.ndarray = field(default=None, repr=False)  # (capacity, M, 4): x, y, z, yaw of each thing
 
     @classmethod
     def for_arm(cls, arm: Arm) -> "Recording":
@@ -81,18 +83,27 @@ class Recording:
             "_cmd_pos": np.empty((capacity, j)),
             "_held": np.empty((capacity, j), dtype=bool),
         }
+        grown["_objects"] = np.full((capacity, 0 if self._objects is None else self._objects.shape[1], 4), np.nan)
         for name, arr in grown.items():
             prev = getattr(self, name)
             if prev is not None and old:
                 arr[:old] = prev[:old]
             setattr(self, name, arr)
 
-    def append(self, t, pos, vel, acc, hand, traced, *, cmd_vel=None, cmd_pos=None, held=None) -> None:
+    def _widen_objects(self, count: int) -> None:
+        """Room for ``count`` things (one placed during the run): earlier samples have NaN for it."""
+        if count > self._objects.shape[1]:
+            wider = np.full((self._objects.shape[0], count, 4), np.nan)
+            wider[:, : self._objects.shape[1]] = self._objects
+            self._objects = wider
+
+    def append(self, t, pos, vel, acc, hand, traced, *, cmd_vel=None, cmd_pos=None, held=None, objects=None) -> None:
         """Add a block of samples (arrays with one row per sample).
 
         Without ``cmd_vel``/``cmd_pos`` the samples are taken as commanded exactly as they
         happened (and then, without ``held``, as never held back): a recording put together
-        by hand rather than by the simulator.
+        by hand rather than by the simulator.  ``objects`` (samples, M, 4) are the positions
+        (bottom centre) and yaws of the workspace's things at each sample.
         """
         t = np.atleast_1d(np.asarray(t, dtype=float))
         m = t.shape[0]
@@ -109,6 +120,10 @@ class Recording:
         self._cmd_vel[sl] = vel if cmd_vel is None else cmd_vel
         self._cmd_pos[sl] = pos if cmd_pos is None else cmd_pos
         self._held[sl] = False if held is None else held
+        if objects is not None:
+            objects = np.asarray(objects, dtype=float)
+            self._widen_objects(objects.shape[1])
+            self._objects[sl, : objects.shape[1]] = objects
         self._n = need
 
     def truncate(self, n: int) -> None:
@@ -160,6 +175,11 @@ class Recording:
     def held(self) -> np.ndarray:
         """(N, J) bool: at this tick the joint needed more than its acceleration limit."""
         return self._held[: self._n]
+
+    @property
+    def objects(self) -> np.ndarray:
+        """(N, M, 4): each thing's bottom centre x, y, z and yaw (degrees) at each sample, by id."""
+        return self._objects[: self._n]
 
     def held_back(self) -> list[HeldBack]:
         """Every joint the acceleration limit held back during the run, in joint order."""

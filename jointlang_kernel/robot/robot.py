@@ -13,6 +13,9 @@ Time rules (simulated time only; the wall clock is used for nothing but pacing):
 * A limit-switch trip ends the run at that tick (its out-of-range sample is recorded);
   the arm stays there with v = 0 and ``start()`` refuses until every joint is back in range.
 * When a run ends, the queues and the StopTimerAt time are cleared and every velocity is 0.
+* A collision (``robot/collision.py``) stops a run like a limit switch: the touching sample is
+  recorded, the arm stays there, and ``start()`` refuses until the arm is moved clear.  The held
+  object moves rigidly with the hand on every tick, ``set_joint`` and ``set_pose``.
 """
 
 from __future__ import annotations
@@ -22,11 +25,14 @@ import numpy as np
 
 from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.arm import Arm
+from jointlang_kernel.robot.camera import reach
+from jointlang_kernel.robot.collision import CollisionError, first_hit
 from jointlang_kernel.robot.controller import Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
-from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Simulator, first_tick_at_or_after,
-                                                tick_time, ticks_for)
+from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Block, Simulator,
+                                                first_tick_at_or_after, tick_time, ticks_for)
+from jointlang_kernel.robot.workspace import Workspace
 
 BLOCK = 4096  # ticks simulated per block at full speed
 
@@ -43,6 +49,7 @@ class Robot:
         self.pace: float | None = None
         self.trace = False
         self.keep_traces = False  # views keep earlier runs' trace dots (%trace keep); else each run starts fresh
+        self.workspace = Workspace()
         self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)
 
     # ---- arm and pose ----------------------------------------------------------------------
@@ -64,12 +71,21 @@ class Robot:
         if self.running:
             raise JointLangRuntimeError("cannot change the arm while a run is in progress")
         self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)
+        self._seat_on_table()
         self._notify("arm_changed")
         return self.arm
 
+    def _seat_on_table(self) -> None:
+        """A new arm may have another table height: every thing is set down on its table, the gripper opened."""
+        ws = self.workspace
+        ws.held, ws.held_offset, ws.closed = 0, None, False
+        for thing in list(ws.things):
+            ws.move(thing.id, (thing.position[0], thing.position[1], self.arm.table_z), thing.yaw)
+
     def reset(self) -> None:
-        """Back to the home pose with empty queues, no recording and no trip."""
+        """Back to the home pose with empty queues, no recording, no trip and an empty table."""
         self._set_arm(self.arm)
+        self.workspace.clear()
         self.trace = False
         self._notify("arm_changed")
 
@@ -108,6 +124,7 @@ class Robot:
         self.q = self.q.copy()
         self.q[i] = value
         self.v = np.zeros(self.arm.n)
+        self.workspace.follow(self.arm.frames(self.q)[-1])
         self._clear_trip_if_in_range()
         self._notify("pose_changed")
 
@@ -122,11 +139,12 @@ class Robot:
             self._check_in_range(i, float(value))
         self.q = q.copy()
         self.v = np.zeros(self.arm.n)
+        self.workspace.follow(self.arm.frames(self.q)[-1])
         self._clear_trip_if_in_range()
         self._notify("pose_changed")
 
     def _clear_trip_if_in_range(self) -> None:
-        if self.trip is not None and self._outside() is None:
+        if self.trip is not None and self._outside() is None and self.collision_now() is None:
             self.trip = None
 
     def in_range(self) -> bool:
@@ -141,6 +159,34 @@ class Robot:
 
     def hand(self) -> np.ndarray:
         return self.arm.hand(self.q)
+
+    # ---- the workspace ----------------------------------------------------------------------
+    def place(self, shape: str, x: float, y: float, size, yaw: float, color, movable: bool) -> int:
+        """Put an object (movable) or an obstacle on the table; its id."""
+        ident = self.workspace.place(shape, x, y, size, yaw, color, movable, self.arm.table_z)
+        self._notify("scene_changed")
+        return ident
+
+    def load_scene(self, path) -> None:
+        """Replace the workspace by a scene file's (only with no run in progress)."""
+        if self.running:
+            raise JointLangRuntimeError("the scene cannot be changed while a run is in progress")
+        self.workspace.load_scene(path, self.arm.table_z)
+        self._notify("scene_changed")
+
+    def grip(self, close: bool) -> None:
+        """Grip(1) takes hold of the object within grip tolerance of the hand; Grip(0) sets it down."""
+        self.workspace.grip(close, self.arm.frames(self.q)[-1], self.arm.grip_tolerance, self.arm.table_z)
+        self._notify("scene_changed")
+
+    def collision_now(self):
+        """What the arm at its current pose (or its held object) touches, as a collision Hit, or None."""
+        ws = self.workspace
+        if not ws.things:
+            return None
+        frames = self.arm.frames(self.q)[None]
+        held = ws.carried_pose(frames) if ws.held else None
+        return first_hit(self.arm, frames, ws, reach(self.arm), held)
 
     def set_trace(self, on: bool) -> None:
         self.trace = bool(on)
@@ -178,14 +224,21 @@ class Robot:
                 f"{_fmt(j.range[0])} to {_fmt(j.range[1])} {unit}, so the timer cannot start",
                 hint=f"move it back first, e.g. SetJointAngle({bad + 1}, {_fmt(min(max(0.0, j.range[0]), j.range[1]))})",
             )
+        hit = self.collision_now()
+        if hit is not None:
+            raise JointLangRuntimeError(
+                f"{hit.what} is touching {hit.thing.kind()}, so the timer cannot start",
+                hint="move the arm clear first (SetJointAngle, %pose or the sliders)")
         self.trip = None
         self.running = True
         self.k = 0
         self.v = np.zeros(self.arm.n)
         self.commanded_q = self.q.copy()
         rec = Recording.for_arm(self.arm)
+        rec.object_kinds = [t.kind() for t in self.workspace.things]
         rec.append([0.0], self.q[None, :], self.v[None, :], np.zeros((1, self.arm.n)),
-                   self.arm.hand(self.q)[None, :], [self.trace])   # nothing is commanded at t = 0
+                   self.arm.hand(self.q)[None, :], [self.trace],    # nothing is commanded at t = 0
+                   objects=self.workspace.positions()[None])
         self.recording = rec
         self._notify("run_started")
 
@@ -219,6 +272,7 @@ class Robot:
             if self.recording is not None:
                 self.recording.truncate(self.k + 1)  # the arm is at tick k: later samples never happened
                 self.q = self.recording.pos[-1].copy()
+                self.workspace.follow(self.arm.frames(self.q)[-1])
             self._end("estop", message=f"emergency stop at t = {_fmt(self.time)} s")
         return EmergencyStop(f"emergency stop at t = {_fmt(self.time)} s: the arm stopped where it was",
                              hint="the recording up to this moment is kept")
@@ -254,24 +308,71 @@ class Robot:
                 started = _wallclock.monotonic()
                 block = sim.advance(self.q, self.v, self.commanded_q, self.k, self.controller, count,
                                     stop_k=stop_k, done_k=done_k)
-                self._record(block)
+                block, carried, hit = self._collide(block)
+                self._record(block, carried)
                 if self.pace:
                     delay = self.pace * dt * len(block.k) - (_wallclock.monotonic() - started)
                     if delay > 0:
                         _wallclock.sleep(delay)
-                if block.reason == "limit":
+                if hit is not None:
+                    self._collided(hit)
+                elif block.reason == "limit":
                     self._trip(block.tripped)
                 elif block.reason is not None:
                     self._end(block.reason)
         except KeyboardInterrupt:
             raise self.emergency_stop() from None
 
-    def _record(self, block) -> None:
+    def _collide(self, block: Block):
+        """Cut the block at its first colliding tick; also the held object's poses along it."""
+        ws = self.workspace
+        if len(block.k) == 0 or not ws.things:
+            return block, None, None
+        frames = self.arm.frames_batch(block.pos)
+        carried = ws.carried_pose(frames[:, -1]) if ws.held else None
+        hit = first_hit(self.arm, frames, ws, reach(self.arm), carried)
+        if hit is None:
+            return block, carried, None
+        end = hit.index + 1
+        cut = Block(block.k[:end], block.t[:end], block.pos[:end], block.vel[:end], block.acc[:end],
+                    block.cmd_vel[:end], block.cmd_pos[:end], block.held[:end], "collision")
+        if carried is not None:
+            carried = (carried[0][:end], carried[1][:end])
+        return cut, carried, hit
+
+    def _collided(self, hit) -> None:
+        unit = self.arm.length_unit
+        err = CollisionError(
+            f"{hit.what} hit {hit.thing.kind()} at t = {_fmt(self.time)} s; the run stopped",
+            hint=f"move the arm clear (SetJointAngle, %pose or the sliders) before the next StartTimer(); "
+                 f"plan the path around it (positions in {unit})",
+        )
+        self.trip = err
+        self._end("limit", message=err.message)
+        raise err
+
+    def _objects_along(self, count: int, carried):
+        """(count, M, 4) positions of every thing over a block (only the held one moves)."""
+        ws = self.workspace
+        if not ws.things:
+            return None
+        objects = np.repeat(ws.positions()[None], count, axis=0)
+        if carried is not None:
+            objects[:, ws.held - 1, :3] = carried[0]
+            objects[:, ws.held - 1, 3] = carried[1]
+        return objects
+
+    def _record(self, block, carried=None) -> None:
         if len(block.k) == 0:
             return
         hands = self.arm.hands(block.pos)
+        objects = self._objects_along(len(block.k), carried)
+        if len(self.recording.object_kinds) < len(self.workspace.things):
+            self.recording.object_kinds = [t.kind() for t in self.workspace.things]
         self.recording.append(block.t, block.pos, block.vel, block.acc, hands, np.full(len(block.k), self.trace),
-                              cmd_vel=block.cmd_vel, cmd_pos=block.cmd_pos, held=block.held)
+                              cmd_vel=block.cmd_vel, cmd_pos=block.cmd_pos, held=block.held, objects=objects)
+        if carried is not None:
+            self.workspace.move(self.workspace.held, carried[0][-1], float(carried[1][-1]))
         self.commanded_q = block.cmd_pos[-1].copy()
         if any(hasattr(o, "ticked") for o in self.observers):
             # observers see each tick's own state: q, v, k (and time) as of tick k
