@@ -20,6 +20,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("program", metavar="PROGRAM.jc")
     run.add_argument("--arm", default="two_link_planar", metavar="NAME|PATH",
                      help="the arm to drive: a shipped arm name or an arm .toml file (default: two_link_planar)")
+    run.add_argument("--scene", metavar="PATH", help="load this scene file (objects, obstacles, camera) first")
     run.add_argument("--plot", metavar="OUT.png", help="write the joint plots of the run to this PNG")
     run.add_argument("--export-m", metavar="OUT.m", help="write the run as a MATLAB/Octave script")
     run.add_argument("--trace", metavar="OUT.png", help="write the hand trace of the run to this PNG")
@@ -38,6 +39,8 @@ class _RobotRunner:
         self.args = args
         self.figures = 0
         self.session = Session(args.arm, display=self._save_figure)
+        if args.scene:
+            self.session.robot.load_scene(args.scene)
 
     def _save_figure(self, fig) -> None:
         self.figures += 1

@@ -267,12 +267,40 @@ def _whos(host: MagicHost, args: str) -> None:
     host.write("\n".join(lines) + "\n")
 
 
-@magic("%reset", "Forget every variable and function, clear the joint queues and the recording; the arm goes home.")
+@magic("%reset", "Forget every variable and function, clear the joint queues, the recording and the table; the arm goes home.")
 def _reset(host: MagicHost, args: str) -> None:
     if args.strip():
         raise _usage_error("reset", "%reset takes no arguments")
     host.jl_session.reset()
     host.write("session reset\n")
+
+
+@magic("%scene PATH", "Load a scene file (TOML: objects, obstacles, camera) onto the table, replacing what is there.")
+def _scene(host: MagicHost, args: str) -> None:
+    from pathlib import Path
+
+    words = _words("scene", args)
+    if len(words) != 1:
+        raise _usage_error("scene", "%scene takes one scene file path")
+    session = host.jl_session
+    path = Path(words[0]).expanduser()
+    session.robot.load_scene(path if path.is_absolute() else Path(session.workdir) / path)
+    things = session.robot.workspace.things
+    movable = sum(t.movable for t in things)
+    host.write(f"scene '{words[0]}' loaded: {movable} object(s), {len(things) - movable} obstacle(s)\n")
+
+
+@magic("%camera", "Show what the camera sees now (the picture GetCameraImage() takes, in colour).")
+def _camera(host: MagicHost, args: str) -> None:
+    if args.strip():
+        raise _usage_error("camera", "%camera takes no arguments")
+    from jointlang_kernel.robot.camera import camera_for
+    from jointlang_kernel.robot.vision import rgb_figure
+
+    robot = host.jl_session.robot
+    camera = camera_for(robot.workspace.camera, robot.arm)
+    picture = camera.render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+    host.display(rgb_figure(picture, f"camera at t = {robot.time:g} s"))
 
 
 @magic("%help [name]", "Show the signature and doc of a built-in, magic or function, or list what there is.")

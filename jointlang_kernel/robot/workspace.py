@@ -186,11 +186,11 @@ class Workspace:
         try:
             data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
         except FileNotFoundError:
-            raise JointLangError(f"scene file '{name}' does not exist") from None
+            raise JointLangError(f"scene file '{name}' does not exist", filename=name) from None
         except (OSError, UnicodeDecodeError) as exc:
-            raise JointLangError(f"cannot read the scene file '{name}': {exc}") from None
+            raise JointLangError(f"cannot read the scene file: {exc}", filename=name) from None
         except tomllib.TOMLDecodeError as exc:
-            raise JointLangError(f"{name}: not valid TOML: {exc}") from None
+            raise JointLangError(f"not valid TOML: {exc}", filename=name) from None
         fresh = Workspace()
         _load_into(fresh, data, name, table_z)
         self.clear()
@@ -224,7 +224,7 @@ SCENE_KEYS = {"objects", "obstacles", "camera"}
 
 def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
     def fail(where: str, message: str, hint: str | None = None) -> JointLangError:
-        return JointLangError(f"{name}: {where}: {message}" if where else f"{name}: {message}", hint=hint)
+        return JointLangError(f"{where}: {message}" if where else message, hint=hint, filename=name)
 
     def unknown(table: dict, allowed: set, where: str) -> None:
         extra = sorted(set(table) - allowed)
