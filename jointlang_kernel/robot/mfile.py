@@ -2,7 +2,8 @@
 
 The script defines ``t`` (N x 1), ``pos``, ``vel``, ``acc`` (N x J, column j is
 joint j), ``cmd_pos`` and ``cmd_vel`` (what the polynomials commanded, N x J) and
-``hand`` (N x 3), every number as the shortest text that reads back to the same
+``hand`` (N x 3), with objects on the table ``objects`` (N x 4M: each thing's
+position and yaw) and ``object_names``, every number as the shortest text that reads back to the same
 double (``0.3``, not ``0.30000000000000004``), then plots them as the tool does,
 the commanded series dashed.  The plotting is skipped where there is no graphics
 toolkit (``octave-cli`` on a server), so the data always loads.  The file is
@@ -69,6 +70,7 @@ def m_script(rec: Recording) -> str:
         _matrix("hand", rec.hand),
         f"joint_names = {_cell(names)};",
         f"joint_units = {_cell(rec.joint_units)};",
+        *_objects(rec),
         "",
         "jl_can_plot = usejava('awt') || ~isempty(getenv('DISPLAY'));",
         "if exist('OCTAVE_VERSION', 'builtin')",
@@ -100,6 +102,20 @@ def m_script(rec: Recording) -> str:
         "clear jl_can_plot jl_err j u;",
     ]
     return "\n".join(head) + "\n".join(body) + "\n"
+
+
+def _objects(rec: Recording) -> list[str]:
+    """With things on the table: ``objects`` (N x 4M; columns 4k-3 to 4k are thing k's bottom centre x, y, z
+    and its yaw in degrees, NaN before it was placed) and ``object_names``."""
+    objects = rec.objects
+    if objects.shape[1] == 0:
+        return []
+    names = list(rec.object_kinds) + [f"thing {k + 1}" for k in range(len(rec.object_kinds), objects.shape[1])]
+    return [
+        f"% objects: columns 4k-3:4k are thing k's bottom centre x y z ({_q(rec.length_unit)}) and yaw (deg).",
+        _matrix("objects", objects.reshape(len(rec), -1)).rstrip("\n"),
+        f"object_names = {_cell(names)};",
+    ]
 
 
 def write_m(rec: Recording, path: str | Path, *, workdir: str | Path | None = None) -> Path:
