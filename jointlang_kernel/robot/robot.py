@@ -185,7 +185,7 @@ class Robot:
         if not ws.things:
             return None
         frames = self.arm.frames(self.q)[None]
-        held = ws.carried_pose(frames) if ws.held else None
+        held = ws.carried_pose(frames[:, -1]) if ws.held else None
         return first_hit(self.arm, frames, ws, reach(self.arm), held)
 
     def set_trace(self, on: bool) -> None:

@@ -97,6 +97,7 @@ class Workspace:
         self.camera = CameraSettings()
         self.held: int = 0                       # id of the object in the gripper, or 0
         self.held_offset: np.ndarray | None = None   # the held object's bottom centre in the hand frame
+        # (carried upright: the yaw follows the hand's heading, as for a hand with a vertical axis)
         self.held_yaw_offset = 0.0               # its yaw minus the hand's heading, degrees
         self.closed = False
         self.version = 0                         # bumped on every change (views and the camera cache follow it)
@@ -150,7 +151,7 @@ class Workspace:
                 thing = self.things[best - 1]
                 inverse = np.linalg.inv(hand_frame)
                 self.held = best
-                self.held_offset = (inverse @ np.append(thing.top_centre(), 1.0))[:3] - np.array([0, 0, thing.height])
+                self.held_offset = (inverse @ np.append(thing.position, 1.0))[:3]
                 self.held_yaw_offset = thing.yaw - heading(hand_frame)
                 self._changed()
         elif self.held:
@@ -161,9 +162,7 @@ class Workspace:
 
     def carried_pose(self, hand_frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Bottom centres (N, 3) and yaws (N,) of the held object for hand frames (N, 4, 4)."""
-        top = hand_frames[:, :3, :3] @ (self.held_offset + np.array([0, 0, self.things[self.held - 1].height]))
-        top += hand_frames[:, :3, 3]
-        bottom = top - np.array([0.0, 0.0, self.things[self.held - 1].height])
+        bottom = hand_frames[:, :3, :3] @ self.held_offset + hand_frames[:, :3, 3]
         yaws = headings(hand_frames) + self.held_yaw_offset
         return bottom, yaws
 
