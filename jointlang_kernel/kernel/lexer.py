@@ -33,6 +33,9 @@ BUILTIN_WORDS = (
     "zeros", "ones", "eye", "rows", "cols", "inv", "det", "transpose", "norm",
     "PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle",
     "GetJointVelocity", "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM",
+    "PlaceBox", "PlaceCylinder", "PlaceObstacle", "GetObjectPosition", "GetCameraImage", "GetCameraMatrix",
+    "PixelToTable", "Threshold", "Label", "NumRegions", "RegionArea", "RegionCentroid", "RegionOrientation",
+    "Conv2", "ImShow", "Grip", "Holding",
 )
 
 
