@@ -10,6 +10,7 @@ their entries here carry the signature and the documentation.  To add a built-in
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Callable
 
@@ -185,6 +186,41 @@ def _norm(a: np.ndarray) -> float:
     return float(np.linalg.norm(a, 2))
 
 
+def _check(what: str, actual: float, expected: float, tol: float) -> None:
+    """A graded check: an error that says what went wrong (so nbgrader's cell scores 0 and its
+    feedback shows the sentence), or one short line of success on stdout."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"check needs a tolerance of 0 or more, not {_num(tol)}")
+    if not abs(actual - expected) <= tol:      # NaN never passes
+        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected {expected:g} \u00b1 {tol:g}")
+    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")   # the stream printf uses, resolved at call time
+
+
+def _check_between(what: str, actual: float, low: float, high: float) -> None:
+    """check() for a range (at least low and at most high), for results with more than one right value."""
+    if not low <= high:
+        raise JointLangRuntimeError(f"checkBetween needs low <= high, not {_num(low)} and {_num(high)}")
+    if not low <= actual <= high:
+        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected between {low:g} and {high:g}")
+    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")
+
+
+def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> None:
+    """check() for matrices: the size first, then the element furthest from its expected value."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"checkMatrix needs a tolerance of 0 or more, not {_num(tol)}")
+    if actual.shape != expected.shape:
+        raise JointLangRuntimeError(f"{what}: got a {size(actual)} matrix, expected {size(expected)}")
+    if actual.size:
+        deviation = np.abs(actual - expected)
+        deviation[np.isnan(deviation)] = np.inf
+        r, c = np.unravel_index(int(np.argmax(deviation)), deviation.shape)
+        if not deviation[r, c] <= tol:
+            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {actual[r, c]:.3f}, "
+                                        f"expected {expected[r, c]:g} \u00b1 {tol:g}")
+    sys.stdout.write(f"\u2713 {what}: {size(actual)}, within {tol:g}\n")
+
+
 def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False) -> Builtin:
     ps = []
     for item in params.split(","):
@@ -253,7 +289,19 @@ _TABLE = [
         "disp(value) prints any value on its own line, as MATLAB does: matrices as aligned columns.", None),
     _fn("assert", "int condition, string message", V,
         "assert(condition, message) stops the program with the message if the condition is false "
-        "(0); instructors use it in check cells.", None, required=1),
+        "(0); check() also says what was expected and what came.", None, required=1),
+    _fn("check", "string what, double actual, double expected, double tol", V,
+        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
+        "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
+        "\"\u2713 what: 90.000\".", _check),
+    _fn("checkBetween", "string what, double actual, double low, double high", V,
+        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
+        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
+        _check_between),
+    _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
+        "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
+        "or names the element furthest from its expected value, and else prints \"\u2713 what\" "
+        "with the size.", _check_matrix),
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
