@@ -16,6 +16,10 @@ unit so the whole arm fits in about one meshcat unit):
 * ``frame{n}/hand`` -- the hand marker; ``frame{i}/axes`` -- optional frame axes.
 * ``paper`` -- the sheet of the pen arm, in the base frame.
 * ``trace`` -- trace dots (see :mod:`.trace`).
+* ``workspace`` -- the table (``workspace/table``), each object and obstacle
+  (``workspace/thing{id}``, moved by its transform alone, so the held one follows the
+  hand with one transform per frame) and the camera with its field of view
+  (``workspace/camera``); see :class:`WorkspaceScene`.
 """
 
 from __future__ import annotations
@@ -277,3 +281,76 @@ def rot_z_deg(deg: float) -> np.ndarray:
     m = np.eye(4)
     m[:2, :2] = [[c, -s], [s, c]]
     return m
+
+
+TABLE_COLOR = 0xC8C8C8
+CAMERA_COLOR = 0x2B6CB0
+
+
+def thing_transform(position, yaw: float, height: float) -> np.ndarray:
+    """The transform of a thing's solid (centred on its origin) standing at ``position``, turned by ``yaw``."""
+    return translation([position[0], position[1], position[2] + height / 2]) @ rot_z_deg(yaw)
+
+
+class WorkspaceScene:
+    """The table, the things on it and the camera's field of view, in the base frame.
+
+    ``camera`` is the workspace camera (``robot/camera.py``): its position and the table points
+    seen at the picture's corners draw the frustum.
+    """
+
+    def __init__(self, arm_scene: ArmScene, workspace, camera) -> None:
+        self.arm_scene = arm_scene
+        self.workspace = workspace
+        self.camera = camera
+
+    def commands(self) -> list:
+        """Everything under ``workspace`` from scratch."""
+        out: list = [Delete(path_of("workspace"))]
+        cam = self.camera
+        half = 1.5 * cam.reach
+        thick = 0.01 * cam.reach
+        out.append(SetObject(path_of("workspace", "table"), g.Mesh(
+            g.Box([2 * half, 2 * half, thick]), g.MeshLambertMaterial(color=TABLE_COLOR, opacity=0.6, transparent=True))))
+        out.append(PackedTransform(path_of("workspace", "table"), translation([0.0, 0.0, cam.table_z - thick / 2])))
+        for thing in self.workspace.things:
+            out += self.thing_commands(thing)
+        eye = cam.position
+        corners = []
+        for u, v in ((0.5, 0.5), (cam.width + 0.5, 0.5), (cam.width + 0.5, cam.height + 0.5), (0.5, cam.height + 0.5)):
+            ray = cam.rotation.T @ np.array([(u - cam.cu) / cam.focal, (v - cam.cv) / cam.focal, 1.0])
+            to_table = (cam.table_z - eye[2]) / ray[2] if ray[2] < 0 else np.inf
+            # a corner ray that misses the table (an oblique camera's horizon) is drawn 3 reaches long
+            corners.append(eye + min(to_table, 3 * cam.reach / np.linalg.norm(ray)) * ray)
+        points = []
+        for i, corner in enumerate(corners):
+            points += [eye, corner, corner, corners[(i + 1) % 4]]
+        vertices = np.array(points, dtype=np.float32).T
+        out.append(SetObject(path_of("workspace", "camera"), g.LineSegments(
+            g.PointsGeometry(vertices), g.LineBasicMaterial(color=CAMERA_COLOR))))
+        out.append(PackedTransform(path_of("workspace", "camera"), np.eye(4)))
+        return out
+
+    def thing_commands(self, thing) -> list:
+        """The solid of one thing (colour and shape) and its transform."""
+        color = (thing.color[0] << 16) | (thing.color[1] << 8) | thing.color[2]
+        w, l, h = thing.size
+        node = path_of("workspace", f"thing{thing.id}")
+        if thing.shape == "cylinder":
+            # meshcat's cylinder stands along its y axis: turned onto z inside a child node
+            return [SetObject(path_of("workspace", f"thing{thing.id}", "solid"), g.Mesh(
+                        g.Cylinder(h, radius=w), g.MeshLambertMaterial(color=color))),
+                    PackedTransform(path_of("workspace", f"thing{thing.id}", "solid"), rot_x(90)),
+                    PackedTransform(node, thing_transform(thing.position, thing.yaw, h))]
+        return [SetObject(path_of("workspace", f"thing{thing.id}", "solid"), g.Mesh(
+                    g.Box([w, l, h]), g.MeshLambertMaterial(color=color))),
+                PackedTransform(node, thing_transform(thing.position, thing.yaw, h))]
+
+    def pose_commands(self, positions) -> list[PackedTransform]:
+        """Transforms of every thing from rows (x, y, z, yaw), by id (NaN rows: not yet placed)."""
+        out = []
+        for thing, row in zip(self.workspace.things, np.asarray(positions, dtype=float)):
+            if np.isfinite(row).all():
+                out.append(PackedTransform(path_of("workspace", f"thing{thing.id}"),
+                                           thing_transform(row[:3], float(row[3]), thing.height)))
+        return out

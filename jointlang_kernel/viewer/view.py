@@ -10,7 +10,7 @@ limit-switch message over the arm until the arm is moved back into its range.
 
 from __future__ import annotations
 
-from .scene import ArmScene, SceneOptions
+from .scene import ArmScene, SceneOptions, WorkspaceScene
 from .stream import FrameClock, StreamStats
 from .trace import TraceLayer, dot_mask
 from .window import MeshcatWindow, decode
@@ -52,6 +52,7 @@ class ArmView:
         with self.window.batch():
             for command in self.scene.commands():
                 self.window.send(command)
+            self._send_workspace()
             self._send_pose(self.robot.q)
 
     def show_pose(self, q) -> None:
@@ -66,6 +67,34 @@ class ArmView:
             return
         k = int(min(max(k, 0), len(rec) - 1))
         self.show_pose(rec.pos[k])
+        self._send_things(rec, k)
+
+    def _workspace_scene(self):
+        workspace = getattr(self.robot, "workspace", None)
+        if workspace is None:
+            return None
+        from jointlang_kernel.robot.camera import camera_for
+
+        return WorkspaceScene(self.scene, workspace, camera_for(workspace.camera, self.robot.arm))
+
+    def _send_workspace(self) -> None:
+        scene = self._workspace_scene()
+        if scene is not None:
+            for command in scene.commands():
+                self.window.send(command)
+
+    def _send_things(self, rec=None, k: int | None = None) -> None:
+        """The things' transforms: at sample k of ``rec``, or where they are now."""
+        scene = self._workspace_scene()
+        if scene is None or not scene.workspace.things:
+            return
+        if rec is not None and k is not None and getattr(rec, "objects", None) is not None and rec.objects.shape[1]:
+            positions = rec.objects[k]
+        else:
+            positions = scene.workspace.positions()
+        with self.window.batch():
+            for command in scene.pose_commands(positions):
+                self.window.send(command)
 
     def set_axes(self, visible: bool) -> None:
         self.options = SceneOptions(axes=bool(visible))
@@ -108,8 +137,15 @@ class ArmView:
         self.set_overlay("")
         self.rebuild()
 
+    def scene_changed(self, robot) -> None:
+        """Objects placed, a scene loaded, the gripper opened or closed."""
+        with self.window.batch():
+            self._send_workspace()
+
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)
+        if getattr(getattr(robot, "workspace", None), "held", 0):
+            self._send_things()
         if self.overlay_text and robot.in_range():
             self.set_overlay("")
 
@@ -145,6 +181,8 @@ class ArmView:
             with self.window.batch():
                 self._send_pending_clear()
                 self._send_pose(rec.pos[k])
+                if getattr(getattr(robot, "workspace", None), "held", 0):
+                    self._send_things(rec, k)
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
                     self._dots_time = t
                     self._send_dots(rec, k + 1)
@@ -156,6 +194,7 @@ class ArmView:
         with self.window.batch():
             self._send_pending_clear()
             self._send_pose(robot.q)
+            self._send_things()
             if rec is not None:
                 self._send_dots(rec, len(rec))
         if self._running:
