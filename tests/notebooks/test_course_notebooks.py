@@ -37,6 +37,7 @@ EXPECTED_PAIRS = {
     "04_multi_trajectory_path.ipynb",
     "05_pen_arm_letter.ipynb",
     "06_beyond_the_paper.ipynb",
+    "07_see_locate_pick_place.ipynb",
 }
 
 
