@@ -10,7 +10,7 @@ limit-switch message over the arm until the arm is moved back into its range.
 
 from __future__ import annotations
 
-from .scene import ArmScene, SceneOptions, WorkspaceScene
+from .scene import ArmScene, Delete, SceneOptions, WorkspaceScene, path_of
 from .stream import FrameClock, StreamStats
 from .trace import TraceLayer, dot_mask
 from .window import MeshcatWindow, decode
@@ -77,11 +77,17 @@ class ArmView:
 
         return WorkspaceScene(self.scene, workspace, camera_for(workspace.camera, self.robot.arm))
 
-    def _send_workspace(self) -> None:
+    def _send_workspace(self, *, cleared: bool = False) -> None:
+        """The table, things and camera, drawn only once something is on the table (an arm
+        without a workspace keeps its plain scene); ``cleared``: remove them when nothing is."""
         scene = self._workspace_scene()
-        if scene is not None:
+        if scene is None:
+            return
+        if scene.workspace.things:
             for command in scene.commands():
                 self.window.send(command)
+        elif cleared:
+            self.window.send(Delete(path_of("workspace")))
 
     def _send_things(self, rec=None, k: int | None = None) -> None:
         """The things' transforms: at sample k of ``rec``, or where they are now."""
@@ -140,7 +146,7 @@ class ArmView:
     def scene_changed(self, robot) -> None:
         """Objects placed, a scene loaded, the gripper opened or closed."""
         with self.window.batch():
-            self._send_workspace()
+            self._send_workspace(cleared=True)
 
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)

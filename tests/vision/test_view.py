@@ -51,3 +51,10 @@ def test_the_held_object_moves_with_the_hand_in_the_view(viewed):
     assert shown[:3, 3] == pytest.approx([final[0], final[1], final[2] + 2.0], abs=1e-5)
     s.execute("Grip(0);")
     assert _transforms(view, path_of("workspace", "thing1"))[-1][2, 3] == pytest.approx(2.0)
+
+
+def test_an_empty_table_adds_nothing_to_the_view(viewed):
+    s, view = viewed
+    assert not [c for c in view.replayed() if "workspace" in c.get("path", "")]
+    s.execute('int b = PlaceBox(45, 0, 4, 4, 4, 0, "red");')
+    assert [c for c in view.replayed() if "workspace" in c.get("path", "")]
