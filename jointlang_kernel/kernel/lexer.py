@@ -34,6 +34,9 @@ BUILTIN_WORDS = (
     "check", "checkBetween", "checkMatrix",
     "PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle",
     "GetJointVelocity", "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM",
+    "PlaceBox", "PlaceCylinder", "PlaceObstacle", "GetObjectPosition", "GetCameraImage", "GetCameraMatrix",
+    "PixelToTable", "Threshold", "Label", "NumRegions", "RegionArea", "RegionCentroid", "RegionOrientation",
+    "Conv2", "ImShow", "Grip", "Holding",
 )
 
 
