@@ -53,7 +53,10 @@ STUDENT_TAGS = ("nbval-ignore-output", "raises-exception")
 
 
 def tours() -> list[Path]:
-    return sorted(HERE.glob("*.ipynb"))
+    """The tour notebooks on the jointlang kernel (07, on python3, is built by
+    tests/extension/notebook_07.py, as the extension's users run it)."""
+    return sorted(p for p in HERE.glob("*.ipynb")
+                  if nbformat.read(p, as_version=4).metadata.get("kernelspec", {}).get("name") == KERNEL_NAME)
 
 
 def assignment_names() -> list[str]:
@@ -65,7 +68,24 @@ def source_path(name: str) -> Path:
     return SOURCE / name / f"{name}.ipynb"
 
 
+def _merged_streams(outputs: list) -> list:
+    """Consecutive pieces of one stream as one output: how the kernel split its writes into
+    messages depends on timing, and the stored notebook must not."""
+    merged: list = []
+    for output in outputs:
+        last = merged[-1] if merged else None
+        if (output.get("output_type") == "stream" and last is not None
+                and last.get("output_type") == "stream" and last.get("name") == output.get("name")):
+            last["text"] = "".join(last["text"]) + "".join(output["text"])
+        else:
+            merged.append(output)
+    return merged
+
+
 def _stable_widget_outputs(nb: nbformat.NotebookNode, relpath: str) -> None:
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = _merged_streams(cell.outputs)
     for index, cell in enumerate(nb.cells):
         for k, output in enumerate(cell.get("outputs", [])):
             data = output.get("data", {})
