@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import ndimage, signal
 
 from jointlang_kernel.errors import JointLangRuntimeError
 
@@ -35,6 +34,8 @@ def threshold(img: np.ndarray, t: float) -> np.ndarray:
 
 def label(binary: np.ndarray) -> np.ndarray:
     """8-connected regions of the non-zero pixels, numbered 1, 2, ... in scan order; 0 is background."""
+    from scipy import ndimage  # imported on first use: scipy costs seconds at session start-up
+
     labels, _ = ndimage.label(_image(binary, "the binary image") != 0, structure=EIGHT_CONNECTED)
     return labels.astype(float)
 
@@ -101,6 +102,8 @@ def region_orientation(labels: np.ndarray, k: int) -> float:
 def conv2(img: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """MATLAB's conv2(img, kernel, 'same'): a true convolution (kernel flipped), zero outside the image."""
     img, kernel = _image(img), _image(kernel, "the kernel")
+    from scipy import signal
+
     full = signal.convolve2d(img, kernel, mode="full")
     r0, c0 = kernel.shape[0] // 2, kernel.shape[1] // 2   # ceil((m-1)/2): where MATLAB cuts 'same' from 'full'
     return full[r0:r0 + img.shape[0], c0:c0 + img.shape[1]]

@@ -1,5 +1,5 @@
-"""`jointlang run` of a program that neither plots nor exports stays lean: matplotlib and the viewer
-are imported only by the runs that need them (graders run hundreds of plain programs)."""
+"""`jointlang run` of a program that neither plots nor exports stays lean: matplotlib, scipy (vision)
+and the viewer are imported only by the runs that need them (graders run hundreds of plain programs)."""
 
 import json
 import os
@@ -13,7 +13,8 @@ PROBE = """
 import json, sys
 from jointlang_kernel import cli
 status = cli.main(["run", sys.argv[1], *sys.argv[2:]])
-heavy = sorted(m for m in sys.modules if m.split(".")[0] == "matplotlib" or m.startswith("jointlang_kernel.viewer"))
+heavy = sorted(m for m in sys.modules
+               if m.split(".")[0] in ("matplotlib", "scipy") or m.startswith("jointlang_kernel.viewer"))
 print(json.dumps({"status": status, "heavy": heavy[:5]}), file=sys.stderr)
 """
 
@@ -27,7 +28,7 @@ def _run(tmp_path, source: str, *flags: str) -> dict:
     return {"stdout": done.stdout, **json.loads(done.stderr.strip().splitlines()[-1])}
 
 
-def test_a_plain_program_imports_neither_matplotlib_nor_the_viewer(tmp_path):
+def test_a_plain_program_imports_neither_matplotlib_scipy_nor_the_viewer(tmp_path):
     result = _run(tmp_path, 'double x = sind(30);\nprintf("%.2f\\n", x);\n')
     assert result["status"] == 0
     assert result["stdout"] == "0.50\n"
