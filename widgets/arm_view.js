@@ -184,6 +184,7 @@ function render({ model, el }) {
       clearTimeout(slow);
       status.textContent = "The 3D view could not start: " + err.message;
       status.classList.add("jointlang-arm-view-error");
+      el.classList.add("jointlang-arm-view-failed"); // arm_view.css then shows the stored picture
     });
 
   return () => {

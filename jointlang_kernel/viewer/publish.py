@@ -6,15 +6,22 @@ show only the widgets' Python text.  So each ``%view`` writes two outputs:
 
 * the panel itself -- the widget view, with a one-line caption as its
   ``text/plain``;
-* a *stored view* -- an ``image/png`` of the arm (links, joints, hand, trace,
-  drawn with matplotlib from the DH frames), a one-line caption, and the
-  recorded run as :data:`REPLAY_MIME` (the packed scene and its meshcat
-  animation) for the lecture-page exporter (:mod:`.lecture`).  It is replaced through its
-  display id at the end of every run, so the saved notebook shows the end of the
-  last run.  Its bundle also holds the view of an empty, hidden widget: a live,
-  trusted page prefers the widget and shows nothing there (the 3D view above is
-  the live picture), while a page without the kernel's widgets -- an untrusted
-  notebook, nbconvert -- shows the picture.
+* a *stored view* -- a picture of the arm (links, joints, hand, trace, drawn
+  with matplotlib from the DH frames) as ``image/png`` and as ``text/html`` (the
+  same PNG in a ``<figure class="jointlang-stored-view">`` with its caption), a
+  one-line caption as ``text/plain``, and the recorded run as
+  :data:`REPLAY_MIME` (the packed scene and its meshcat animation) for the
+  lecture-page exporter (:mod:`.lecture`).  It is replaced through its display
+  id at the end of every run, so the saved notebook shows the end of the last
+  run.
+
+The stored view holds no widget view: JupyterLab shows a widget-view mime of a
+saved notebook (it trusts the notebooks it saved) even when the model is gone
+and says "model not found" instead of falling back, so the picture would be
+lost exactly when a student reopens a notebook.  While the live view is on the
+page, its own style sheet (``widgets/arm_view.css``) hides the stored views of
+its output area; the stored view's own style makes the dead panel's "model not
+found" line unobtrusive once the kernel's widgets are gone.
 
 ``%dh`` keeps its table as ``text/html`` beside the editor's widget view.
 """
@@ -129,29 +136,44 @@ def _bundle_of(robot) -> dict:
     text = caption(arm, q, recording)
     data = replay_payload(arm, recording)
     data["caption"] = text
+    png = base64.b64encode(picture_png(arm, q, recording)).decode("ascii")
     return {
-        "image/png": base64.b64encode(picture_png(arm, q, recording)).decode("ascii"),
+        "text/html": stored_view_html(png, text),
+        "image/png": png,
         "text/plain": text,
         REPLAY_MIME: data,
     }
+
+
+# Shown only where the notebook is trusted (JupyterLab, after it saved the file): the panel
+# output just before a stored view whose live panel is gone -- the widget manager's
+# "Error displaying widget: model not found" -- shrinks to a faint line.
+DEAD_PANEL_CSS = (
+    ".jp-OutputArea-child:has(+ .jp-OutputArea-child .jointlang-stored-view):not(:has(.jointlang-view-panel))"
+    " .jupyter-widgets { font-size: 11px; opacity: 0.45; min-height: 0; padding: 0; }"
+)
+
+
+def stored_view_html(png_base64: str, text: str) -> str:
+    """The stored picture as HTML: the PNG and its caption in an element the live view's style finds."""
+    label = html.escape(text, quote=True)
+    return (f'<figure class="jointlang-stored-view" style="margin: 4px 0">'
+            f'<img src="data:image/png;base64,{png_base64}" alt="{label}">'
+            f'<figcaption style="font-size: 12px; opacity: 0.8">{label}</figcaption>'
+            f"<style>{DEAD_PANEL_CSS}</style></figure>")
 
 
 class StoredView:
     """The stored-view output of one ``%view`` panel, replaced at the end of every run."""
 
     def __init__(self, panel) -> None:
-        import ipywidgets as W
-
         self.panel = panel
         self.robot = panel.robot
         self.display_id = f"jointlang-stored-view-{uuid.uuid4().hex}"
-        self.marker = W.Box(layout=W.Layout(display="none"))
         self.shown = False
 
     def bundle(self) -> dict:
-        data = stored_view_bundle(self.robot)
-        data[WIDGET_VIEW_MIME] = self.marker._repr_mimebundle_()[WIDGET_VIEW_MIME]
-        return data
+        return stored_view_bundle(self.robot)
 
     def show(self) -> None:
         from IPython.display import display

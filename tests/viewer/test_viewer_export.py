@@ -182,6 +182,7 @@ def _stored_views(nb) -> list[dict]:
 
 
 def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_notebook):
+    """No widget view in a stored view: JupyterLab would prefer it and show "model not found"."""
     from jointlang_kernel.viewer.publish import REPLAY_MIME, WIDGET_VIEW_MIME
 
     _, nb = stored_notebook
@@ -189,12 +190,15 @@ def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_
     assert len(views) == 2
     for output in views:
         data = output["data"]
-        assert base64.b64decode(data["image/png"]).startswith(b"\x89PNG")
-        assert WIDGET_VIEW_MIME in data and "\n" not in data["text/plain"]
+        assert set(data) == {"text/html", "image/png", "text/plain", REPLAY_MIME}
+        assert WIDGET_VIEW_MIME not in data
+        png = data["image/png"]
+        assert base64.b64decode(png).startswith(b"\x89PNG") and "\n" not in data["text/plain"]
+        assert data["text/html"].startswith('<figure class="jointlang-stored-view"')
+        assert f'<img src="data:image/png;base64,{png}"' in data["text/html"]
     # both views are live and were replaced at the end of the last run (2 s of the program, then rest)
     first, second = (o["data"] for o in views)
-    assert {k: v for k, v in first.items() if k != WIDGET_VIEW_MIME} == {
-        k: v for k, v in second.items() if k != WIDGET_VIEW_MIME}
+    assert first == second
     assert re.search(r"two_link_planar: end of the last run \(t = 2\.\d\d s\), hand at", first["text/plain"])
     assert 2.0 <= first[REPLAY_MIME]["duration"] < 3.0 and first[REPLAY_MIME]["animation"]
 
