@@ -443,3 +443,68 @@ def test_a_view_first_shown_by_the_cell_that_runs_a_long_program_moves(lab, app)
         assert running, "the view should have started while the cell was running"
         assert arm_pixels(_view_shot(page)) > 400
     _timing(f"view shown by a busy cell ({app}): {time.monotonic() - started:.1f} s")
+
+
+REOPEN = ["%arm two_link_planar\n%speed 4\n%view", PROGRAM]
+
+STORED_VISIBLE = """() => [...document.querySelectorAll('.jointlang-stored-view img')].map(img => ({
+    visible: img.checkVisibility(), width: img.getBoundingClientRect().width,
+    height: img.getBoundingClientRect().height, natural: img.naturalWidth, complete: img.complete }))"""
+
+
+def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_views(lab):
+    """Run, save through JupyterLab, shut the kernel down, reload: each view's stored picture shows
+    (the notebook is trusted, and no widget view in the stored output hides it); while the live view
+    runs, that duplicate picture is hidden."""
+    started = time.monotonic()
+    name = "reopen.ipynb"
+    (lab.root / name).write_text(notebook_json(REOPEN, "jointlang", "jointlang"))
+    with chromium_page(lab.chromium) as page:
+        page.goto(lab.url(f"lab/tree/{name}") + "&reset")
+        _wait_for_idle(page)
+        _run_cell(page, 0)
+        page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+        page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+        stored = page.locator(".jointlang-stored-view")
+        stored.first.wait_for(state="attached", timeout=60_000)
+        assert stored.count() == 1 and stored.first.is_hidden(), "the live view shows a duplicate picture"
+        _run_cell(page, 1)
+        # the run's end replaces the stored view through its display id; still hidden under the live view
+        page.wait_for_function(
+            "() => { const f = document.querySelector('.jointlang-stored-view figcaption');"
+            " return !!f && f.textContent.includes('end of the last run'); }", timeout=60_000)
+        assert stored.count() == 1 and stored.first.is_hidden()
+        assert page.locator(".jointlang-arm-view canvas").first.is_visible()
+
+        page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+        page.wait_for_function("!window.jupyterapp.shell.currentWidget.context.model.dirty", timeout=60_000)
+        saved = (lab.root / name).read_text(encoding="utf-8")
+        assert "end of the last run" in saved and "jointlang-stored-view" in saved
+        page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.shutdown()")
+        page.wait_for_function(
+            "!window.jupyterapp.shell.currentWidget.sessionContext.session", timeout=60_000)
+
+        page.reload()
+        _wait_for_kernel(page)  # JupyterLab starts a new kernel, which never had the old widgets
+        page.wait_for_function(
+            f"() => {{ const s = ({STORED_VISIBLE})();"
+            " return s.length === 1 && s[0].complete && s[0].natural > 0 && s[0].visible; }", timeout=60_000)
+        (shown,) = page.evaluate(STORED_VISIBLE)
+        assert shown["width"] >= 200 and shown["height"] >= 200, shown
+        picture = page.locator(".jointlang-stored-view img").first.screenshot()
+        _save("13-reopened-stored-picture.png", picture)
+        _save("13-reopened-cell.png", page.locator(".jp-Cell").first.screenshot())
+        assert arm_pixels(picture) > 100, "the stored picture does not show the arm's links"
+        caption = page.inner_text(".jointlang-stored-view figcaption")
+        assert "end of the last run (t = 3." in caption, caption
+        assert not page.locator(".jointlang-arm-view").count()
+        # the dead panel's "model not found" line, if the widget manager writes one, is faint and
+        # sits outside the picture's output
+        notes = page.evaluate(
+            "() => [...document.querySelectorAll('.jp-OutputArea-output')]"
+            ".filter(o => o.innerText.includes('model not found'))"
+            ".map(o => ({inPicture: !!o.querySelector('.jointlang-stored-view'),"
+            " opacity: Number(getComputedStyle(o.querySelector('.jupyter-widgets') || o).opacity)}))")
+        assert all(not n["inPicture"] and n["opacity"] < 0.5 for n in notes), notes
+    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s"
+            f" ({len(notes)} faint 'model not found' line(s))")
