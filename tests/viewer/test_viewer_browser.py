@@ -403,14 +403,17 @@ def test_every_order_of_events_shows_the_run_live(lab):
             offline.wait_for_timeout(500)
             start = player.locator(".jointlang-replay-box").screenshot()
             player.locator(".jointlang-play").click()
+            player.locator(".jointlang-play", has_text="Pause").wait_for(timeout=30_000)
             offline.wait_for_timeout(400)
             playing = player.locator(".jointlang-replay-box").screenshot()
             duration = float(player.locator(".jointlang-scrub").get_attribute("max"))
-            offline.wait_for_timeout(int(1000 * duration) + 800)  # three.js plays in wall time: now at the end
+            # three.js plays in wall time; the button reads Play again once the replay reached its end
+            player.locator(".jointlang-play", has_text="Play").wait_for(timeout=60_000)
+            offline.wait_for_timeout(400)  # let meshcat draw the last frame
             end = player.locator(".jointlang-replay-box").screenshot()
             clock = player.locator(".jointlang-time").inner_text()
             _save(f"12-lecture-view-{k}.png", playing)
-            assert clock != "t = 0.00 s", f"lecture view {k}: play did not start the replay"
+            assert clock == f"t = {duration:.2f} s", f"lecture view {k}: the clock did not end at the run's end"
             assert all(arm_pixels(shot) > 150 for shot in (start, playing, end)), f"lecture view {k}: no arm"
             assert changed_pixels(start, playing) > 100, f"lecture view {k}: no motion under play"
             assert changed_pixels(start, end) > 100, f"lecture view {k}: the replay did not reach the run's end"

@@ -1,6 +1,6 @@
 """The view's controls in Debian's Chromium: the joint sliders follow a paced run in JupyterLab and
 end at its final pose without pulling the arm back; the exported replay page's clock, played to the
-end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run)."""
+end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run, 2.20 s for a 2.20 s one)."""
 
 from __future__ import annotations
 
@@ -48,22 +48,27 @@ def test_sliders_follow_a_paced_run_and_end_at_its_final_pose():
             arg=_expected_pose_text(), timeout=30_000)
 
 
-def test_the_replay_clock_ends_at_the_run_end_time(tmp_path):
+SHORT = "matrix c = [0; -40; 13.3333];\nPushJointPoly(1, c, 2);\nStartTimer();"  # held back: ends at 2.20 s
+
+
+@pytest.mark.parametrize("program, end", [(PROGRAM, "3.00"), (SHORT, "2.20")], ids=["3.00s", "2.20s"])
+def test_the_replay_clock_ends_at_the_run_end_time(tmp_path, program, end):
     from jointlang_kernel.session import Session
     from jointlang_kernel.viewer import export_html
 
     session = Session("two_link_planar", write=lambda text: None, workdir=tmp_path)
-    session.execute(PROGRAM, cell=True)
+    session.execute(program, cell=True)
     duration = session.robot.recording.duration - float(session.robot.recording.t[0])
-    assert f"{duration:.2f}" == "3.00"
+    assert f"{duration:.2f}" == end
     page_path = export_html(session, "replay.html")
     with chromium_page(_chromium()) as page:
         page.context.set_offline(True)
         page.goto(page_path.as_uri())
         page.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
-        page.click("#jointlang-play")
-        page.wait_for_function("document.getElementById('jointlang-play').textContent === 'Play'"
-                               " && document.getElementById('jointlang-time').textContent !== 't = 0.00 s'",
-                               timeout=30_000)
-        assert page.inner_text("#jointlang-time") == "t = 3.00 s"
-        assert float(page.eval_on_selector("#jointlang-scrub", "s => s.value")) == pytest.approx(duration)
+        for _ in range(2):  # played to the end, then again from the start
+            page.click(".jointlang-play")
+            page.wait_for_function("document.querySelector('.jointlang-play').textContent === 'Play'"
+                                   " && document.querySelector('.jointlang-time').textContent !== 't = 0.00 s'",
+                                   timeout=60_000)
+            assert page.inner_text(".jointlang-time") == f"t = {end} s"
+            assert float(page.eval_on_selector(".jointlang-scrub", "s => s.value")) == pytest.approx(duration)
