@@ -2,7 +2,7 @@
 
 Starts JupyterLab on loopback with temporary notebooks, opens them in Debian's
 Chromium through Playwright, runs ``%arm two_link_planar`` + ``%view``, a short
-program (paced at %speed 1), a limit-switch trip and ``%export html``, and checks
+program (paced at %speed 0.5), a limit-switch trip and ``%export html``, and checks
 from screenshots that the canvas shows the arm, that frames arrive during the run,
 that the picture changes when the program moves it, when a slider is dragged and
 when the eye is turned, that the trip's message sits over the arm until the arm is
@@ -52,7 +52,7 @@ StartTimer();
 
 CHECK = 'printf("q = %.4f %.4f\\n", GetJointAngle(1), GetJointAngle(2));'
 
-CELLS = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, CHECK, "%export html replay.html", TRIP, "%pose 0 170"]
+CELLS = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM, CHECK, "%export html replay.html", TRIP, "%pose 0 170"]
 
 
 def _expected_pose_text() -> str:
@@ -154,20 +154,11 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         sliders = page.locator(".jointlang-view-panel .jointlang-joint-slider")
         assert sliders.count() == 2
 
-        # the program moves the arm to (90, 0) in 3 s at %speed 1: frames arrive during the run
+        # the program moves the arm to (90, 0) in 3 s, shown in 6 s at %speed 0.5: frames arrive during the run
         _start_cell(page, 1)
-        page.wait_for_function(
-            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'", timeout=30_000)
-        live = []
-        for i in range(3):
-            page.wait_for_timeout(700)
-            live.append(page.locator(".jointlang-arm-view-box").first.screenshot())
-            if i == 1:
-                _save("2-panel-during-program.png", page.locator(".jointlang-view-panel").first.screenshot())
+        _assert_moving(page, "2-view-during-program", gap_ms=500)
         _wait_for_cell(page, 1)
         moved = _view_shot(page)
-        _save("2-view-during-program.png", live[1])
-        assert all(changed_pixels(a, b) > 300 for a, b in zip(live, live[1:])), "no frames during the run"
         _save("2-view-after-program.png", moved)
         assert arm_pixels(moved) > 400
         assert changed_pixels(home, moved) > 1500, "the program's motion did not reach the view"
@@ -291,13 +282,24 @@ def _view_box(page, index: int = 0):
     return page.locator(".jointlang-arm-view-box").nth(index)
 
 
+def _running(page, index: int) -> bool:
+    return page.locator(".jointlang-view-panel").nth(index).filter(has_text="(running)").count() > 0
+
+
 def _assert_moving(page, name: str, *, index: int = 0, shots: int = 3, gap_ms: int = 600) -> None:
-    """Screenshots of view ``index`` during the run: the arm is drawn and the picture changes."""
+    """Screenshots of view ``index`` during the run: the arm is drawn and the picture changes.
+
+    Only shots the panel still called running once they were taken count, so a slow machine that
+    takes fewer shots before the run ends does not turn into a false alarm."""
     page.locator(".jointlang-view-panel").nth(index).filter(has_text="(running)").wait_for(timeout=60_000)
     live = []
-    for i in range(shots):
+    while len(live) < shots:
         page.wait_for_timeout(gap_ms)
-        live.append(_view_box(page, index).screenshot())
+        shot = _view_box(page, index).screenshot()
+        if not _running(page, index):
+            break
+        live.append(shot)
+    assert len(live) >= 2, f"{name}: the run ended before two frames were seen ({len(live)} shot(s))"
     _save(f"{name}.png", live[1])
     assert all(arm_pixels(shot) > 400 for shot in live), f"{name}: the arm is missing from the canvas during the run"
     assert all(changed_pixels(a, b) > 300 for a, b in zip(live, live[1:])), f"{name}: no frames during the run"
