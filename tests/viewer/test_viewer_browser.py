@@ -2,7 +2,7 @@
 
 Starts JupyterLab on loopback with temporary notebooks, opens them in Debian's
 Chromium through Playwright, runs ``%arm two_link_planar`` + ``%view``, a short
-program (paced at %speed 1), a limit-switch trip and ``%export html``, and checks
+program (paced at %speed 0.5), a limit-switch trip and ``%export html``, and checks
 from screenshots that the canvas shows the arm, that frames arrive during the run,
 that the picture changes when the program moves it, when a slider is dragged and
 when the eye is turned, that the trip's message sits over the arm until the arm is
@@ -52,7 +52,7 @@ StartTimer();
 
 CHECK = 'printf("q = %.4f %.4f\\n", GetJointAngle(1), GetJointAngle(2));'
 
-CELLS = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, CHECK, "%export html replay.html", TRIP, "%pose 0 170"]
+CELLS = ["%arm two_link_planar\n%speed 0.5\n%view", PROGRAM, CHECK, "%export html replay.html", TRIP, "%pose 0 170"]
 
 
 def _expected_pose_text() -> str:
@@ -154,20 +154,11 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         sliders = page.locator(".jointlang-view-panel .jointlang-joint-slider")
         assert sliders.count() == 2
 
-        # the program moves the arm to (90, 0) in 3 s at %speed 1: frames arrive during the run
+        # the program moves the arm to (90, 0) in 3 s, shown in 6 s at %speed 0.5: frames arrive during the run
         _start_cell(page, 1)
-        page.wait_for_function(
-            "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'", timeout=30_000)
-        live = []
-        for i in range(3):
-            page.wait_for_timeout(700)
-            live.append(page.locator(".jointlang-arm-view-box").first.screenshot())
-            if i == 1:
-                _save("2-panel-during-program.png", page.locator(".jointlang-view-panel").first.screenshot())
+        _assert_moving(page, "2-view-during-program", gap_ms=500)
         _wait_for_cell(page, 1)
         moved = _view_shot(page)
-        _save("2-view-during-program.png", live[1])
-        assert all(changed_pixels(a, b) > 300 for a, b in zip(live, live[1:])), "no frames during the run"
         _save("2-view-after-program.png", moved)
         assert arm_pixels(moved) > 400
         assert changed_pixels(home, moved) > 1500, "the program's motion did not reach the view"
@@ -291,13 +282,24 @@ def _view_box(page, index: int = 0):
     return page.locator(".jointlang-arm-view-box").nth(index)
 
 
+def _running(page, index: int) -> bool:
+    return page.locator(".jointlang-view-panel").nth(index).filter(has_text="(running)").count() > 0
+
+
 def _assert_moving(page, name: str, *, index: int = 0, shots: int = 3, gap_ms: int = 600) -> None:
-    """Screenshots of view ``index`` during the run: the arm is drawn and the picture changes."""
+    """Screenshots of view ``index`` during the run: the arm is drawn and the picture changes.
+
+    Only shots the panel still called running once they were taken count, so a slow machine that
+    takes fewer shots before the run ends does not turn into a false alarm."""
     page.locator(".jointlang-view-panel").nth(index).filter(has_text="(running)").wait_for(timeout=60_000)
     live = []
-    for i in range(shots):
+    while len(live) < shots:
         page.wait_for_timeout(gap_ms)
-        live.append(_view_box(page, index).screenshot())
+        shot = _view_box(page, index).screenshot()
+        if not _running(page, index):
+            break
+        live.append(shot)
+    assert len(live) >= 2, f"{name}: the run ended before two frames were seen ({len(live)} shot(s))"
     _save(f"{name}.png", live[1])
     assert all(arm_pixels(shot) > 400 for shot in live), f"{name}: the arm is missing from the canvas during the run"
     assert all(changed_pixels(a, b) > 300 for a, b in zip(live, live[1:])), f"{name}: no frames during the run"
@@ -403,14 +405,17 @@ def test_every_order_of_events_shows_the_run_live(lab):
             offline.wait_for_timeout(500)
             start = player.locator(".jointlang-replay-box").screenshot()
             player.locator(".jointlang-play").click()
+            player.locator(".jointlang-play", has_text="Pause").wait_for(timeout=30_000)
             offline.wait_for_timeout(400)
             playing = player.locator(".jointlang-replay-box").screenshot()
             duration = float(player.locator(".jointlang-scrub").get_attribute("max"))
-            offline.wait_for_timeout(int(1000 * duration) + 800)  # three.js plays in wall time: now at the end
+            # three.js plays in wall time; the button reads Play again once the replay reached its end
+            player.locator(".jointlang-play", has_text="Play").wait_for(timeout=60_000)
+            offline.wait_for_timeout(400)  # let meshcat draw the last frame
             end = player.locator(".jointlang-replay-box").screenshot()
             clock = player.locator(".jointlang-time").inner_text()
             _save(f"12-lecture-view-{k}.png", playing)
-            assert clock != "t = 0.00 s", f"lecture view {k}: play did not start the replay"
+            assert clock == f"t = {duration:.2f} s", f"lecture view {k}: the clock did not end at the run's end"
             assert all(arm_pixels(shot) > 150 for shot in (start, playing, end)), f"lecture view {k}: no arm"
             assert changed_pixels(start, playing) > 100, f"lecture view {k}: no motion under play"
             assert changed_pixels(start, end) > 100, f"lecture view {k}: the replay did not reach the run's end"
@@ -443,3 +448,68 @@ def test_a_view_first_shown_by_the_cell_that_runs_a_long_program_moves(lab, app)
         assert running, "the view should have started while the cell was running"
         assert arm_pixels(_view_shot(page)) > 400
     _timing(f"view shown by a busy cell ({app}): {time.monotonic() - started:.1f} s")
+
+
+REOPEN = ["%arm two_link_planar\n%speed 4\n%view", PROGRAM]
+
+STORED_VISIBLE = """() => [...document.querySelectorAll('.jointlang-stored-view img')].map(img => ({
+    visible: img.checkVisibility(), width: img.getBoundingClientRect().width,
+    height: img.getBoundingClientRect().height, natural: img.naturalWidth, complete: img.complete }))"""
+
+
+def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_views(lab):
+    """Run, save through JupyterLab, shut the kernel down, reload: each view's stored picture shows
+    (the notebook is trusted, and no widget view in the stored output hides it); while the live view
+    runs, that duplicate picture is hidden."""
+    started = time.monotonic()
+    name = "reopen.ipynb"
+    (lab.root / name).write_text(notebook_json(REOPEN, "jointlang", "jointlang"))
+    with chromium_page(lab.chromium) as page:
+        page.goto(lab.url(f"lab/tree/{name}") + "&reset")
+        _wait_for_idle(page)
+        _run_cell(page, 0)
+        page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+        page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+        stored = page.locator(".jointlang-stored-view")
+        stored.first.wait_for(state="attached", timeout=60_000)
+        assert stored.count() == 1 and stored.first.is_hidden(), "the live view shows a duplicate picture"
+        _run_cell(page, 1)
+        # the run's end replaces the stored view through its display id; still hidden under the live view
+        page.wait_for_function(
+            "() => { const f = document.querySelector('.jointlang-stored-view figcaption');"
+            " return !!f && f.textContent.includes('end of the last run'); }", timeout=60_000)
+        assert stored.count() == 1 and stored.first.is_hidden()
+        assert page.locator(".jointlang-arm-view canvas").first.is_visible()
+
+        page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+        page.wait_for_function("!window.jupyterapp.shell.currentWidget.context.model.dirty", timeout=60_000)
+        saved = (lab.root / name).read_text(encoding="utf-8")
+        assert "end of the last run" in saved and "jointlang-stored-view" in saved
+        page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.shutdown()")
+        page.wait_for_function(
+            "!window.jupyterapp.shell.currentWidget.sessionContext.session", timeout=60_000)
+
+        page.reload()
+        _wait_for_kernel(page)  # JupyterLab starts a new kernel, which never had the old widgets
+        page.wait_for_function(
+            f"() => {{ const s = ({STORED_VISIBLE})();"
+            " return s.length === 1 && s[0].complete && s[0].natural > 0 && s[0].visible; }", timeout=60_000)
+        (shown,) = page.evaluate(STORED_VISIBLE)
+        assert shown["width"] >= 200 and shown["height"] >= 200, shown
+        picture = page.locator(".jointlang-stored-view img").first.screenshot()
+        _save("13-reopened-stored-picture.png", picture)
+        _save("13-reopened-cell.png", page.locator(".jp-Cell").first.screenshot())
+        assert arm_pixels(picture) > 100, "the stored picture does not show the arm's links"
+        caption = page.inner_text(".jointlang-stored-view figcaption")
+        assert "end of the last run (t = 3." in caption, caption
+        assert not page.locator(".jointlang-arm-view").count()
+        # the dead panel's "model not found" line, if the widget manager writes one, is faint and
+        # sits outside the picture's output
+        notes = page.evaluate(
+            "() => [...document.querySelectorAll('.jp-OutputArea-output')]"
+            ".filter(o => o.innerText.includes('model not found'))"
+            ".map(o => ({inPicture: !!o.querySelector('.jointlang-stored-view'),"
+            " opacity: Number(getComputedStyle(o.querySelector('.jupyter-widgets') || o).opacity)}))")
+        assert all(not n["inPicture"] and n["opacity"] < 0.5 for n in notes), notes
+    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s"
+            f" ({len(notes)} faint 'model not found' line(s))")
