@@ -10,6 +10,7 @@ LIMIT_TOLERANCE), and a run that does not trip never leaves the ranges.
 from __future__ import annotations
 
 import math
+from decimal import Decimal
 
 import numpy as np
 import pytest
@@ -132,8 +133,8 @@ def test_random_runs_obey_the_motion_rules(scenario):
     step = np.abs(np.diff(rec.pos, axis=0))
     vmax = np.maximum(np.abs(rec.vel[1:]), np.abs(rec.vel[:-1]))
     assert np.all(step <= vmax * dt * (1 + 1e-12) + TOL)
-    # tick times are k·dt
-    assert np.array_equal(rec.t, np.arange(len(rec.t)) * dt)
+    # tick times are the decimal k·dt rounded once (Python's decimal as the reference: 3 ticks of 0.1 s are 0.3)
+    assert rec.t.tolist() == [float(Decimal(k) * Decimal(repr(dt))) for k in range(len(rec.t))]
     # forward kinematics of the recorded joints
     want = np.array([dh_hand(table, q) for q in rec.pos])
     scale = 1.0 + np.abs(want).max()
