@@ -111,31 +111,24 @@ def conv2(img: np.ndarray, kernel: np.ndarray) -> np.ndarray:
 
 def image_figure(img: np.ndarray, title: str | None = None):
     """A matplotlib figure (Agg, no pyplot) showing a matrix as a gray image: 0-255, or 0-1 for a binary one."""
-    from matplotlib.figure import Figure
-
     img = _image(img)
     top = 255.0 if img.max() > 1 else 1.0
-    height, width = img.shape
-    fig = Figure(figsize=(min(8.0, max(2.0, width / 60)), min(6.0, max(1.5, height / 60))))
-    ax = fig.add_subplot(1, 1, 1)
-    ax.imshow(img, cmap="gray", vmin=min(0.0, float(img.min())), vmax=top, interpolation="nearest",
-              extent=(0.5, width + 0.5, height + 0.5, 0.5))
-    ax.set_xlabel("u (column)")
-    ax.set_ylabel("v (row)")
-    if title:
-        ax.set_title(title)
-    fig.tight_layout()
-    return fig
+    return _picture(img, title, cmap="gray", vmin=min(0.0, float(img.min())), vmax=top)
 
 
 def rgb_figure(rgb: np.ndarray, title: str | None = None):
     """A matplotlib figure of a camera picture (uint8 RGB), pixel centres at whole u, v."""
+    return _picture(rgb, title)
+
+
+def _picture(pixels: np.ndarray, title: str | None, **shading):
+    """One image on u/v axes, pixel centres at whole 1-based coordinates, as MATLAB's imshow shows it."""
     from matplotlib.figure import Figure
 
-    height, width = rgb.shape[:2]
+    height, width = pixels.shape[:2]
     fig = Figure(figsize=(min(8.0, max(2.0, width / 60)), min(6.0, max(1.5, height / 60))))
     ax = fig.add_subplot(1, 1, 1)
-    ax.imshow(rgb, interpolation="nearest", extent=(0.5, width + 0.5, height + 0.5, 0.5))
+    ax.imshow(pixels, interpolation="nearest", extent=(0.5, width + 0.5, height + 0.5, 0.5), **shading)
     ax.set_xlabel("u (column)")
     ax.set_ylabel("v (row)")
     if title:
