@@ -105,12 +105,20 @@ def _install_error_display(shell) -> None:
 # ---------------------------------------------------------------------------- magics
 
 
+def _prompt_number(shell) -> int:
+    """The number the notebook shows beside the running cell: IPython 9 counts the cell before it
+    runs it, IPython 8 after."""
+    import IPython
+
+    return shell.execution_count - (1 if IPython.version_info[0] >= 9 else 0)
+
+
 def _run(shell, code: str) -> None:
     """Run a JointLang cell; a result is displayed, an error fails the IPython cell."""
     from IPython.display import publish_display_data
 
     runner = _cells()
-    failed = runner.run_cell(code, f"In[{shell.execution_count}]",
+    failed = runner.run_cell(code, f"In[{_prompt_number(shell)}]",
                              show_result=lambda data: publish_display_data(data, metadata={}))
     if failed is not None:
         raise _failure(failed)
