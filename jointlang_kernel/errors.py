@@ -9,12 +9,14 @@ line, a caret under the construct, and a hint where one exists.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 
-@dataclass(frozen=True)
-class Span:
-    """A region of source text; lines and columns are 1-based, end inclusive-exclusive."""
+class Span(NamedTuple):
+    """A region of source text; lines and columns are 1-based, end inclusive-exclusive.
+
+    A named tuple: the parser makes one per node, and a tuple is made in less than half the time
+    of a frozen dataclass."""
 
     line: int
     col: int

@@ -27,6 +27,8 @@ I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 
 @dataclass(frozen=True)
 class Param:
+    """One parameter of a built-in: its name and type, as the signature shows them."""
+
     name: str
     type: Type | None          # None: any type (disp's value)
 

@@ -25,6 +25,8 @@ I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
 
 @dataclass
 class GlobalVar:
+    """A global variable an earlier source declared, and the Python name it lives under."""
+
     name: str
     type: Type
     py: str
@@ -33,6 +35,8 @@ class GlobalVar:
 
 @dataclass
 class FuncSig:
+    """A user function's signature, kept between cells so that later calls are checked."""
+
     name: str
     returns: Type
     params: list[tuple[Type, str]]
@@ -60,6 +64,8 @@ class Environment:
 
 @dataclass
 class Var:
+    """A name in scope while a source is checked."""
+
     type: Type
     py: str
     scope: str        # "local" | "global"
@@ -275,7 +281,6 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"function '{f.name}' can reach its end without returning {article(f.returns)}",
                              Span(end.end_line, end.end_col - 1, end.end_line, end.end_col),
                              hint=f"add 'return ...;' so that every path through '{f.name}' returns {article(f.returns)}")
-        f.locals = sorted(self.ctx.used)
         f.globals_assigned = set(self.ctx.assigned_globals)
         sig = self.env.functions.get(f.name)
         if sig is not None and sig.source is self.source:

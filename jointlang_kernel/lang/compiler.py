@@ -11,7 +11,6 @@ operators are emitted: the scalar fast path calls no helper.
 from __future__ import annotations
 
 import ast
-import dataclasses
 import re
 from typing import Mapping
 
@@ -467,7 +466,7 @@ def _inverse_operand(e: N.Expr) -> N.Expr | None:
 def _child_fields() -> dict[type, tuple[str, ...]]:
     """For each node class, the fields that can hold nodes (or lists of them), from nodes.py's annotations."""
     classes = {name: cls for name, cls in vars(N).items() if isinstance(cls, type) and issubclass(cls, N.Node)}
-    return {cls: tuple(f.name for f in dataclasses.fields(cls) if set(re.findall(r"\w+", str(f.type))) & classes.keys())
+    return {cls: tuple(name for name, kind in N.fields(cls) if set(re.findall(r"\w+", kind)) & classes.keys())
             for cls in classes.values()}
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import html
 import math
 
 import numpy as np
@@ -81,6 +80,8 @@ def format_value(value, type: Type) -> str:
 
 def html_value(value, type: Type) -> str | None:
     """A small HTML table for a matrix (notebooks show it next to the text); None otherwise."""
+    import html     # here, not at the top: a command-line run never needs it
+
     if type is not Type.MATRIX:
         return None
     a = np.asarray(value, dtype=np.float64)

@@ -37,6 +37,8 @@ class ExecResult:
 
 @dataclass(frozen=True)
 class Variable:
+    """A global variable as the kernel and the Python API show it."""
+
     name: str
     type: Type
     value: object
@@ -44,6 +46,8 @@ class Variable:
 
 @dataclass(frozen=True)
 class FunctionInfo:
+    """A user function as completion and Shift-Tab show it."""
+
     name: str
     params: tuple[Param, ...]
     returns: Type

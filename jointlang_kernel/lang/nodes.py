@@ -1,44 +1,48 @@
-"""The JointLang syntax tree: plain dataclasses, each with the Span of its source text.
+"""The JointLang syntax tree: plain classes, each with the Span of its source text.
 
 The checker fills in ``ty`` (the static type) on expressions and the Python-level name
 (``py``) on names, so the compiler only translates.  :class:`NodeVisitor` is how the checker and
 the compiler walk the tree: one ``visit_<Node>`` method per node type, checked when the class is
 made.
+
+A node class lists its fields as annotations, in order, those with a default last; the
+constructors (``Num(span, value)``, keywords too) and a repr are made for all the classes at once
+at the end of this module.  That is what ``@dataclass(eq=False)`` made, one class at a time, but the
+dataclass machinery took 20 ms for these 40-odd classes, most of a run's start-up after numpy and
+lark; one generated module of constructors takes about 2.  Nodes compare by identity.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 from jointlang_kernel.errors import Span
 from jointlang_kernel.lang.types import Type
 
 
-@dataclass(eq=False)
 class Node:
     span: Span
+
+    _fields: tuple[str, ...] = ()     # every field, the inherited ones first (set at the end of the module)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({', '.join(f'{name}={getattr(self, name)!r}' for name in self._fields)})"
 
 
 # ---- expressions -------------------------------------------------------------------------
 
-@dataclass(eq=False)
 class Expr(Node):
     pass
 
 
-@dataclass(eq=False)
 class Num(Expr):
     value: int | float
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Str(Expr):
     value: str
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Name(Expr):
     name: str
     ty: Type | None = None
@@ -46,20 +50,17 @@ class Name(Expr):
     scope: str | None = None      # "local" | "global" | "const"
 
 
-@dataclass(eq=False)
 class MatrixLit(Expr):
     rows: list[list[Expr]]
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Unary(Expr):
     op: str                        # "-" "+" "!"
     operand: Expr
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Cast(Expr):
     type: Type                     # C's (int) x or (double) x
     type_span: Span
@@ -67,7 +68,6 @@ class Cast(Expr):
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Binary(Expr):
     op: str                        # + - * / % ^ < <= > >= == != && ||
     left: Expr
@@ -76,7 +76,6 @@ class Binary(Expr):
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class AsNumber(Expr):
     """A matrix where a number is needed, taken as MATLAB takes a 1x1 matrix: the checker puts
     it in, the run time checks the size."""
@@ -86,20 +85,17 @@ class AsNumber(Expr):
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Transpose(Expr):
     operand: Expr
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Index(Expr):
     target: Expr
     args: list[Expr]
     ty: Type | None = None
 
 
-@dataclass(eq=False)
 class Call(Expr):
     name: str
     name_span: Span
@@ -108,7 +104,6 @@ class Call(Expr):
     kind: str | None = None        # "function" | "builtin" | "printf" | "disp" | "assert"
 
 
-@dataclass(eq=False)
 class Assign(Expr):
     op: str                        # "=" "+=" "-=" "*=" "/=" "%="
     target: Expr                   # Name or Index
@@ -117,7 +112,6 @@ class Assign(Expr):
     op_ty: Type | None = None      # for "+=" ...: the type of ``target OP value`` (the checker's)
 
 
-@dataclass(eq=False)
 class IncDec(Expr):
     op: str                        # "++" or "--"
     prefix: bool
@@ -127,12 +121,10 @@ class IncDec(Expr):
 
 # ---- statements --------------------------------------------------------------------------
 
-@dataclass(eq=False)
 class Stmt(Node):
     pass
 
 
-@dataclass(eq=False)
 class Declarator(Node):
     name: str
     init: Expr | None
@@ -140,37 +132,31 @@ class Declarator(Node):
     scope: str | None = None
 
 
-@dataclass(eq=False)
 class VarDecl(Stmt):
     type: Type
     type_span: Span
     items: list[Declarator]
 
 
-@dataclass(eq=False)
 class ExprStmt(Stmt):
     expr: Expr
 
 
-@dataclass(eq=False)
 class Block(Stmt):
     body: list[Stmt]
 
 
-@dataclass(eq=False)
 class If(Stmt):
     cond: Expr
     then: Stmt
     orelse: Stmt | None
 
 
-@dataclass(eq=False)
 class While(Stmt):
     cond: Expr
     body: Stmt
 
 
-@dataclass(eq=False)
 class For(Stmt):
     init: Stmt | None              # VarDecl or ExprStmt
     cond: Expr | None
@@ -178,47 +164,87 @@ class For(Stmt):
     body: Stmt
 
 
-@dataclass(eq=False)
 class Break(Stmt):
     pass
 
 
-@dataclass(eq=False)
 class Continue(Stmt):
     pass
 
 
-@dataclass(eq=False)
 class Return(Stmt):
     value: Expr | None
 
 
-@dataclass(eq=False)
 class Empty(Stmt):
     pass
 
 
-@dataclass(eq=False)
 class Param(Node):
     type: Type
     name: str
     py: str | None = None
 
 
-@dataclass(eq=False)
 class FuncDef(Node):
     returns: Type
     name: str
     name_span: Span
     params: list[Param]
     body: Block
-    locals: list[str] = field(default_factory=list)   # Python local names (filled by the checker)
 
 
-@dataclass(eq=False)
 class Program(Node):
     items: list[Node]              # FuncDef, VarDecl (global) and statements, in source order
     final: Expr | None = None      # a last bare expression without ';' (cells only)
+
+
+# ---- constructors ----------------------------------------------------------------------
+
+def fields(cls: type) -> list[tuple[str, str]]:
+    """(name, annotation text) of each field of a node class, the inherited ones first."""
+    out: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        out.update(vars(klass).get("__annotations__", {}))
+    out.pop("_fields", None)
+    return list(out.items())
+
+
+def _make_constructors() -> None:
+    """Give every node class its ``__init__``, all compiled as one module (see the module doc)."""
+    classes = [Node, *_subclasses(Node)]
+    source, defaults = [], {}
+    for cls in classes:
+        names = [name for name, _ in fields(cls)]
+        params = []
+        for name in names:
+            if name in vars(cls) or any(name in vars(k) for k in cls.__mro__[1:]):
+                default = getattr(cls, name)
+                defaults[f"_{cls.__name__}_{name}"] = default
+                params.append(f"{name}=_{cls.__name__}_{name}")
+            elif params and "=" in params[-1]:
+                raise TypeError(f"{cls.__name__}.{name}: a field without a default follows one with a default")
+            else:
+                params.append(name)
+        body = "".join(f"\n    self.{name} = {name}" for name in names) or "\n    pass"
+        source.append(f"def _init_{cls.__name__}(self, {', '.join(params)}):{body}\n")
+    namespace = dict(defaults)
+    exec(compile("\n".join(source), __file__ + ":constructors", "exec"), namespace)
+    for cls in classes:
+        cls._fields = tuple(name for name, _ in fields(cls))
+        init = namespace[f"_init_{cls.__name__}"]
+        init.__qualname__ = f"{cls.__name__}.__init__"
+        cls.__init__ = init
+
+
+def _subclasses(base: type) -> list[type]:
+    out = []
+    for sub in base.__subclasses__():
+        out += [sub, *_subclasses(sub)]
+    return out
+
+
+_make_constructors()
 
 
 # ---- walking the tree --------------------------------------------------------------------

@@ -18,6 +18,7 @@ from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builder import Builder, missing_rules
 from jointlang_kernel.lang.keywords import MATLAB_WORDS
+from jointlang_kernel.lang.lexer import OneRegexLexer
 from jointlang_kernel.lang.source import Positions, prepare
 from jointlang_kernel.lang.syntax_errors import explain
 
@@ -25,15 +26,25 @@ _BUILDER = Builder()
 _PARSE_LOCK = threading.Lock()
 
 
+_OPTIONS = dict(parser="lalr", lexer=OneRegexLexer, maybe_placeholders=False, keep_all_tokens=True)
+
+
 def _cache_file() -> str | bool:
     """Where lark keeps the built parser tables: a per-user cache dir (not the shared temp dir,
-    whose files another user could plant), or no cache at all when that is not writable."""
+    whose files another user could plant), or no cache at all when that is not writable.  The
+    name covers all that lark checks before it uses the file (the grammar, the options, lark's and
+    Python's versions), so that two installs with different parsers never overwrite each other's."""
     import hashlib
     import os
+    import sys
     from pathlib import Path
 
-    grammar = Path(__file__).with_name("grammar.lark").read_bytes()
-    digest = hashlib.sha256(grammar).hexdigest()[:16]
+    import lark
+
+    grammar = Path(__file__).with_name("grammar.lark").read_text(encoding="utf-8")
+    key = "\n".join([grammar, repr(sorted((k, str(v)) for k, v in _OPTIONS.items())), lark.__version__,
+                     str(sys.version_info[:2])])
+    digest = hashlib.sha256(key.encode()).hexdigest()[:16]
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "jointlang"
     try:
         base.mkdir(parents=True, exist_ok=True)
@@ -51,8 +62,7 @@ def _lark() -> Lark:
     Every grammar rule that is not inlined must have a builder method: a rule without one would
     quietly make a lark Tree where a node belongs, so that is refused here, when the parser is made.
     """
-    options = dict(rel_to=__file__, parser="lalr", maybe_placeholders=False, keep_all_tokens=True,
-                   transformer=_BUILDER)
+    options = dict(_OPTIONS, rel_to=__file__, transformer=_BUILDER)
     try:
         parser = Lark.open("grammar.lark", cache=_cache_file(), **options)
     except OSError:

@@ -30,6 +30,8 @@ LONG_MIN, LONG_MAX = -2**63, 2**63 - 1
 
 @dataclass(frozen=True)
 class Conversion:
+    """One % conversion of a format string, parsed once."""
+
     text: str               # the spec as written, e.g. "%8.3f"
     conv: str               # conversion letter
     flags: str = ""
@@ -40,6 +42,8 @@ class Conversion:
 
 @dataclass(frozen=True)
 class Format:
+    """A parsed format string: literal text and conversions, in order."""
+
     pieces: tuple[str | Conversion, ...]
 
     @property
