@@ -10,7 +10,6 @@ their entries here carry the signature and the documentation.  To add a built-in
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 from typing import Callable
 
@@ -49,7 +48,8 @@ def format_signature(returns: Type, name: str, params, required: int | None = No
 class Builtin:
     """A built-in function, declared once: the checker, the compiler, completion, Shift-Tab and %help
     all read this.  A special form (printf, disp, assert) is checked and compiled by hand; its
-    entry carries the signature and doc."""
+    entry carries the signature and doc.  A built-in that ``prints`` returns its text, and the
+    compiled call hands it to the interpreter's output, as printf's text is."""
 
     name: str
     params: tuple[Param, ...]
@@ -58,6 +58,7 @@ class Builtin:
     func: Callable[..., object] | None
     required: int | None = None
     variadic: bool = False
+    prints: bool = False
 
     @property
     def min_args(self) -> int:
@@ -188,26 +189,26 @@ def _norm(a: np.ndarray) -> float:
     return float(np.linalg.norm(a, 2))
 
 
-def _check(what: str, actual: float, expected: float, tol: float) -> None:
+def _check(what: str, actual: float, expected: float, tol: float) -> str:
     """A graded check: an error that says what went wrong (so nbgrader's cell scores 0 and its
-    feedback shows the sentence), or one short line of success on stdout."""
+    feedback shows the sentence), or one short line of success to print."""
     if not tol >= 0:
         raise JointLangRuntimeError(f"check needs a tolerance of 0 or more, not {_num(tol)}")
     if not abs(actual - expected) <= tol:      # NaN never passes
         raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected {expected:g} \u00b1 {tol:g}")
-    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")   # the stream printf uses, resolved at call time
+    return f"\u2713 {what}: {actual:.3f}\n"
 
 
-def _check_between(what: str, actual: float, low: float, high: float) -> None:
+def _check_between(what: str, actual: float, low: float, high: float) -> str:
     """check() for a range (at least low and at most high), for results with more than one right value."""
     if not low <= high:
         raise JointLangRuntimeError(f"checkBetween needs low <= high, not {_num(low)} and {_num(high)}")
     if not low <= actual <= high:
         raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected between {low:g} and {high:g}")
-    sys.stdout.write(f"\u2713 {what}: {actual:.3f}\n")
+    return f"\u2713 {what}: {actual:.3f}\n"
 
 
-def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> None:
+def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> str:
     """check() for matrices: the size first, then the element furthest from its expected value."""
     if not tol >= 0:
         raise JointLangRuntimeError(f"checkMatrix needs a tolerance of 0 or more, not {_num(tol)}")
@@ -220,17 +221,17 @@ def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: floa
         if not deviation[r, c] <= tol:
             raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {actual[r, c]:.3f}, "
                                         f"expected {expected[r, c]:g} \u00b1 {tol:g}")
-    sys.stdout.write(f"\u2713 {what}: {size(actual)}, within {tol:g}\n")
+    return f"\u2713 {what}: {size(actual)}, within {tol:g}\n"
 
 
-def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False) -> Builtin:
+def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False, prints=False) -> Builtin:
     ps = []
     for item in params.split(","):
         item = item.strip()
         if item:
             *t, n = item.split()
             ps.append(Param(n, {"int": I, "double": D, "string": S, "matrix": M}[t[0]] if t else None))
-    return Builtin(name, tuple(ps), returns, doc, func, required, variadic)
+    return Builtin(name, tuple(ps), returns, doc, func, required, variadic, prints)
 
 
 _RAD, _DEG = math.pi / 180.0, 180.0 / math.pi
@@ -295,15 +296,15 @@ _TABLE = [
     _fn("check", "string what, double actual, double expected, double tol", V,
         "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
         "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
-        "\"\u2713 what: 90.000\".", _check),
+        "\"\u2713 what: 90.000\".", _check, prints=True),
     _fn("checkBetween", "string what, double actual, double low, double high", V,
         "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
         "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
-        _check_between),
+        _check_between, prints=True),
     _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
         "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
         "or names the element furthest from its expected value, and else prints \"\u2713 what\" "
-        "with the size.", _check_matrix),
+        "with the size.", _check_matrix, prints=True),
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}

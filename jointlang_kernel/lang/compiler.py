@@ -440,6 +440,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         b = self.builtins[e.name]
         args = [self._convert(a, p.type) for a, p in zip(e.args, b.params)]
         call = _at(ast.Call(_name("jb_" + e.name, e.name_span), args, []), e.span)
+        if b.prints:
+            return _call(helper("write"), [call], e.span)
         if STANDARD_BUILTINS.get(e.name) is b:
             return call
         if b.returns is M:
