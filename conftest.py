@@ -6,5 +6,8 @@ JOINTLANG_SPEED itself for the kernel it starts.)
 """
 
 import os
+import sys
+from pathlib import Path
 
 os.environ["JOINTLANG_SPEED"] = "max"
+sys.path.insert(0, str(Path(__file__).parent / "tests" / "support"))   # helpers shared by the suites

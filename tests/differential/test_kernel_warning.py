@@ -3,35 +3,16 @@
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
-from jupyter_client.manager import start_new_kernel
-
-REPO = Path(__file__).resolve().parents[2]
+import kernels
 
 
 def _run_cell(kc, code: str) -> tuple[dict, dict]:
-    msg_id = kc.execute(code)
-    reply = kc.get_shell_msg(timeout=120)
-    while reply["parent_header"].get("msg_id") != msg_id:
-        reply = kc.get_shell_msg(timeout=120)
-    streams = {"stdout": "", "stderr": ""}
-    while True:
-        msg = kc.get_iopub_msg(timeout=120)
-        if msg["parent_header"].get("msg_id") != msg_id:
-            continue
-        if msg["msg_type"] == "stream":
-            streams[msg["content"]["name"]] += msg["content"]["text"]
-        if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
-            break
-    return reply, streams
+    reply, messages = kernels.run(kc, code, timeout=120)
+    return reply, {"stdout": kernels.stream(messages, "stdout"), "stderr": kernels.stream(messages, "stderr")}
 
 
 def test_the_kernel_shows_run_time_and_compile_time_warnings_on_stderr_and_the_cells_succeed(tmp_path):
-    env = dict(os.environ, JOINTLANG_SPEED="max", IPYTHONDIR=str(tmp_path),
-               PYTHONPATH=os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p))
-    km, kc = start_new_kernel(kernel_name="jointlang", env=env, cwd=str(tmp_path))
+    km, kc = kernels.start("jointlang", tmp_path, tmp_path)
     try:
         reply, streams = _run_cell(kc, 'matrix C = [1 1; 1 1 + 2^-52];\nmatrix x = inv(C);\n'
                                        'printf("after %d\\n", rows(x));')

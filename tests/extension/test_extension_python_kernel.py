@@ -8,8 +8,7 @@ import shutil
 import subprocess
 
 import pytest
-from python_kernel import (WIDGET_MIME, displayed, ok, plain, reply_to, run, start, start_running, stream,
-                           wait_idle)
+from kernels import WIDGET_MIME, displayed, ok, plain, reply_to, run, start, start_running, stream, wait_idle
 
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
 
@@ -21,7 +20,7 @@ def workdir(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def kc(workdir, tmp_path_factory):
-    km, kc = start(workdir, tmp_path_factory.mktemp("ipython"))
+    km, kc = start("python3", workdir, tmp_path_factory.mktemp("ipython"))
     ok(kc, "%load_ext jointlang_kernel")
     yield kc
     kc.stop_channels()
@@ -152,7 +151,7 @@ def test_the_live_view_is_the_anywidget_of_the_kernel(kc):
 
 
 def test_interrupt_during_a_paced_run_is_the_emergency_stop(tmp_path):
-    km, kc = start(tmp_path, tmp_path / "ipython", speed="1")
+    km, kc = start("python3", tmp_path, tmp_path / "ipython", speed="1")
     try:
         ok(kc, "%load_ext jointlang_kernel")
         ok(kc, "%jointlang %view")

@@ -3,23 +3,16 @@
 
 from __future__ import annotations
 
-import os
-import re
-from pathlib import Path
-
+import kernels
 import pytest
-from jupyter_client.manager import start_new_kernel
 
-REPO = Path(__file__).resolve().parents[2]
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
+REPO = kernels.REPO
 STUB = '// YOUR CODE HERE\nassert(0, "not done yet: write your code here, in place of this line");'
 
 
 @pytest.fixture(scope="module")
-def client():
-    env = dict(os.environ, JOINTLANG_SPEED="max",
-               PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
-    manager, kc = start_new_kernel(kernel_name="jointlang", env=env, cwd=str(REPO))
+def client(tmp_path_factory):
+    manager, kc = kernels.start("jointlang", REPO, tmp_path_factory.mktemp("ipython"))
     yield kc
     kc.stop_channels()
     manager.shutdown_kernel(now=True)
@@ -27,19 +20,10 @@ def client():
 
 def run(kc, code: str) -> dict:
     """stdout, stderr and the error text of one cell."""
-    msg_id = kc.execute(code)
-    out = {"stdout": "", "stderr": "", "error": ""}
-    while True:
-        msg = kc.get_iopub_msg(timeout=60)
-        if msg["parent_header"].get("msg_id") != msg_id:
-            continue
-        kind, content = msg["msg_type"], msg["content"]
-        if kind == "stream":
-            out[content["name"]] += content["text"]
-        elif kind == "error":
-            out["error"] = ANSI.sub("", "\n".join(content["traceback"]))
-        elif kind == "status" and content["execution_state"] == "idle":
-            return out
+    _, messages = kernels.run(kc, code)
+    errors = [kernels.plain(m["content"]["traceback"]) for m in messages if m["msg_type"] == "error"]
+    return {"stdout": kernels.stream(messages, "stdout"), "stderr": kernels.stream(messages, "stderr"),
+            "error": errors[-1] if errors else ""}
 
 
 def test_a_failing_check_says_what_went_wrong(client):

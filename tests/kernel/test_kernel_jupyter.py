@@ -13,8 +13,9 @@ from pathlib import Path
 from queue import Empty
 
 import jupyter_kernel_test
+import kernels
 import pytest
-from jupyter_client.manager import start_new_kernel
+from kernels import result_text, run, start_running, stream, wait_idle
 
 REPO = Path(__file__).resolve().parents[2]
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
@@ -25,16 +26,8 @@ IPYTHON_DIR = tempfile.mkdtemp(prefix="jointlang-test-ipython-")   # a history d
 atexit.register(shutil.rmtree, IPYTHON_DIR, ignore_errors=True)
 
 
-def kernel_env(speed="max"):
-    env = dict(os.environ)
-    env["JOINTLANG_SPEED"] = speed
-    env["IPYTHONDIR"] = IPYTHON_DIR
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
-    return env
-
-
 def start(speed="max"):
-    return start_new_kernel(kernel_name="jointlang", env=kernel_env(speed), cwd=str(REPO))
+    return kernels.start("jointlang", REPO, IPYTHON_DIR, speed)
 
 
 class JointLangKernelTests(jupyter_kernel_test.KernelTests):
@@ -85,50 +78,6 @@ def client():
     yield km, kc
     kc.stop_channels()
     km.shutdown_kernel(now=True)
-
-
-def run(kc, code, timeout=30):
-    """Execute and collect (reply, iopub messages of this request)."""
-    msg_id = kc.execute(code)
-    reply = kc.get_shell_msg(timeout=timeout)
-    while reply["parent_header"].get("msg_id") != msg_id:
-        reply = kc.get_shell_msg(timeout=timeout)
-    messages = []
-    while True:
-        msg = kc.get_iopub_msg(timeout=timeout)
-        if msg["parent_header"].get("msg_id") != msg_id:
-            continue
-        if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
-            return reply, messages
-        messages.append(msg)
-
-
-def result_text(messages):
-    return next(m["content"]["data"]["text/plain"] for m in messages if m["msg_type"] == "execute_result")
-
-
-def stream(messages, name):
-    return "".join(m["content"]["text"] for m in messages if m["msg_type"] == "stream" and m["content"]["name"] == name)
-
-
-def wait_idle(kc, msg_id, timeout=30):
-    """Until the kernel is idle after ``msg_id`` (after an error, requests sent earlier are aborted)."""
-    while True:
-        msg = kc.get_iopub_msg(timeout=timeout)
-        if (msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "status"
-                and msg["content"]["execution_state"] == "idle"):
-            return
-
-
-def start_running(kc, code, settle=0.0):
-    """Send a cell and return once the kernel is busy with it (an interrupt before that is ignored)."""
-    msg_id = kc.execute(code)
-    while True:
-        msg = kc.get_iopub_msg(timeout=30)
-        if msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "execute_input":
-            break
-    time.sleep(settle)
-    return msg_id
 
 
 def test_interrupt_stops_an_infinite_loop_and_keeps_its_variables(client):

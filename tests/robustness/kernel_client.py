@@ -1,19 +1,15 @@
-"""Starting the installed ``jointlang`` kernelspec and talking to it over jupyter_client."""
+"""The robustness suites' view of a kernel: each request's output gathered into a Reply, with timings."""
 
 from __future__ import annotations
 
-import os
-import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from queue import Empty
 
+import kernels
 import psutil
-from jupyter_client.manager import start_new_kernel
-
-REPO = Path(__file__).resolve().parents[2]
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
+from kernels import ANSI
 
 # a two-link planar arm with a 0.01 s tick: a run of Wait()s long enough to be interrupted
 SOAK_ARM = """\
@@ -41,18 +37,9 @@ home = 180.0
 """
 
 
-def kernel_env(workdir: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env["JOINTLANG_SPEED"] = "max"
-    env["IPYTHONDIR"] = str(workdir / ".ipython")          # the history database stays in the test's folder
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
-    env["OPENBLAS_NUM_THREADS"] = "1"
-    return env
-
-
 def start(workdir: Path):
     """(manager, client) of a new ``jointlang`` kernel running in ``workdir``."""
-    return start_new_kernel(kernel_name="jointlang", env=kernel_env(workdir), cwd=str(workdir), startup_timeout=60)
+    return kernels.start("jointlang", workdir, workdir / ".ipython", OPENBLAS_NUM_THREADS="1")
 
 
 def kernel_process(km) -> psutil.Process:
