@@ -48,45 +48,92 @@ def _labels(labels: np.ndarray) -> np.ndarray:
     return labels
 
 
+class _RegionMoments:
+    """Area, centroid and second central moments of every region of one label matrix, from one pass.
+
+    A program asks for them region by region (RegionArea(L, k) for k = 1..n), and each call gets
+    its own copy of L, so they are kept per matrix content: the next call finds them again.
+    """
+
+    def __init__(self, labels: np.ndarray) -> None:
+        self.labels = labels.copy()
+        self.count = int(labels.max())
+        flat = labels.ravel()
+        inside = np.flatnonzero(flat)
+        idx = flat[inside].astype(np.intp)
+        rows = (inside // labels.shape[1]).astype(float) + 1
+        cols = (inside % labels.shape[1]).astype(float) + 1
+        self.present = None   # labels far above the pixel count (hand-made): numbered densely instead
+        if self.count > 2 * flat.size:
+            self.present, idx = np.unique(idx, return_inverse=True)
+        size = int(idx.max(initial=0)) + 1
+        self.area = np.bincount(idx, minlength=size).astype(float)
+        present = np.maximum(self.area, 1.0)
+        self.mean_u = np.bincount(idx, cols, minlength=size) / present
+        self.mean_v = np.bincount(idx, rows, minlength=size) / present
+        x = cols - self.mean_u[idx]
+        y = -(rows - self.mean_v[idx])      # y grows upward, as the image is seen
+        self.sxx = np.bincount(idx, x * x, minlength=size)
+        self.syy = np.bincount(idx, y * y, minlength=size)
+        self.sxy = np.bincount(idx, x * y, minlength=size)
+
+    def slot(self, k: int) -> int:
+        """Where region k's numbers are, or a clear error when it has none."""
+        if not 1 <= k <= self.count:
+            raise JointLangRuntimeError(
+                f"there is no region {k}: " + (f"the regions are 1 to {self.count}" if self.count
+                                               else "the image has no regions"),
+                hint="NumRegions(labels) says how many there are")
+        slot = k if self.present is None else int(np.searchsorted(self.present, k))
+        if slot >= len(self.area) or self.area[slot] == 0 or (self.present is not None and self.present[slot] != k):
+            raise JointLangRuntimeError(f"region {k} has no pixels")
+        return slot
+
+
+_MOMENTS_KEPT = 4
+_moments_cache: list[_RegionMoments] = []   # the newest first
+
+
+def _moments(labels: np.ndarray) -> _RegionMoments:
+    """The region moments of ``labels``: kept for the last few matrices, found again by content."""
+    labels = np.asarray(labels, dtype=float)
+    for i, entry in enumerate(_moments_cache):
+        if entry.labels.shape == labels.shape and np.array_equal(entry.labels, labels):
+            _moments_cache.insert(0, _moments_cache.pop(i))
+            return entry
+    entry = _RegionMoments(_labels(labels))
+    _moments_cache.insert(0, entry)
+    del _moments_cache[_MOMENTS_KEPT:]
+    return entry
+
+
 def num_regions(labels: np.ndarray) -> int:
     """The largest label: how many regions Label() found."""
-    return int(_labels(labels).max())
-
-
-def _region(labels: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-    labels = _labels(labels)
-    count = int(labels.max())
-    if not 1 <= k <= count:
-        raise JointLangRuntimeError(
-            f"there is no region {k}: " + (f"the regions are 1 to {count}" if count else "the image has no regions"),
-            hint="NumRegions(labels) says how many there are")
-    rows, cols = np.nonzero(labels == k)
-    if rows.size == 0:
-        raise JointLangRuntimeError(f"region {k} has no pixels")
-    return rows.astype(float) + 1, cols.astype(float) + 1
+    return _moments(labels).count
 
 
 def region_area(labels: np.ndarray, k: int) -> float:
     """The number of pixels of region k."""
-    rows, _ = _region(labels, k)
-    return float(rows.size)
+    m = _moments(labels)
+    k = m.slot(k)
+    return float(m.area[k])
 
 
 def region_centroid(labels: np.ndarray, k: int) -> np.ndarray:
     """[u; v]: the mean column and mean row of region k (1-based)."""
-    rows, cols = _region(labels, k)
-    return np.array([[cols.mean()], [rows.mean()]])
+    m = _moments(labels)
+    k = m.slot(k)
+    return np.array([[m.mean_u[k]], [m.mean_v[k]]])
 
 
 def region_orientation(labels: np.ndarray, k: int) -> float:
     """Degrees in (-90, 90]: the major axis of region k, counterclockwise from the u axis as shown."""
-    rows, cols = _region(labels, k)
-    x = cols - cols.mean()
-    y = -(rows - rows.mean())            # y grows upward, as the image is seen
-    n = rows.size
-    uxx = float((x * x).sum()) / n + 1 / 12
-    uyy = float((y * y).sum()) / n + 1 / 12
-    uxy = float((x * y).sum()) / n
+    m = _moments(labels)
+    k = m.slot(k)
+    n = float(m.area[k])
+    uxx = float(m.sxx[k]) / n + 1 / 12
+    uyy = float(m.syy[k]) / n + 1 / 12
+    uxy = float(m.sxy[k]) / n
     if uyy > uxx:
         num = uyy - uxx + math.sqrt((uyy - uxx) ** 2 + 4 * uxy ** 2)
         den = 2 * uxy

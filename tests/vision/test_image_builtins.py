@@ -118,3 +118,26 @@ printf("%g %g\\n", e[2, 3], e[2, 2]);
     assert first.split()[:4] == ["1", str(area), f"{u:g}", f"{v:g}"]
     # the kernel [0 0 0; 0 0 1; 0 0 0] flipped takes each pixel's left neighbour: a true convolution
     assert second == "200 0"
+
+
+def test_region_measures_follow_the_matrix_content_not_its_identity():
+    labels = vision.label(np.array([[1.0, 1.0, 0.0, 1.0]]))
+    assert vision.region_area(labels, 1) == 2.0
+    labels[0, 2:] = 1.0                     # the same array, changed in place: one region of 4 pixels now
+    assert vision.num_regions(labels) == 1
+    assert vision.region_area(labels, 1) == 4.0
+    assert vision.region_centroid(labels, 1).ravel().tolist() == [2.5, 1.0]
+    other = np.array([[0.0, 2.0], [2.0, 0.0]])
+    assert vision.region_area(other, 2) == 2.0
+    assert vision.region_area(labels.copy(), 1) == 4.0   # a copy (as every built-in call gets) finds it again
+
+
+def test_hand_made_label_matrices_with_gaps_and_large_labels():
+    labels = np.array([[0.0, 3.0, 3.0], [1e12, 0.0, 0.0]])
+    assert vision.num_regions(labels) == 10 ** 12
+    assert vision.region_area(labels, 3) == 2.0
+    assert vision.region_centroid(labels, 10 ** 12).ravel().tolist() == [1.0, 2.0]
+    with pytest.raises(JointLangRuntimeError, match="region 2 has no pixels"):
+        vision.region_area(labels, 2)
+    with pytest.raises(JointLangRuntimeError, match="region 5 has no pixels"):
+        vision.region_orientation(np.array([[5.0 - 4.0, 0.0, 7.0]]), 5)
