@@ -21,7 +21,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--arm", default="two_link_planar", metavar="NAME|PATH",
                      help="the arm to drive: a shipped arm name or an arm .toml file (default: two_link_planar)")
     run.add_argument("--scene", metavar="PATH", help="load this scene file (objects, obstacles, camera) first")
-    run.add_argument("--plot", metavar="OUT.png", help="write the joint plots of the run to this PNG")
+    run.add_argument("--plot", metavar="OUT.png",
+                     help="write the joint plots of the run to this PNG, and each ImShow() image "
+                          "beside it as OUT-image1.png, OUT-image2.png, ...")
     run.add_argument("--export-m", metavar="OUT.m", help="write the run as a MATLAB/Octave script")
     run.add_argument("--trace", metavar="OUT.png", help="write the hand trace of the run to this PNG")
     check = sub.add_parser("check", help="compile a program without running it")
@@ -29,23 +31,47 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def image_path(plot: str, number: int) -> Path:
+    """Where --plot OUT.png writes the program's ImShow() image ``number``: OUT-image1.png, OUT-image2.png, ..."""
+    out = Path(plot)
+    return out.with_name(f"{out.stem}-image{number}{out.suffix or '.png'}")
+
+
 class _RobotRunner:
     """A Session on the chosen arm; after the run (even one a limit switch stopped) it writes
-    --plot, --trace and --export-m, and saves each Plot() figure as PROGRAM-figN.png."""
+    --plot, --trace and --export-m, and saves each Plot() figure as PROGRAM-figN.png.  ImShow()
+    images go beside the --plot file (``image_path``); without --plot one note says how to get them."""
 
     def __init__(self, args: argparse.Namespace) -> None:
         from jointlang_kernel.session import Session
 
         self.args = args
         self.figures = 0
-        self.session = Session(args.arm, display=self._save_figure)
+        self.images = 0
+        self.write_failed = False
+        self.session = Session(args.arm, display=self._display)
         if args.scene:
             self.session.robot.load_scene(args.scene)
 
-    def _save_figure(self, fig) -> None:
-        self.figures += 1
-        out = Path(f"{Path(self.args.program).stem}-fig{self.figures}.png")
-        fig.savefig(out)
+    def _display(self, fig) -> None:
+        from jointlang_kernel.robot.vision import IMSHOW_LABEL
+
+        if fig.get_label() == IMSHOW_LABEL:
+            self.images += 1
+            if self.args.plot:
+                self._save(fig, image_path(self.args.plot, self.images))
+        else:
+            self.figures += 1
+            self._save(fig, Path(f"{Path(self.args.program).stem}-fig{self.figures}.png"))
+
+    def _save(self, fig, out: Path | str) -> None:
+        """Write a figure and say where; a place that cannot be written is reported, and the exit status is 1."""
+        try:
+            fig.savefig(out)
+        except OSError as exc:
+            self.write_failed = True
+            print(f"jointlang: error: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+            return
         print(f"jointlang: wrote {out}", file=sys.stderr)
 
     def execute(self, source: str, filename: str):
@@ -56,6 +82,12 @@ class _RobotRunner:
 
     def _write_outputs(self) -> None:
         """Imports matplotlib only when a plot is asked for: a plain run starts in a fraction of the time."""
+        if self.images and not self.args.plot:
+            them = "it" if self.images == 1 else "them"
+            names = ", ".join(f"OUT-image{i}.png" for i in range(1, min(self.images, 2) + 1))
+            print(f"jointlang: ImShow() showed {self.images} image{'s' if self.images > 1 else ''}; "
+                  f"add --plot OUT.png to write {them} as {names}{', ...' if self.images > 2 else ''}",
+                  file=sys.stderr)
         rec = self.session.robot.recording
         wanted = [self.args.plot, self.args.trace, self.args.export_m]
         if rec is None:
@@ -66,9 +98,9 @@ class _RobotRunner:
         if self.args.plot or self.args.trace:
             from jointlang_kernel.robot import plots
         if self.args.plot:
-            plots.joints_figure(rec).savefig(self.args.plot)
+            self._save(plots.joints_figure(rec), self.args.plot)
         if self.args.trace:
-            plots.trace_figure(rec).savefig(self.args.trace)
+            self._save(plots.trace_figure(rec), self.args.trace)
         if self.args.export_m:
             from jointlang_kernel.robot.mfile import write_m
 
@@ -95,7 +127,10 @@ def main(argv: list[str] | None = None) -> int:
 
             Session().interpreter.check(source, args.program)  # knows the robot built-ins
         else:
-            _RobotRunner(args).execute(source, args.program)
+            runner = _RobotRunner(args)
+            runner.execute(source, args.program)
+            if runner.write_failed:
+                return 1
     except JointLangError as err:
         sys.stdout.flush()
         if err.filename is None:

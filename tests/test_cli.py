@@ -64,3 +64,71 @@ def test_console_script_entry_point_runs_as_a_process(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)],
                           capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert (proc.returncode, proc.stdout, proc.stderr) == (0, "hello 42\n", "")
+
+
+IMSHOW_PROGRAM = """void main() {
+    ImShow(zeros(8, 8));            // black
+    ImShow(255 * ones(8, 8));       // white
+    PushJointPoly(1, [10], 1.0);
+    StartTimer();
+}
+"""
+
+
+def _centre_gray(png: Path) -> float:
+    from matplotlib.image import imread
+
+    pixels = imread(png)
+    h, w = pixels.shape[:2]
+    return float(pixels[h // 2, w // 2, :3].mean())
+
+
+def test_plot_writes_the_imshow_images_beside_the_joint_plots(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("look.jc").write_text(IMSHOW_PROGRAM)
+    assert cli.main(["run", "look.jc", "--plot", "out.png"]) == 0
+    err = capsys.readouterr().err
+    assert err.splitlines() == ["jointlang: wrote out-image1.png", "jointlang: wrote out-image2.png",
+                                "jointlang: wrote out.png"]
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["out-image1.png", "out-image2.png", "out.png"]
+    assert _centre_gray(tmp_path / "out-image1.png") == 0.0      # the first ImShow() is image 1
+    assert _centre_gray(tmp_path / "out-image2.png") == 1.0
+
+
+def test_plot_in_a_folder_keeps_the_images_in_that_folder(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("figs").mkdir()
+    Path("look.jc").write_text('ImShow([0 255; 255 0]);\n')
+    assert cli.main(["run", "look.jc", "--plot", "figs/run"]) == 0
+    captured = capsys.readouterr().err
+    assert captured.splitlines()[0] == "jointlang: wrote figs/run-image1.png"
+    assert (tmp_path / "figs" / "run-image1.png").read_bytes()[:4] == b"\x89PNG"
+    assert "no run to plot" in captured        # the joint plots need a run; the image was still written
+
+
+def test_without_plot_imshow_says_once_how_to_get_the_images(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("look.jc").write_text(IMSHOW_PROGRAM)
+    assert cli.main(["run", "look.jc"]) == 0
+    assert capsys.readouterr().err == ("jointlang: ImShow() showed 2 images; add --plot OUT.png to write them "
+                                       "as OUT-image1.png, OUT-image2.png\n")
+    assert list(tmp_path.glob("*.png")) == []
+    Path("one.jc").write_text("ImShow(zeros(2, 2));\nint x = 1 / 0;\n")
+    assert cli.main(["run", "one.jc"]) == 1     # said even when the program then fails
+    assert capsys.readouterr().err.splitlines()[0] == (
+        "jointlang: ImShow() showed 1 image; add --plot OUT.png to write it as OUT-image1.png")
+
+
+def test_a_plot_path_that_cannot_be_written_is_an_error_not_a_traceback(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("look.jc").write_text(IMSHOW_PROGRAM)
+    assert cli.main(["run", "look.jc", "--plot", "missing/out.png"]) == 1
+    err = capsys.readouterr().err
+    assert "jointlang: error: cannot write missing/out-image1.png: No such file or directory" in err
+    assert "jointlang: error: cannot write missing/out.png" in err and "Traceback" not in err
+
+
+def test_help_says_where_the_images_go(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["run", "--help"])
+    assert "OUT-image1.png" in " ".join(capsys.readouterr().out.split())

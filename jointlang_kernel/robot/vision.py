@@ -16,6 +16,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangRuntimeError
 
 EIGHT_CONNECTED = np.ones((3, 3), dtype=int)
+IMSHOW_LABEL = "ImShow"   # the label of an ImShow() figure: the command line writes those beside --plot
 
 
 def _image(img: np.ndarray, what: str = "the image") -> np.ndarray:
@@ -157,10 +158,12 @@ def conv2(img: np.ndarray, kernel: np.ndarray) -> np.ndarray:
 
 
 def image_figure(img: np.ndarray, title: str | None = None):
-    """A matplotlib figure (Agg, no pyplot) showing a matrix as a gray image: 0-255, or 0-1 for a binary one."""
+    """ImShow's figure (Agg, no pyplot, labelled IMSHOW_LABEL): a matrix as a gray image, 0-255 or 0-1 for a binary one."""
     img = _image(img)
     top = 255.0 if img.max() > 1 else 1.0
-    return _picture(img, title, cmap="gray", vmin=min(0.0, float(img.min())), vmax=top)
+    fig = _picture(img, title, cmap="gray", vmin=min(0.0, float(img.min())), vmax=top)
+    fig.set_label(IMSHOW_LABEL)
+    return fig
 
 
 def rgb_figure(rgb: np.ndarray, title: str | None = None):

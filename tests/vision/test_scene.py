@@ -118,11 +118,12 @@ def test_run_with_a_scene_from_the_command_line(tmp_path, scene):
     program.write_text('matrix g = GetCameraImage(); printf("%d %d\\n", rows(g), cols(g));\n'
                        "disp(GetObjectPosition(3)');\nImShow(g);\n")
     proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "look.jc", "--arm", "scara_gripper",
-                           "--scene", "pick.toml"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+                           "--scene", "pick.toml", "--plot", "look.png"], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[0] == "120 160"
     assert proc.stdout.splitlines()[1].split() == ["0", "-30", "0"]
-    assert (tmp_path / "look-fig1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "look-image1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     (tmp_path / "bad.toml").write_text("[[objects]]\nx = 1.0\n")
     proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "look.jc", "--scene", "bad.toml"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
