@@ -105,6 +105,7 @@ class Arm:
     source: str = ""
     description: str = field(default="", compare=False)
     table_z: float = 0.0              # height of the table plane in the base frame
+    stands_on_table: bool = False     # the arm file sets table_z: its links cannot pass through that table
     grip_tolerance: float = 2.0       # how near the hand must be to an object's top centre to grip it
     link_radii: tuple[float, ...] = ()  # capsule radius of each link for collisions (empty: all 0)
 

@@ -1,4 +1,4 @@
-"""Collisions: the arm's links (capsules) and the held object against obstacles and other objects.
+"""Collisions: the arm's links (capsules) and the held object against obstacles, other objects and the table.
 
 A link touches a thing when a point of its axis comes within the link's radius of the thing's
 solid (the axis is sampled finely: every half radius, and at least every 1/200 of the reach).
@@ -6,6 +6,13 @@ The held object touches a thing when their footprints overlap and their height i
 (resting on the table or on top of each other is not touching).  The hand coming down onto the top
 of the object it is about to grip (within the grip tolerance of its top centre, seen from above)
 does not collide with it; the held object never collides with the arm that holds it.
+
+The table (the plane z = table_z) is solid only for an arm whose file sets ``table_z``: an arm
+standing on a table.  The shipped planar arms are drawn in the plane z = 0 of their base and set
+no table, so their links may lie in it.  A link touches the table when its capsule goes below it,
+and the held object when its bottom does.  Link 1 stands on the table: its column up the base's
+z axis is never checked, nor (when joint 1 is revolute, turning it about that vertical axis) the
+rest of it, which keeps its height whatever the joint does.
 """
 
 from __future__ import annotations
@@ -20,28 +27,37 @@ from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.workspace import Thing, Workspace
 
 TOUCH = 1e-9   # overlaps smaller than this are contact, not collision
+TABLE = 0      # the target id of the table (things count from 1)
 
 
 class CollisionError(LimitSwitchError):
-    """A link or the held object hit an obstacle or another object; the run stopped."""
+    """A link or the held object hit an obstacle, another object or the table; the run stopped."""
 
 
 @dataclass(frozen=True)
 class Hit:
     index: int        # which pose of the batch
     what: str         # "link 2 (elbow)" or "the held object 1 (box)"
-    thing: Thing      # what it hit
+    target: str       # what it hit: "obstacle 3 (box)", "the table"
+    target_id: int    # the thing's id, or TABLE
+    point: tuple[float, float, float]   # where: the link's axis point in contact, or the held object's bottom centre
+
+
+def can_collide(arm: Arm, workspace: Workspace) -> bool:
+    """Whether there is anything to hit: something on the table, or a table that is solid."""
+    return bool(workspace.things) or arm.stands_on_table
 
 
 def _axis_points(arm: Arm, frames: np.ndarray, reach: float):
-    """Sample points (N, P, 3) along every link piece, with each point's link number (P,) and radius (P,)."""
+    """Sample points (N, P, 3) along every link piece, with each point's link number (P,), radius (P,)
+    and whether it belongs to the part of link 1 that stands on the table (P,)."""
     radii = arm.link_radii or (0.0,) * arm.n
-    points, links, radius = [], [], []
+    points, links, radius, stand = [], [], [], []
     for i in range(arm.n):
         start, end = frames[:, i, :3, 3], frames[:, i + 1, :3, 3]
         corner = end - arm.joints[i].a * frames[:, i + 1, :3, 0]
         step = max(radii[i] / 2, reach / 200)
-        for a, b in ((start, corner), (corner, end)):
+        for piece, (a, b) in enumerate(((start, corner), (corner, end))):
             length = float(np.linalg.norm(b - a, axis=1).max())
             if length <= 1e-12:
                 continue
@@ -50,9 +66,14 @@ def _axis_points(arm: Arm, frames: np.ndarray, reach: float):
             points.append(a[:, None, :] + (b - a)[:, None, :] * s[None, :, None])
             links += [i + 1] * count
             radius += [radii[i]] * count
+            stand += [i == 0 and (piece == 0 or arm.joints[0].type == "revolute")] * count
     if not points:
-        return np.zeros((frames.shape[0], 0, 3)), np.zeros(0, int), np.zeros(0)
-    return np.concatenate(points, axis=1), np.array(links), np.array(radius)
+        return np.zeros((frames.shape[0], 0, 3)), np.zeros(0, int), np.zeros(0), np.zeros(0, bool)
+    return np.concatenate(points, axis=1), np.array(links), np.array(radius), np.array(stand)
+
+
+def _point(p: np.ndarray) -> tuple[float, float, float]:
+    return tuple(float(x) + 0.0 for x in p)
 
 
 def _local(points: np.ndarray, thing: Thing) -> np.ndarray:
@@ -113,43 +134,74 @@ def _footprints_overlap(held: Thing, centres: np.ndarray, yaws: np.ndarray, othe
 
 
 def first_hit(arm: Arm, frames: np.ndarray, workspace: Workspace, reach: float,
-              held_pose: tuple[np.ndarray, np.ndarray] | None = None) -> Hit | None:
-    """The first pose of the batch ``frames`` (N, n+1, 4, 4) at which something collides, or None."""
-    if not workspace.things:
+              held_pose: tuple[np.ndarray, np.ndarray] | None = None, *, ignore=frozenset()) -> Hit | None:
+    """The first pose of the batch ``frames`` (N, n+1, 4, 4) at which something collides, or None.
+
+    ``ignore``: target ids (things, or TABLE) not to report, e.g. what the arm touches already.
+    """
+    if not can_collide(arm, workspace):
         return None
     count = frames.shape[0]
     first = count
     found: Hit | None = None
-    points, links, radius = _axis_points(arm, frames, reach)
-    hands = frames[:, -1, :3, 3]
-    last_link = links == arm.n
-    for thing in workspace.things:
-        if thing.id == workspace.held or points.shape[1] == 0:
-            continue
-        gap = distance(points, thing)
-        touching = np.where(radius[None, :] > 0, gap < radius[None, :] - TOUCH, gap <= 0.0)
-        if thing.movable:
-            # the hand coming down onto the top centre it is about to grip
-            top = thing.top_centre()
-            over = np.hypot(hands[:, 0] - top[0], hands[:, 1] - top[1]) <= arm.grip_tolerance
-            over &= hands[:, 2] >= top[2] - arm.grip_tolerance
-            touching[np.ix_(over, last_link)] = False
+    points, links, radius, stand = _axis_points(arm, frames, reach)
+
+    def link_hit(touching: np.ndarray, gap: np.ndarray, target: str, target_id: int) -> None:
+        nonlocal first, found
         rows = np.flatnonzero(touching.any(axis=1))
         if rows.size and rows[0] < first:
             first = int(rows[0])
-            link = int(links[np.flatnonzero(touching[first])[0]])
-            found = Hit(first, f"link {link} ({arm.joints[link - 1].name})", thing)
+            columns = np.flatnonzero(touching[first])
+            link = int(links[columns[0]])
+            columns = columns[links[columns] == link]
+            deepest = columns[np.argmin(gap[first, columns])]
+            found = Hit(first, f"link {link} ({arm.joints[link - 1].name})", target, target_id,
+                        _point(points[first, deepest]))
+
+    hands = frames[:, -1, :3, 3]
+    last_link = links == arm.n
+    if points.shape[1]:
+        for thing in workspace.things:
+            if thing.id == workspace.held or thing.id in ignore:
+                continue
+            gap = distance(points, thing)
+            touching = np.where(radius[None, :] > 0, gap < radius[None, :] - TOUCH, gap <= 0.0)
+            if thing.movable:
+                # the hand coming down onto the top centre it is about to grip
+                top = thing.top_centre()
+                over = np.hypot(hands[:, 0] - top[0], hands[:, 1] - top[1]) <= arm.grip_tolerance
+                over &= hands[:, 2] >= top[2] - arm.grip_tolerance
+                touching[np.ix_(over, last_link)] = False
+            link_hit(touching, gap - radius[None, :], thing.kind(), thing.id)
+        if arm.stands_on_table and TABLE not in ignore:
+            depth = points[..., 2] - radius[None, :] - arm.table_z
+            link_hit((depth < -TOUCH) & ~stand[None, :], depth, "the table", TABLE)
     if held_pose is not None and workspace.held:
         held = workspace.things[workspace.held - 1]
         bottoms, yaws = held_pose
-        for thing in workspace.things:
-            if thing.id == held.id:
-                continue
-            low = np.maximum(bottoms[:, 2], thing.position[2])
-            high = np.minimum(bottoms[:, 2] + held.height, thing.position[2] + thing.height)
-            hit = (high - low > TOUCH) & _footprints_overlap(held, bottoms, yaws, thing)
+
+        def held_hit(hit: np.ndarray, target: str, target_id: int) -> None:
+            nonlocal first, found
             rows = np.flatnonzero(hit)
             if rows.size and rows[0] < first:
                 first = int(rows[0])
-                found = Hit(first, f"the held {held.kind()}", thing)
+                found = Hit(first, f"the held {held.kind()}", target, target_id, _point(bottoms[first]))
+
+        for thing in workspace.things:
+            if thing.id == held.id or thing.id in ignore:
+                continue
+            low = np.maximum(bottoms[:, 2], thing.position[2])
+            high = np.minimum(bottoms[:, 2] + held.height, thing.position[2] + thing.height)
+            held_hit((high - low > TOUCH) & _footprints_overlap(held, bottoms, yaws, thing), thing.kind(), thing.id)
+        if arm.stands_on_table and TABLE not in ignore:
+            held_hit(bottoms[:, 2] < arm.table_z - TOUCH, "the table", TABLE)
+    return found
+
+
+def touching(arm: Arm, frames: np.ndarray, workspace: Workspace, reach: float,
+             held_pose: tuple[np.ndarray, np.ndarray] | None = None) -> set[int]:
+    """The target ids (things, TABLE) that the arm at the one pose ``frames`` (1, n+1, 4, 4) touches."""
+    found: set[int] = set()
+    while (hit := first_hit(arm, frames, workspace, reach, held_pose, ignore=found)) is not None:
+        found.add(hit.target_id)
     return found

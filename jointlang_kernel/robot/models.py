@@ -121,6 +121,7 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
         source=filename,
         description=description,
         table_z=table_z,
+        stands_on_table="table_z" in data,
         grip_tolerance=grip,
         link_radii=radii,
     )
@@ -246,7 +247,7 @@ def arm_to_toml(arm: Arm) -> str:
     lines = [f"name = {_quote(arm.name)}", f"length_unit = {_quote(arm.length_unit)}", f"dt = {_fmt(arm.dt)}"]
     if arm.description:
         lines.append(f"description = {_quote(arm.description)}")
-    if arm.table_z != 0.0:
+    if arm.stands_on_table or arm.table_z != 0.0:
         lines.append(f"table_z = {_fmt(arm.table_z)}")
     if arm.grip_tolerance != DEFAULT_GRIP_TOLERANCE:
         lines.append(f"grip_tolerance = {_fmt(arm.grip_tolerance)}")

@@ -16,6 +16,10 @@ Time rules (simulated time only; the wall clock is used for nothing but pacing):
 * A collision (``robot/collision.py``) stops a run like a limit switch: the touching sample is
   recorded, the arm stays there, and ``start()`` refuses until the arm is moved clear.  The held
   object moves rigidly with the hand on every tick, ``set_joint`` and ``set_pose``.
+* Outside runs, ``set_joint`` and ``set_pose`` (SetJointAngle, %pose, the sliders) refuse a pose at
+  which a link or the held object would touch something it does not touch already, as they refuse a
+  value outside a joint's range: the arm stays where it was.  (So an arm a collision stopped can be
+  moved out of the contact step by step.)
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ import numpy as np
 from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.camera import reach
-from jointlang_kernel.robot.collision import CollisionError, first_hit
+from jointlang_kernel.robot.collision import TABLE, CollisionError, can_collide, first_hit, touching
 from jointlang_kernel.robot.controller import Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
@@ -121,8 +125,11 @@ class Robot:
         i = self.joint_index(joint)
         value = float(value)
         self._check_in_range(i, value)
-        self.q = self.q.copy()
-        self.q[i] = value
+        q = self.q.copy()
+        q[i] = value
+        j = self.arm.joints[i]
+        self._check_clear(q, f"joint {i + 1} ({j.name}) cannot be set to {_fmt(value)} {j.unit(self.arm.length_unit)}")
+        self.q = q
         self.v = np.zeros(self.arm.n)
         self.workspace.follow(self.arm.frames(self.q)[-1])
         self._clear_trip_if_in_range()
@@ -137,6 +144,7 @@ class Robot:
             raise JointLangRuntimeError(f"a pose of {self.arm.name} has {self.arm.n} joint values, not {q.shape[0]}")
         for i, value in enumerate(q):
             self._check_in_range(i, float(value))
+        self._check_clear(q, "the arm cannot be moved to that pose")
         self.q = q.copy()
         self.v = np.zeros(self.arm.n)
         self.workspace.follow(self.arm.frames(self.q)[-1])
@@ -181,12 +189,33 @@ class Robot:
 
     def collision_now(self):
         """What the arm at its current pose (or its held object) touches, as a collision Hit, or None."""
+        return self._hit_at(self.q)
+
+    def _hit_at(self, q, ignore=frozenset()):
         ws = self.workspace
-        if not ws.things:
+        if not can_collide(self.arm, ws):
             return None
-        frames = self.arm.frames(self.q)[None]
+        frames = self.arm.frames(q)[None]
         held = ws.carried_pose(frames[:, -1]) if ws.held else None
-        return first_hit(self.arm, frames, ws, reach(self.arm), held)
+        return first_hit(self.arm, frames, ws, reach(self.arm), held, ignore=ignore)
+
+    def _check_clear(self, q, refused: str) -> None:
+        """Refuse pose ``q`` (the arm stays) when a link or the held object would touch there something it
+        does not touch at the current pose; ``refused`` begins the message."""
+        ws = self.workspace
+        if not can_collide(self.arm, ws):
+            return
+        frames = self.arm.frames(self.q)[None]
+        now = touching(self.arm, frames, ws, reach(self.arm), ws.carried_pose(frames[:, -1]) if ws.held else None)
+        hit = self._hit_at(q, ignore=now)
+        if hit is not None:
+            unit = self.arm.length_unit
+            where = ", ".join(_fmt(c) for c in hit.point)
+            raise JointLangRuntimeError(
+                f"{refused}: {hit.what} would hit {hit.target} at ({where}) {unit}",
+                hint="the arm stays where it was; move it around what is in the way "
+                     + (f"(the table is at z = {_fmt(self.arm.table_z)} {unit})" if hit.target_id == TABLE
+                        else "(another joint first, or a value that keeps it clear)"))
 
     def set_trace(self, on: bool) -> None:
         self.trace = bool(on)
@@ -227,7 +256,7 @@ class Robot:
         hit = self.collision_now()
         if hit is not None:
             raise JointLangRuntimeError(
-                f"{hit.what} is touching {hit.thing.kind()}, so the timer cannot start",
+                f"{hit.what} is touching {hit.target}, so the timer cannot start",
                 hint="move the arm clear first (SetJointAngle, %pose or the sliders)")
         self.trip = None
         self.running = True
@@ -326,7 +355,7 @@ class Robot:
     def _collide(self, block: Block):
         """Cut the block at its first colliding tick; also the held object's poses along it."""
         ws = self.workspace
-        if len(block.k) == 0 or not ws.things:
+        if len(block.k) == 0 or not can_collide(self.arm, ws):
             return block, None, None
         frames = self.arm.frames_batch(block.pos)
         carried = ws.carried_pose(frames[:, -1]) if ws.held else None
@@ -343,7 +372,7 @@ class Robot:
     def _collided(self, hit) -> None:
         unit = self.arm.length_unit
         err = CollisionError(
-            f"{hit.what} hit {hit.thing.kind()} at t = {_fmt(self.time)} s; the run stopped",
+            f"{hit.what} hit {hit.target} at t = {_fmt(self.time)} s; the run stopped",
             hint=f"move the arm clear (SetJointAngle, %pose or the sliders) before the next StartTimer(); "
                  f"plan the path around it (positions in {unit})",
         )
