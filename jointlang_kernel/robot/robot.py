@@ -210,7 +210,7 @@ class Robot:
         hit = self._hit_at(q, ignore=now)
         if hit is not None:
             unit = self.arm.length_unit
-            where = ", ".join(_fmt(c) for c in hit.point)
+            where = ", ".join(_fmt(round(c, 9) + 0.0) for c in hit.point)
             raise JointLangRuntimeError(
                 f"{refused}: {hit.what} would hit {hit.target} at ({where}) {unit}",
                 hint="the arm stays where it was; move it around what is in the way "

@@ -224,7 +224,11 @@ class ViewPanel:
             self._set_sliders(self.robot.q)  # a frame of the last run came back: show where the arm is
             return
         self._pushed = []  # the student has taken over: the run's echoes came before this
-        self.robot.set_pose(q)
+        try:
+            self.robot.set_pose(q)
+        except JointLangError:
+            self._set_sliders(self.robot.q)  # refused (a collision): the sliders show where the arm stayed
+            raise
 
     def _is_late_echo(self, i: int, value: float) -> bool:
         """Whether ``value`` is slider ``i`` sent back at a step the kernel showed during the last run.
