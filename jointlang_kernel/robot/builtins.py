@@ -80,8 +80,10 @@ DOCS = {
     "NumJoints": "The number of joints of the loaded arm.",
     "SetJointAngle": (
         "Move joint j instantly to q (degrees, or length units for a prismatic joint), like the "
-        "joint sliders. Only while no run is in progress, and only inside the joint's range; this is how "
-        "a joint is moved back after a limit-switch trip."
+        "joint sliders. Only while no run is in progress, only inside the joint's range, and only to a pose "
+        "where no link (and not the held object) touches something it does not touch already: an obstacle, "
+        "another object, or the table of an arm whose file sets table_z; a refused move leaves the arm where "
+        "it was. This is how a joint is moved back after a limit-switch trip or a collision."
     ),
     "Trace": (
         "Trace(1) turns the hand trace on: every tick from now on leaves a dot at the hand, so the dot "
@@ -144,7 +146,8 @@ DOCS = {
         "The 2-D convolution of img with kernel, the same size as img, as MATLAB's conv2(img, kernel, 'same'): "
         "the kernel is flipped, pixels outside the image are 0."
     ),
-    "ImShow": "Show a matrix as a gray image (0 black, 255 white; a 0/1 image 0 black, 1 white).",
+    "ImShow": "Show a matrix as a gray image (0 black, 255 white; a 0/1 image 0 black, 1 white). From "
+              "`jointlang run`, --plot OUT.png writes the images in the order shown, the n-th as OUT-imageN.png.",
     "Grip": (
         "Grip(1) closes the gripper: if the hand (as GetHandPosition) is within the arm's grip tolerance of a "
         "movable object's top centre, it takes hold of it and the object moves rigidly with the hand. "
