@@ -6,14 +6,15 @@ Each row is timed against a peer measured in the same run, so the ratios hold on
   numpy pass over the same pixel grid (a float64 add of two 320x240 arrays, times 10);
 * label and measure: Label + RegionArea/RegionCentroid/RegionOrientation of every region against
   scikit-image's label + regionprops (area, centroid, orientation) on the same image;
-* a 1,000-tick run with a held object and an obstacle (collision checks every tick) against the
-  same run with an empty table.
+* a 1,000-tick run with a held object and an obstacle (collision checks every tick, the table
+  solid) against the same run with nothing to hit (an empty table that is not solid: no checks).
 
     python benchmarks/vision/run.py
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -24,6 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from jointlang_kernel.robot import vision  # noqa: E402
 from jointlang_kernel.robot.camera import camera_for, gray  # noqa: E402
+from jointlang_kernel.robot.models import load_arm  # noqa: E402
 from jointlang_kernel.robot.robot import Robot  # noqa: E402
 from jointlang_kernel.robot.workspace import OBSTACLE_COLOR, color_rgb  # noqa: E402
 
@@ -113,7 +115,8 @@ def label_row() -> None:
 
 def carry_row() -> None:
     def run(loaded: bool) -> float:
-        robot = Robot("scara_gripper")
+        arm = load_arm("scara_gripper")
+        robot = Robot(arm if loaded else dataclasses.replace(arm, stands_on_table=False))
         if loaded:
             robot.place("box", 45.0, 0.0, (4.0, 4.0, 4.0), 0.0, color_rgb("red"), True)
             robot.place("box", -40.0, -10.0, (6.0, 6.0, 40.0), 0.0, OBSTACLE_COLOR, False)
@@ -134,7 +137,7 @@ def carry_row() -> None:
     loaded = min(run(True) for _ in range(5))
     empty = min(run(False) for _ in range(5))
     print(f"1,000-tick run holding an object:          {loaded * 1000:7.2f} ms  "
-          f"= {loaded / empty:6.2f} x the same run with an empty table ({empty * 1000:.2f} ms)")
+          f"= {loaded / empty:6.2f} x the same run with nothing to hit ({empty * 1000:.2f} ms)")
 
 
 def main() -> int:
