@@ -203,11 +203,11 @@ class Robot:
         """Refuse pose ``q`` (the arm stays) when a link or the held object would touch there something it
         does not touch at the current pose; ``refused`` begins the message."""
         ws = self.workspace
-        if not can_collide(self.arm, ws):
-            return
-        frames = self.arm.frames(self.q)[None]
-        now = touching(self.arm, frames, ws, reach(self.arm), ws.carried_pose(frames[:, -1]) if ws.held else None)
-        hit = self._hit_at(q, ignore=now)
+        hit = self._hit_at(q)
+        if hit is not None:   # only then ask what the arm touches already (the usual move touches nothing)
+            frames = self.arm.frames(self.q)[None]
+            now = touching(self.arm, frames, ws, reach(self.arm), ws.carried_pose(frames[:, -1]) if ws.held else None)
+            hit = self._hit_at(q, ignore=now) if now else hit
         if hit is not None:
             unit = self.arm.length_unit
             where = ", ".join(_fmt(round(c, 9) + 0.0) for c in hit.point)

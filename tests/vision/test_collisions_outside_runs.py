@@ -163,3 +163,15 @@ def test_a_prismatic_first_joint_moves_its_link_into_the_table_but_not_its_colum
     assert caught.value.message == ("joint 1 (lift) cannot be set to 0.5 cm: link 1 (lift) would hit the table "
                                     "at (0, 0, 0.5) cm")
     assert robot.q[0] == 1.0
+
+
+def test_pose_magic_refusing_a_collision_is_a_cell_error_and_the_arm_stays(kernel):
+    from kernel_harness import execute
+
+    assert execute(kernel, "%arm scara_gripper\nint ob = PlaceObstacle(0, 45, 6, 6, 40, 0);").reply["status"] == "ok"
+    result = execute(kernel, "%pose 90 0 0 0")
+    assert result.reply["status"] == "error"
+    assert "the arm cannot be moved to that pose: link 2 (elbow) would hit obstacle 1 (box)" in result.error_text
+    assert "Traceback" not in result.error_text
+    result = execute(kernel, 'printf("%g\\n", GetJointAngle(1));')
+    assert result.stdout == "0\n"
