@@ -152,8 +152,8 @@ class ArmView:
         self.show_pose(robot.q)
         if getattr(getattr(robot, "workspace", None), "held", 0):
             self._send_things()
-        if self.overlay_text and robot.in_range():
-            self.set_overlay("")
+        if self.overlay_text and robot.in_range() and getattr(robot, "trip", None) is None:
+            self.set_overlay("")   # back in range and (after a collision) clear of what it hit
 
     def trace_changed(self, robot) -> None:
         on = bool(getattr(robot, "trace", False))

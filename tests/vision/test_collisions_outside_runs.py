@@ -175,3 +175,18 @@ def test_pose_magic_refusing_a_collision_is_a_cell_error_and_the_arm_stays(kerne
     assert "Traceback" not in result.error_text
     result = execute(kernel, 'printf("%g\\n", GetJointAngle(1));')
     assert result.stdout == "0\n"
+
+
+def test_the_view_keeps_the_collision_message_until_the_arm_is_clear(session):
+    from jointlang_kernel.viewer import HeadlessView
+
+    view = HeadlessView(session.robot)
+    session.robot.observers.append(view)
+    session.execute("int ob = PlaceObstacle(0, 45, 6, 6, 40, 0);")
+    with pytest.raises(CollisionError):
+        session.execute("PushJointPoly(1, [45], 4); StartTimer();")
+    assert "link 2 (elbow) hit obstacle 1 (box)" in view.overlay_text
+    session.execute("SetJointAngle(4, 30);")     # the wrist turns: link 2 still touches the obstacle
+    assert "hit obstacle 1 (box)" in view.overlay_text
+    session.execute("SetJointAngle(1, 60);")     # clear
+    assert view.overlay_text == ""
