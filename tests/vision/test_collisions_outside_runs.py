@@ -12,7 +12,7 @@ import pytest
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.robot.collision import CollisionError
-from jointlang_kernel.robot.models import parse_arm
+from jointlang_kernel.robot.models import available_arms, parse_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.session import Session
 
@@ -190,3 +190,15 @@ def test_the_view_keeps_the_collision_message_until_the_arm_is_clear(session):
     assert "hit obstacle 1 (box)" in view.overlay_text
     session.execute("SetJointAngle(1, 60);")     # clear
     assert view.overlay_text == ""
+
+
+@pytest.mark.parametrize("name", available_arms())
+def test_every_shipped_arm_moves_freely_at_home_and_only_scara_gripper_stands_on_a_table(name):
+    robot = Robot(name)
+    assert robot.arm.stands_on_table == (name == "scara_gripper")
+    assert robot.collision_now() is None
+    robot.set_pose(robot.arm.home())
+    robot.push(1, [5.0], 1.0)
+    robot.start()
+    robot.finish()
+    assert robot.recording.end_reason == "done"
