@@ -202,3 +202,14 @@ def test_every_shipped_arm_moves_freely_at_home_and_only_scara_gripper_stands_on
     robot.start()
     robot.finish()
     assert robot.recording.end_reason == "done"
+
+
+def test_an_arm_saved_as_toml_keeps_its_table():
+    from jointlang_kernel.robot.models import arm_to_toml, load_arm
+
+    arm = load_arm("scara_gripper")
+    text = arm_to_toml(arm)
+    assert "table_z = 0" in text
+    again = parse_arm(text, "again.toml")
+    assert again.stands_on_table and again.table_z == 0.0
+    assert "table_z" not in arm_to_toml(load_arm("two_link_planar"))
