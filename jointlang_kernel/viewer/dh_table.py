@@ -242,9 +242,14 @@ class DHEditor:
         return [{key: str(widget.value) for key, widget in row.items()} for row in self.cells]
 
     def base(self) -> dict:
-        """The arm's fields that the table does not show (unit, dt, description, paper)."""
+        """The arm's fields that the table does not show (unit, dt, paper, table, gripper, link radii)."""
         arm = self.session.robot.arm
-        data = {"name": self.arm_name.value.strip() or self.proposal, "length_unit": arm.length_unit, "dt": arm.dt}
+        data = {"name": self.arm_name.value.strip() or self.proposal, "length_unit": arm.length_unit, "dt": arm.dt,
+                "grip_tolerance": arm.grip_tolerance}
+        if arm.stands_on_table:
+            data["table_z"] = arm.table_z
+        if arm.link_radii:
+            data["link_radii"] = list(arm.link_radii)
         if arm.paper is not None:
             p = arm.paper
             data["paper"] = {
@@ -275,6 +280,10 @@ class DHEditor:
         if check.data is None:
             self.mark(check.bad)
             return None
+        radii = check.data.get("link_radii")
+        if radii:       # a joint added or removed: its link gets the last link's radius, or loses its own
+            n = len(check.data["joints"])
+            check.data["link_radii"] = (radii + [radii[-1]] * n)[:n]
         try:
             arm = arm_from_dict(check.data, filename="%dh")
         except JointLangError as err:

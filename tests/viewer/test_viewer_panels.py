@@ -393,3 +393,19 @@ def test_arm_model_errors_point_at_their_cells():
     assert cells_of_error("joint 1: field 'range' has min > max (3 > 1)") == [(0, "min"), (0, "max")]
     assert cells_of_error("joint 3 ('pen'): field 'max_accel' must be positive, got 0") == [(2, "max_accel")]
     assert cells_of_error("paper: field 'u' must be perpendicular to 'normal'") == []
+
+
+def test_apply_keeps_the_table_the_gripper_and_the_link_radii_the_table_does_not_show(tmp_path):
+    session = session_for(Robot("scara_gripper"), tmp_path)
+    before = session.robot.arm
+    assert before.stands_on_table and before.link_radii
+    editor = dh_editor(session).editor
+    _cell(editor, 0, "max_accel").value = "150"
+    editor.apply_button.click()
+    after = session.robot.arm
+    assert after.joints[0].max_accel == 150.0
+    assert (after.stands_on_table, after.table_z, after.grip_tolerance, after.link_radii) == \
+        (True, before.table_z, before.grip_tolerance, before.link_radii)
+    editor.add_button.click()
+    grown = editor.edited_arm()
+    assert grown.n == before.n + 1 and grown.link_radii == before.link_radii + before.link_radii[-1:]
