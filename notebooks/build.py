@@ -15,9 +15,11 @@
   student version's structure: it runs top to bottom, failing only where the skeleton must.
   nbgrader ignores these tags (its checksums cover sources and grading metadata, not tags).
 
-The tour notebooks (``notebooks/*.ipynb``) are executed in place. Every run uses a fresh
-``jointlang`` kernel whose working directory is the notebook's own folder (as a student's would
-be), with ``JOINTLANG_SPEED=max`` so runs are not paced. Stored outputs are made deterministic: no
+The tour notebooks (``notebooks/*.ipynb``) are executed in place, each on its own kernel: the
+``jointlang`` kernel, or ``python3`` for the tour of the IPython extension, run as a Colab or VS Code
+user runs it. Every run uses a fresh kernel whose working directory is the notebook's own folder
+(as a student's would be), with ``JOINTLANG_SPEED=max`` so runs are not paced, and this checkout
+on the Python path. Stored outputs are made deterministic: no
 execution timings, no widget state, and a widget's model id (random in every kernel) is replaced
 by one derived from the notebook path and cell, together with the object addresses in the
 widget's text form. Files the solutions write (``.m`` scripts, saved arms) are ignored by git.
@@ -44,8 +46,8 @@ REPO = HERE.parent
 SOURCE = HERE / "source"
 ASSIGNMENTS = HERE / "assignments"
 SOLUTIONS = HERE / "solutions"
-KERNEL_NAME = "jointlang"
-KERNELSPEC = {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
+KERNELSPECS = {"jointlang": {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"},
+               "python3": {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}}
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 PLOTS_IMAGE = REPO / "docs" / "images" / "plots.png"
@@ -53,10 +55,8 @@ STUDENT_TAGS = ("nbval-ignore-output", "raises-exception")
 
 
 def tours() -> list[Path]:
-    """The tour notebooks on the jointlang kernel (07, on python3, is built by
-    tests/extension/notebook_07.py, as the extension's users run it)."""
-    return sorted(p for p in HERE.glob("*.ipynb")
-                  if nbformat.read(p, as_version=4).metadata.get("kernelspec", {}).get("name") == KERNEL_NAME)
+    """The tour notebooks: every notebook at the top of notebooks/."""
+    return sorted(HERE.glob("*.ipynb"))
 
 
 def assignment_names() -> list[str]:
@@ -106,24 +106,33 @@ def _clear(nb: nbformat.NotebookNode) -> None:
 
 
 def run(nb: nbformat.NotebookNode, workdir: Path, *, allow_errors: bool, timeout: int = 600) -> None:
-    """Execute a notebook in a fresh kernel started in ``workdir``. Without ``allow_errors`` only cells
-    tagged ``raises-exception`` may fail."""
+    """Execute a notebook in a fresh kernel of its own kind (jointlang unless it says python3)
+    started in ``workdir``. Without ``allow_errors`` only cells tagged ``raises-exception`` may fail."""
     os.environ["JOINTLANG_SPEED"] = "max"
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p)
     _clear(nb)
-    nb.metadata["kernelspec"] = dict(KERNELSPEC)
+    kernel = nb.metadata.get("kernelspec", {}).get("name", "jointlang")
+    nb.metadata["kernelspec"] = dict(KERNELSPECS[kernel])
     NotebookClient(
-        nb, kernel_name=KERNEL_NAME, timeout=timeout, allow_errors=allow_errors, record_timing=False,
+        nb, kernel_name=kernel, timeout=timeout, allow_errors=allow_errors, record_timing=False,
         store_widget_state=False, resources={"metadata": {"path": str(workdir)}},
     ).execute()
     nb.metadata.pop("widgets", None)
 
 
+def executed(source: Path, target: Path | None = None, *, allow_errors: bool = False) -> nbformat.NotebookNode:
+    """``source`` run with the kernel in ``target``'s folder (its own by default), its outputs made stable."""
+    target = source if target is None else target
+    nb = nbformat.read(source, as_version=4)
+    run(nb, target.parent, allow_errors=allow_errors)
+    _stable_widget_outputs(nb, Path(os.path.relpath(target, REPO)).as_posix())
+    return nb
+
+
 def execute(source: Path, target: Path) -> float:
     """Run ``source`` with the kernel in ``target``'s folder and store the result as ``target``."""
     start = time.monotonic()
-    nb = nbformat.read(source, as_version=4)
-    run(nb, target.parent, allow_errors=False)
-    _stable_widget_outputs(nb, Path(os.path.relpath(target, REPO)).as_posix())
+    nb = executed(source, target)
     nbformat.validate(nb)
     nbformat.write(nb, target)
     return time.monotonic() - start
@@ -195,7 +204,7 @@ def student_version(release: Path, target: Path) -> float:
             tags.append("raises-exception")
         cell.metadata["tags"] = tags
     _clear(shipped)
-    shipped.metadata["kernelspec"] = dict(KERNELSPEC)
+    shipped.metadata["kernelspec"] = dict(KERNELSPECS["jointlang"])
     shipped.metadata["language_info"] = ran.metadata["language_info"]
     nbformat.validate(shipped)
     nbformat.write(shipped, target)

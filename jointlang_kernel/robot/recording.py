@@ -27,6 +27,22 @@ class HeldBack(NamedTuple):
     actual_end: float      # where the joint ended
 
 
+class _Filled:
+    """A recording's column: the filled part of its growing buffer (``_<name>``), read-only in
+    spirit (a view, no copy)."""
+
+    def __init__(self, doc: str) -> None:
+        self.__doc__ = doc
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.buffer = "_" + name
+
+    def __get__(self, recording, owner=None):
+        if recording is None:
+            return self
+        return getattr(recording, self.buffer)[: recording._n]
+
+
 @dataclass
 class Recording:
     """The samples of one run, stored in growing arrays (views are returned, never copies)."""
@@ -137,49 +153,16 @@ class Recording:
     def n_joints(self) -> int:
         return len(self.joint_names)
 
-    @property
-    def t(self) -> np.ndarray:
-        return self._t[: self._n]
-
-    @property
-    def pos(self) -> np.ndarray:
-        return self._pos[: self._n]
-
-    @property
-    def vel(self) -> np.ndarray:
-        return self._vel[: self._n]
-
-    @property
-    def acc(self) -> np.ndarray:
-        return self._acc[: self._n]
-
-    @property
-    def hand(self) -> np.ndarray:
-        return self._hand[: self._n]
-
-    @property
-    def traced(self) -> np.ndarray:
-        return self._traced[: self._n]
-
-    @property
-    def cmd_vel(self) -> np.ndarray:
-        """The velocity the polynomials asked for at each sample (0 where none was active)."""
-        return self._cmd_vel[: self._n]
-
-    @property
-    def cmd_pos(self) -> np.ndarray:
-        """The position the polynomials lead to: the start pose plus their exact integral so far."""
-        return self._cmd_pos[: self._n]
-
-    @property
-    def held(self) -> np.ndarray:
-        """(N, J) bool: at this tick the joint needed more than its acceleration limit."""
-        return self._held[: self._n]
-
-    @property
-    def objects(self) -> np.ndarray:
-        """(N, M, 4): each thing's bottom centre x, y, z and yaw (degrees) at each sample, by id."""
-        return self._objects[: self._n]
+    t = _Filled("(N,) the time of each sample, in s.")
+    pos = _Filled("(N, J) each joint's position at each sample.")
+    vel = _Filled("(N, J) each joint's velocity at each sample.")
+    acc = _Filled("(N, J) each joint's acceleration at each sample.")
+    hand = _Filled("(N, 3) the hand (the origin of the last frame) at each sample.")
+    traced = _Filled("(N,) bool: the trace was on at this sample.")
+    cmd_vel = _Filled("(N, J) the velocity the polynomials asked for at each sample (0 where none was active).")
+    cmd_pos = _Filled("(N, J) the position the polynomials lead to: the start pose plus their exact integral so far.")
+    held = _Filled("(N, J) bool: at this tick the joint needed more than its acceleration limit.")
+    objects = _Filled("(N, M, 4): each thing's bottom centre x, y, z and yaw (degrees) at each sample, by id.")
 
     def held_back(self) -> list[HeldBack]:
         """Every joint the acceleration limit held back during the run, in joint order."""

@@ -258,16 +258,16 @@ class Robot:
             raise JointLangRuntimeError(
                 f"{hit.what} is touching {hit.target}, so the timer cannot start",
                 hint="move the arm clear first (SetJointAngle, %pose or the sliders)")
+        rec = Recording.for_arm(self.arm)       # made first: a run is never on without its recording
+        rec.object_kinds = [t.kind() for t in self.workspace.things]
+        rec.append([0.0], self.q[None, :], np.zeros((1, self.arm.n)), np.zeros((1, self.arm.n)),
+                   self.arm.hand(self.q)[None, :], [self.trace],    # nothing is commanded at t = 0
+                   objects=self.workspace.positions()[None])
         self.trip = None
         self.running = True
         self.k = 0
         self.v = np.zeros(self.arm.n)
         self.commanded_q = self.q.copy()
-        rec = Recording.for_arm(self.arm)
-        rec.object_kinds = [t.kind() for t in self.workspace.things]
-        rec.append([0.0], self.q[None, :], self.v[None, :], np.zeros((1, self.arm.n)),
-                   self.arm.hand(self.q)[None, :], [self.trace],    # nothing is commanded at t = 0
-                   objects=self.workspace.positions()[None])
         self.recording = rec
         self._notify("run_started")
 

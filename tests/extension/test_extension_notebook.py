@@ -1,9 +1,16 @@
 """notebooks/07_jointlang_in_python.ipynb run on the python3 kernel with nbclient, as a new user
 would run it (``pytest --nbval`` compares its stored outputs separately)."""
 
+import importlib.util
 import re
+from pathlib import Path
 
-from notebook_07 import NOTEBOOK, execute
+REPO = Path(__file__).resolve().parents[2]
+NOTEBOOK = REPO / "notebooks" / "07_jointlang_in_python.ipynb"
+# notebooks/build.py, the course's own tooling, under a name no installed package has
+_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
+build = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(build)
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -13,7 +20,7 @@ def _text(cell) -> str:
 
 
 def test_the_notebook_runs_on_the_python_kernel_and_fails_only_where_it_says():
-    nb = execute(allow_errors=True)
+    nb = build.executed(NOTEBOOK, allow_errors=True)
     assert nb.metadata["kernelspec"]["name"] == "python3"
     assert nb.metadata["language_info"]["name"] == "python"
     problems = []
