@@ -7,6 +7,8 @@ Exit status: 0 success, 1 an error in the program (compile or run time), 2 a usa
 from __future__ import annotations
 
 import argparse
+import contextlib
+import gc
 import sys
 from pathlib import Path
 
@@ -43,13 +45,14 @@ class _RobotRunner:
     images go beside the --plot file (``image_path``); without --plot one note says how to get them."""
 
     def __init__(self, args: argparse.Namespace) -> None:
-        from jointlang_kernel.session import Session
-
         self.args = args
         self.figures = 0
         self.images = 0
         self.write_failed = False
-        self.session = Session(args.arm, display=self._display)
+        with _collector_paused():
+            from jointlang_kernel.session import Session
+
+            self.session = Session(args.arm, display=self._display)
         if args.scene:
             self.session.robot.load_scene(args.scene)
 
@@ -107,6 +110,21 @@ class _RobotRunner:
             write_m(rec, self.args.export_m)
 
 
+@contextlib.contextmanager
+def _collector_paused():
+    """Import and build the session with Python's cycle collector off, then freeze what that made.
+
+    The imports (numpy, lark, the language, the arm) make some hundred thousand objects that live as
+    long as the process; the collector would walk them again and again while they are made, and at
+    every full collection the program's own run triggers.  Frozen, they are never scanned."""
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
+
+
 def _read(parser: argparse.ArgumentParser, name: str) -> str:
     try:
         return Path(name).read_text(encoding="utf-8")
@@ -123,9 +141,11 @@ def main(argv: list[str] | None = None) -> int:
     source = _read(parser, args.program)
     try:
         if args.command == "check":
-            from jointlang_kernel.session import Session
+            with _collector_paused():
+                from jointlang_kernel.session import Session
 
-            Session().interpreter.check(source, args.program)  # knows the robot built-ins
+                session = Session()
+            session.interpreter.check(source, args.program)  # knows the robot built-ins
         else:
             runner = _RobotRunner(args)
             runner.execute(source, args.program)
