@@ -187,7 +187,7 @@ class Builder(Transformer):
         tok = children[0]
         return str(tok), self._tok(tok)
 
-    binary_op = pow_op = _op
+    pow_op = _op
 
     neg, pos, not_ = _prefix(N.Unary, "-"), _prefix(N.Unary, "+"), _prefix(N.Unary, "!")
     preinc, predec = _prefix(N.IncDec, "++", True), _prefix(N.IncDec, "--", True)
@@ -200,7 +200,7 @@ class Builder(Transformer):
 
     def binop_chain(self, children):
         """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative."""
-        operands, ops = children[0::2], children[1::2]
+        operands, ops = children[0::2], [(str(tok), self._tok(tok)) for tok in children[1::2]]
         out, pending = [operands[0]], []
 
         def combine():
