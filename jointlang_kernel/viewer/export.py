@@ -1,12 +1,14 @@
 """``%export html FILE``: one self-contained HTML page that replays the last run offline.
 
 The page inlines meshcat's viewer bundle, the scene (the same packed commands
-the live view receives), the run as a meshcat animation of the frame transforms
-(trace dots appear as the hand passes them) and a small player with play/pause
-and a scrubber.  Nothing is fetched when it is opened: no kernel, no server, no
+the live view receives: the arm and, once something is on the table, the table,
+objects, obstacles and the camera's field of view), the run as a meshcat
+animation of the frame transforms and of every object that moved (the held one
+travels with the hand; trace dots appear as the hand passes them) and a small
+player with play/pause and a scrubber.  Nothing is fetched when it is opened: no kernel, no server, no
 CDN -- an instructor can publish it as a lecture demo.  The file depends only
-on the arm and the recording (uuids are derived from object paths), so
-exporting the same run twice writes the same bytes.
+on the arm, the recording and the things on the table (uuids are derived from
+object paths), so exporting the same run twice writes the same bytes.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_qua
 
 from ..errors import JointLangError
 from ..resources import widgets_dir
-from .scene import ArmScene, SceneOptions, frame_path
+from .scene import ArmScene, SceneOptions, WorkspaceScene, frame_path, path_of, thing_transform
 from .trace import TraceLayer, dot_mask
 from .widget import bundle_licenses, meshcat_bundle
 from .window import MeshcatWindow
@@ -54,20 +56,104 @@ def _samples(recording) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, MAX_KEYFRAMES).round().astype(int))
 
 
-def scene_commands(arm, recording, *, axes: bool = False) -> tuple[list[bytes], bytes | None, float, float]:
-    """(packed scene commands, packed animation or None, duration, dt) for the page."""
+def recorded_things(workspace, recording) -> list:
+    """The things of ``workspace`` that ``recording`` followed (by id, while their kinds agree).
+
+    The recording keeps positions, not shapes: a thing is drawn from the table as it is now, so
+    after the table was cleared or refilled (its kinds no longer those recorded) only the
+    agreeing first ones are.  Without a run: everything on the table."""
+    things = list(getattr(workspace, "things", None) or [])
+    if recording is None or len(recording) == 0:
+        return things
+    kinds = list(getattr(recording, "object_kinds", []))
+    agreeing = []
+    for thing, kind in zip(things, kinds):
+        if thing.kind() != kind:
+            break
+        agreeing.append(thing)
+    return agreeing[: recording.objects.shape[1]]
+
+
+def _workspace_commands(arm_scene, workspace, things, positions) -> list:
+    """The table, ``things`` at ``positions`` (rows by id; NaN: not placed yet) and the camera."""
+    from jointlang_kernel.robot.camera import camera_for
+
+    shown = _Things(things)
+    scene = WorkspaceScene(arm_scene, shown, camera_for(workspace.camera, arm_scene.arm))
+    commands = scene.commands()
+    commands += scene.pose_commands(positions)
+    return commands
+
+
+class _Things:
+    """The part of a workspace :class:`WorkspaceScene` draws: its things."""
+
+    def __init__(self, things) -> None:
+        self.things = things
+
+
+def _thing_clips(things, recording, keys, fps: float, t0: float) -> dict[str, AnimationClip]:
+    """A clip per thing that moves (or is placed) during the run: its position and turn per
+    keyframe, and, for one placed during the run, hidden until then."""
+    clips: dict[str, AnimationClip] = {}
+    objects = recording.objects
+    end = (float(recording.t[-1]) - t0) * fps
+    for index, thing in enumerate(things):
+        rows = objects[keys, index]
+        placed = np.isfinite(rows).all(axis=1)
+        if not placed.any():
+            continue
+        shown = rows[placed]
+        if placed.all() and np.ptp(shown, axis=0).max() == 0.0:
+            continue  # it stands still: its transform in the scene is enough
+        clip = AnimationClip(fps=fps)
+        position = AnimationTrack("position", "vector3")
+        quaternion = AnimationTrack("quaternion", "quaternion")
+        for k, row in zip(keys[placed], shown):
+            frame = (float(recording.t[k]) - t0) * fps
+            m = thing_transform(row[:3], float(row[3]), thing.height)
+            position.frames.append(frame)
+            position.values.append([float(x) for x in js_position(m)])
+            quaternion.frames.append(frame)
+            quaternion.values.append([float(x) for x in js_quaternion(m)])
+        clip.tracks = {"position": position, "quaternion": quaternion}
+        if not placed[0]:
+            appear = (float(recording.t[keys[placed][0]]) - t0) * fps
+            visible = AnimationTrack("visible", "boolean")
+            visible.frames, visible.values = [0.0, appear, max(end, appear)], [False, True, True]
+            clip.tracks["visible"] = visible
+        clips[path_of("workspace", f"thing{thing.id}")] = clip
+    return clips
+
+
+def scene_commands(arm, recording, *, axes: bool = False,
+                   workspace=None) -> tuple[list[bytes], bytes | None, float, float]:
+    """(packed scene commands, packed animation or None, duration, dt) for the page; with a
+    ``workspace`` that has things, they are drawn and animated too."""
     scene = ArmScene(arm, SceneOptions(axes=axes))
     window = MeshcatWindow()
     packed: list[bytes] = []
     window.sink = packed.extend
     for command in scene.commands():
         window.send(command)
+    things = recorded_things(workspace, recording)
     if recording is None or len(recording) == 0:
         for command in scene.pose_commands(arm.home()):
             window.send(command)
+        if things:
+            for command in _workspace_commands(scene, workspace, things, workspace.positions()):
+                window.send(command)
         return packed, None, 0.0, arm.dt
     for command in scene.pose_commands(recording.pos[0]):
         window.send(command)
+    if things:
+        first = np.full((len(things), 4), np.nan)
+        for index in range(len(things)):
+            placed = np.flatnonzero(np.isfinite(recording.objects[:, index]).all(axis=1))
+            if len(placed):
+                first[index] = recording.objects[placed[0], index]
+        for command in _workspace_commands(scene, workspace, things, first):
+            window.send(command)
 
     dt = float(recording.dt)
     fps = 1.0 / dt
@@ -87,6 +173,8 @@ def scene_commands(arm, recording, *, axes: bool = False) -> tuple[list[bytes], 
             quaternion.values.append([float(x) for x in js_quaternion(m)])
         clip.tracks = {"position": position, "quaternion": quaternion}
         clips[frame_path(i)] = clip
+    if things:
+        clips.update(_thing_clips(things, recording, keys, fps, t0))
 
     end = (float(recording.t[-1]) - t0) * fps
     trace = TraceLayer(scene)
@@ -130,9 +218,9 @@ def _json_for_script(data) -> str:
     return json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
 
 
-def replay_payload(arm, recording, *, axes: bool = False) -> dict:
+def replay_payload(arm, recording, *, axes: bool = False, workspace=None) -> dict:
     """What a player needs to replay a run: the packed scene and its animation (base64), times."""
-    commands, animation, duration, dt = scene_commands(arm, recording, axes=axes)
+    commands, animation, duration, dt = scene_commands(arm, recording, axes=axes, workspace=workspace)
     return {
         "arm": arm.name,
         "dt": dt,
@@ -177,10 +265,11 @@ def run_caption(arm, recording) -> str:
     return f"{arm.name}: no run recorded yet (the arm at home)"
 
 
-def page(arm, recording, *, axes: bool = False) -> str:
+def page(arm, recording, *, axes: bool = False, workspace=None) -> str:
     """The HTML text of the replay page."""
     title = f"JointLang replay: {arm.name}"
-    player = player_markup(replay_payload(arm, recording, axes=axes), run_caption(arm, recording))
+    player = player_markup(replay_payload(arm, recording, axes=axes, workspace=workspace),
+                           run_caption(arm, recording))
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -221,7 +310,7 @@ def export_html(session, path) -> Path:
             f"the last run was recorded with the arm '{recording.arm_name}', not '{robot.arm.name}'",
             hint="run the program again on this arm, then export",
         )
-    text = page(robot.arm, recording, axes=False)
+    text = page(robot.arm, recording, axes=False, workspace=getattr(robot, "workspace", None))
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(text, encoding="utf-8")

@@ -118,7 +118,9 @@ def stored_view_bundle(robot) -> dict:
     Every live view of a robot stores the same bundle at the end of a run, so the last one is kept."""
     global _last_bundle
     recording = getattr(robot, "recording", None)
-    key = (id(robot), id(robot.arm), tuple(robot.q), id(recording), len(recording) if recording is not None else -1)
+    workspace = getattr(robot, "workspace", None)
+    key = (id(robot), id(robot.arm), tuple(robot.q), id(recording), len(recording) if recording is not None else -1,
+           id(workspace), getattr(workspace, "version", 0))
     if _last_bundle is None or _last_bundle[0] != key:
         _last_bundle = (key, _bundle_of(robot))
     return dict(_last_bundle[1])
@@ -134,7 +136,7 @@ def _bundle_of(robot) -> dict:
     ):
         recording = None  # recorded on another arm: the picture shows the arm now
     text = caption(arm, q, recording)
-    data = replay_payload(arm, recording)
+    data = replay_payload(arm, recording, workspace=getattr(robot, "workspace", None))
     data["caption"] = text
     png = base64.b64encode(picture_png(arm, q, recording)).decode("ascii")
     return {

@@ -291,3 +291,80 @@ def test_lecture_exporter_is_registered_under_its_nbconvert_name():
     target = project["project"]["entry-points"]["nbconvert.exporters"]["jointlang_html"]
     module, name = target.split(":")
     assert (module, name) == (ReplayHTMLExporter.__module__, ReplayHTMLExporter.__name__)
+
+
+# -- the table: objects, obstacles, the camera and the held object's motion ------------------------
+
+PICK = ('int box = PlaceBox(45, 0, 4, 4, 4, 0, "red"); int wall = PlaceObstacle(0, -30, 10, 5, 8, 0);'
+        "SetJointAngle(3, 21); Grip(1);"                       # the hand on the box's top: gripped
+        "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")  # up 10, turn 45
+
+
+def _picked(tmp_path):
+    from jointlang_kernel.session import Session
+
+    session = Session("scara_gripper", workdir=tmp_path, warn=lambda text: None)
+    session.execute(PICK)
+    return session
+
+
+def test_the_page_draws_the_table_objects_obstacles_and_camera_and_carries_the_held_box(tmp_path):
+    from jointlang_kernel.viewer.scene import path_of
+
+    session = _picked(tmp_path)
+    data = _data(export_html(session, "pick.html").read_text(encoding="utf-8"))
+    commands = [decode(base64.b64decode(c)) for c in data["commands"]]
+    objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
+    for part in ("table", "camera", "thing1/solid", "thing2/solid"):
+        assert path_of("workspace", *part.split("/")) in objects, part
+    box = objects[path_of("workspace", "thing1", "solid")]
+    assert box["materials"][0]["color"] == (220 << 16) | (40 << 8) | 40
+    wall = objects[path_of("workspace", "thing2", "solid")]["geometries"][0]
+    assert (wall["width"], wall["height"], wall["depth"]) == (10, 5, 8)
+
+    animation = umsgpack.unpackb(base64.b64decode(data["animation"]))
+    clips = {a["path"]: a["clip"] for a in animation["animations"]}
+    assert path_of("workspace", "thing2") not in clips  # the obstacle stands still
+    tracks = {t["name"]: t["keys"] for t in clips[path_of("workspace", "thing1")]["tracks"]}
+    rec = session.robot.recording
+    assert len(tracks[".position"]) == len(rec)
+    # the box's centre: on the table at the start, 10 up and a quarter-circle's half on at the end
+    assert tracks[".position"][0]["value"] == pytest.approx([45.0, 0.0, 2.0])
+    x, y, z = session.robot.workspace.things[0].position
+    assert tracks[".position"][-1]["value"] == pytest.approx([x, y, z + 2.0])
+    assert (x, y, z) == pytest.approx((45 * np.cos(np.radians(45)), 45 * np.sin(np.radians(45)), 10.0), abs=0.3)
+    assert tracks[".position"][-1]["time"] == pytest.approx((rec.t[-1] - rec.t[0]) * 10)
+    # it turns with the hand: a rotation of the thing's yaw about z
+    yaw = np.radians(session.robot.workspace.things[0].yaw)
+    assert tracks[".quaternion"][-1]["value"] == pytest.approx([0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)])
+
+
+def test_an_object_placed_during_the_run_appears_in_the_page_when_it_was_placed(tmp_path):
+    from jointlang_kernel.session import Session
+    from jointlang_kernel.viewer.scene import path_of
+
+    session = Session("scara_gripper", workdir=tmp_path, warn=lambda text: None)
+    session.execute('PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer(); Wait(1);'
+                    'int late = PlaceCylinder(-20, 20, 3, 5, "green");')
+    data = _data(export_html(session, "late.html").read_text(encoding="utf-8"))
+    animation = umsgpack.unpackb(base64.b64decode(data["animation"]))
+    clip = {a["path"]: a["clip"] for a in animation["animations"]}[path_of("workspace", "thing1")]
+    visible = next(t["keys"] for t in clip["tracks"] if t["name"] == ".visible")
+    assert [k["value"] for k in visible] == [False, True, True]
+    assert visible[1]["time"] == pytest.approx(10.0, abs=1.0)  # placed after 1 s, at 10 samples a second
+
+
+def test_a_table_refilled_after_the_run_is_not_drawn_into_it(tmp_path):
+    from jointlang_kernel.viewer.scene import path_of
+
+    session = _picked(tmp_path)
+    session.robot.workspace.clear()
+    session.execute('int other = PlaceCylinder(-20, 20, 3, 5, "green");')
+    data = _data(export_html(session, "refilled.html").read_text(encoding="utf-8"))
+    paths = {decode(base64.b64decode(c)).get("path") for c in data["commands"]}
+    assert path_of("workspace", "thing1", "solid") not in paths
+
+
+def test_exporting_a_pick_twice_writes_the_same_bytes(tmp_path):
+    session = _picked(tmp_path)
+    assert export_html(session, "a.html").read_bytes() == export_html(session, "b.html").read_bytes()
