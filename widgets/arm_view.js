@@ -15,6 +15,10 @@
 // Only a view of a model restored from the kernel (a reloaded page, a second
 // tab), whose model never saw the scene, asks with {type: "ready"}; the kernel
 // replays the scene when it is next idle.
+//
+// Beside the canvas, the camera pane shows `camera_png` (the picture `%camera`
+// took, PNG bytes in one binary buffer) with `camera_caption`; its refresh
+// button asks the kernel for a fresh picture with {type: "camera"}.
 
 const BUNDLE_PROMISE = "__jointlangMeshcatBundle";
 const STORES = "__jointlangViewStores";
@@ -110,8 +114,64 @@ function applyBuffers(viewer, buffers) {
   }
 }
 
+// The camera pane beside the canvas: the picture, its caption and a refresh button.
+function cameraPane(model) {
+  const aside = document.createElement("figure");
+  aside.className = "jointlang-camera-pane";
+  const head = document.createElement("div");
+  head.className = "jointlang-camera-head";
+  const title = document.createElement("span");
+  title.textContent = "camera";
+  const refresh = document.createElement("button");
+  refresh.type = "button";
+  refresh.className = "jointlang-camera-refresh";
+  refresh.textContent = "\u21bb";
+  refresh.title = "take a fresh camera picture (when the kernel is idle)";
+  head.append(title, refresh);
+  const img = document.createElement("img");
+  img.className = "jointlang-camera-picture";
+  img.alt = "camera picture";
+  const caption = document.createElement("figcaption");
+  aside.append(head, img, caption);
+
+  let url = null;
+  const onPicture = () => {
+    const data = model.get("camera_png");
+    if (url) URL.revokeObjectURL(url);
+    url = null;
+    if (data && data.byteLength) {
+      const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+      url = URL.createObjectURL(new Blob([bytes], { type: "image/png" }));
+      img.src = url;
+      aside.classList.add("jointlang-camera-shown");
+    } else {
+      img.removeAttribute("src");
+      aside.classList.remove("jointlang-camera-shown");
+    }
+  };
+  const onCaption = () => {
+    caption.textContent = model.get("camera_caption") || "";
+    img.alt = caption.textContent || "camera picture";
+  };
+  const onRefresh = () => model.send({ type: "camera" });
+  onPicture();
+  onCaption();
+  model.on("change:camera_png", onPicture);
+  model.on("change:camera_caption", onCaption);
+  refresh.addEventListener("click", onRefresh);
+  const destroy = () => {
+    model.off("change:camera_png", onPicture);
+    model.off("change:camera_caption", onCaption);
+    refresh.removeEventListener("click", onRefresh);
+    if (url) URL.revokeObjectURL(url);
+  };
+  return { aside, destroy };
+}
+
 function render({ model, el }) {
   el.classList.add("jointlang-arm-view");
+  const row = document.createElement("div");
+  row.className = "jointlang-arm-view-row";
   const box = document.createElement("div");
   box.className = "jointlang-arm-view-box";
   const pane = document.createElement("div");
@@ -122,7 +182,9 @@ function render({ model, el }) {
   status.className = "jointlang-arm-view-status";
   status.textContent = "loading the 3D view\u2026";
   box.append(pane, overlay, status);
-  el.appendChild(box);
+  const camera = cameraPane(model);
+  row.append(box, camera.aside);
+  el.appendChild(row);
 
   let viewer = null;
   let resizeObserver = null;
@@ -192,6 +254,7 @@ function render({ model, el }) {
     clearTimeout(slow);
     model.off("change:height", onHeight);
     model.off("change:overlay", onOverlay);
+    camera.destroy();
     if (store) store.viewers.delete(drawn);
     if (resizeObserver) resizeObserver.disconnect();
     if (viewer) {

@@ -290,17 +290,14 @@ def _scene(host: MagicHost, args: str) -> None:
     host.write(f"scene '{words[0]}' loaded: {movable} object(s), {len(things) - movable} obstacle(s)\n")
 
 
-@magic("%camera", "Show what the camera sees now (the picture GetCameraImage() takes, in colour).")
+@magic("%camera", "Show what the camera sees now (the picture GetCameraImage() takes, in colour) beside the "
+                  "live 3D view, or under the cell when there is none.")
 def _camera(host: MagicHost, args: str) -> None:
     if args.strip():
         raise _usage_error("camera", "%camera takes no arguments")
-    from jointlang_kernel.robot.camera import camera_for
-    from jointlang_kernel.robot.vision import rgb_figure
+    from jointlang_kernel import viewer
 
-    robot = host.jl_session.robot
-    camera = camera_for(robot.workspace.camera, robot.arm)
-    picture = camera.render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
-    host.display(rgb_figure(picture, f"camera at t = {robot.time:g} s"))
+    host.display(viewer.show_camera(host.jl_session))
 
 
 @magic("%help [name]", "Show the signature and doc of a built-in, magic or function, or list what there is.")

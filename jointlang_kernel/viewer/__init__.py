@@ -3,8 +3,8 @@
 * :class:`HeadlessView` -- a robot observer that records the meshcat commands it
   would send (tests, and any place without a browser);
 * :class:`ArmViewWidget` -- the anywidget carrying those commands to the browser;
-* :func:`view_panel` (``%view``), :func:`dh_editor` (``%dh``) and
-  :func:`export_html` (``%export html``).
+* :func:`view_panel` (``%view``), :func:`dh_editor` (``%dh``),
+  :func:`show_camera` (``%camera``) and :func:`export_html` (``%export html``).
 """
 
 from __future__ import annotations
@@ -44,6 +44,13 @@ def dh_editor(session):
     return box
 
 
+def show_camera(session):
+    """``%camera``: the camera's picture beside every live view; returns the output for under the cell."""
+    from .camera_view import show_camera as show
+
+    return show(session)
+
+
 def export_html(session, path):
     """Write the self-contained replay page of the last run; returns the path written."""
     from .export import export_html as write
@@ -51,4 +58,5 @@ def export_html(session, path):
     return write(session, path)
 
 
-__all__ = ["ArmView", "ArmViewWidget", "HeadlessView", "WidgetView", "dh_editor", "export_html", "view_panel"]
+__all__ = ["ArmView", "ArmViewWidget", "HeadlessView", "WidgetView", "dh_editor", "export_html", "show_camera",
+           "view_panel"]

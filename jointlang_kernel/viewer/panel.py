@@ -5,7 +5,8 @@ the arm frame by frame, moving the arm when dragged), Home and Reset, trace
 on/off and "keep earlier traces" (else each run draws a fresh trace), frame
 axes, the %speed factor, a readout of the joint values and the hand position,
 and -- after a run -- a replay slider with a play button and a clock to scrub
-through the recorded motion.
+through the recorded motion.  ``%camera`` puts the camera's picture in a pane
+beside the canvas (see :mod:`.camera_view`).
 Everything a student can do wrong here ends as a one-line message in the
 panel, never as a traceback.
 """
@@ -131,6 +132,7 @@ class ViewPanel:
         self._build_sliders()
         self._update_readout(self.robot.q)
         self._update_replay()
+        self.widget.camera_requested = self._guard(self._refresh_camera)
         self.robot.observers.extend((self.view, self))
 
     # -- building ---------------------------------------------------------------------
@@ -311,8 +313,23 @@ class ViewPanel:
             self._readout_time = t
             self._update_readout(q, t)
 
+    # -- the camera pane ----------------------------------------------------------------
+    def show_camera(self, picture) -> None:
+        """Show a :class:`.camera_view.CameraPicture` in the pane beside the canvas."""
+        with self.widget.hold_sync():
+            self.widget.camera_png = picture.png()
+            self.widget.camera_caption = picture.caption
+
+    def _refresh_camera(self) -> None:
+        from .camera_view import take_picture
+
+        self.show_camera(take_picture(self.robot))
+
     # -- robot observer ---------------------------------------------------------------
     def arm_changed(self, robot) -> None:
+        with self.widget.hold_sync():  # a picture of the old arm would mislead
+            self.widget.camera_png = b""
+            self.widget.camera_caption = ""
         self._build_sliders()
         self._update_readout(robot.q)
         self._update_replay()
@@ -353,6 +370,11 @@ class ViewPanel:
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
                        self.trace_box, self.keep_box, self.axes_box, self.speed):
             widget.disabled = True
+
+
+def live_panels(robot) -> list[ViewPanel]:
+    """The robot's panels that still follow it (the newest last)."""
+    return list(_panels.get(robot, []))
 
 
 def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:

@@ -11,6 +11,9 @@ a cell that is still running, a second output of the same model -- is drawn
 without asking the kernel.  A view of a model the page restored from the kernel
 (a reloaded page, a second tab) has no such history and reports ``ready``; the
 kernel then replays its window's state when it is next idle.
+
+Messages from the browser: ``{"type": "ready"}`` (a view with no history of the
+scene) and ``{"type": "camera"}`` (the camera pane's refresh button).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import gzip
 import uuid
 from functools import lru_cache
 from pathlib import Path
+from typing import Callable
 
 import anywidget
 import traitlets
@@ -68,12 +72,18 @@ class ArmViewWidget(anywidget.AnyWidget):
     _esm = widgets_dir() / "arm_view.js"
     _css = widgets_dir() / "arm_view.css"
 
-    height = traitlets.Int(420).tag(sync=True)
-    overlay = traitlets.Unicode("").tag(sync=True)
-    # meshcat's viewer bundle, gzip-compressed: every view can start without the kernel's help.
-    _bundle_gz = traitlets.Bytes(b"").tag(sync=True)
-    # Names the model's scene store on the page (the module's code is shared by every model).
-    _key = traitlets.Unicode("").tag(sync=True)
+    height = traitlets.Int(420, help="Height of the 3D canvas in pixels.").tag(sync=True)
+    overlay = traitlets.Unicode("", help="Message shown over the arm (a limit trip); '' hides it.").tag(sync=True)
+    camera_png = traitlets.Bytes(
+        b"", help="The camera picture shown beside the canvas, PNG bytes (one binary buffer); empty: no pane.",
+    ).tag(sync=True)
+    camera_caption = traitlets.Unicode("", help="The line under the camera picture (when it was taken).").tag(sync=True)
+    _bundle_gz = traitlets.Bytes(
+        b"", help="meshcat's viewer bundle, gzip-compressed: every view can start without the kernel's help.",
+    ).tag(sync=True)
+    _key = traitlets.Unicode(
+        "", help="Names the model's scene store on the page (the module's code is shared by every model).",
+    ).tag(sync=True)
 
     def __init__(self, window: MeshcatWindow | None = None, **kwargs) -> None:
         kwargs.setdefault("_bundle_gz", meshcat_bundle_gzip())
@@ -82,6 +92,8 @@ class ArmViewWidget(anywidget.AnyWidget):
         self.window = window if window is not None else MeshcatWindow()
         self.window.keyed_sink = self._send_commands
         self.views_ready = 0
+        # called when a view's refresh button asks for a fresh camera picture
+        self.camera_requested: Callable[[], None] | None = None
         self.on_msg(self._on_front_end_message)
 
     def _send_commands(self, packed: list[bytes], keys: list) -> None:
@@ -98,3 +110,5 @@ class ArmViewWidget(anywidget.AnyWidget):
         if kind == "ready":
             self.views_ready += 1
             self.replay()
+        elif kind == "camera" and self.camera_requested is not None:
+            self.camera_requested()

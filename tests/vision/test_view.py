@@ -58,3 +58,92 @@ def test_an_empty_table_adds_nothing_to_the_view(viewed):
     assert not [c for c in view.replayed() if "workspace" in c.get("path", "")]
     s.execute('int b = PlaceBox(45, 0, 4, 4, 4, 0, "red");')
     assert [c for c in view.replayed() if "workspace" in c.get("path", "")]
+
+
+# -- %camera: the picture beside the live view, and under the cell ---------------------------------
+
+def _png_pixels(png: bytes) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def _rendered(robot) -> np.ndarray:
+    from jointlang_kernel.robot.camera import camera_for
+
+    return camera_for(robot.workspace.camera, robot.arm).render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+
+
+def _camera_outputs(result) -> list[dict]:
+    return [m["content"]["data"] for m in result.of_type("display_data")
+            if "jointlang-stored-camera" in m["content"]["data"].get("text/html", "")]
+
+
+def test_camera_without_a_view_shows_the_picture_under_the_cell(kernel):
+    from kernel_harness import execute
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");').reply["status"] == "ok"
+    result = execute(kernel, "%camera")
+    assert result.reply["status"] == "ok", result.error_text
+    (data,) = _camera_outputs(result)
+    assert set(data) == {"image/png", "text/html", "text/plain"}
+    assert data["text/plain"] == "camera at t = 0 s (320 \u00d7 240 px)"
+    assert f'<img src="data:image/png;base64,{data["image/png"]}"' in data["text/html"]
+    assert "jointlang-camera-beside-view" not in data["text/html"]  # nothing to hide it: it is the picture
+
+
+def test_camera_fills_the_pane_beside_every_live_view_with_png_bytes(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    code = '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view'
+    assert execute(kernel, code).reply["status"] == "ok"
+    robot = kernel.jl_session.robot
+    (panel,) = live_panels(robot)
+    assert panel.widget.camera_png == b""                      # no pane until %camera
+    result = execute(kernel, "%camera")
+    assert result.reply["status"] == "ok", result.error_text
+    png = panel.widget.camera_png
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    np.testing.assert_array_equal(_png_pixels(png), _rendered(robot))   # one PNG pixel per camera pixel
+    assert panel.widget.camera_caption == "camera at t = 0 s (320 \u00d7 240 px)"
+    # the picture travels as a binary buffer of the widget's update, never as text
+    updates = [m["content"]["data"] for m in result.of_type("comm_msg")
+               if m["content"]["data"].get("method") == "update" and "camera_png" in str(m["content"]["data"])]
+    assert updates and all(["camera_png"] in u["buffer_paths"] for u in updates)
+    assert all("camera_png" not in u["state"] or u["state"]["camera_png"] is None for u in updates)
+    # the stored picture under the cell, which the live view's style hides while it shows the pane
+    (data,) = _camera_outputs(result)
+    assert "jointlang-camera-beside-view" in data["text/html"] and data["image/png"]
+
+
+def test_a_fresh_picture_when_the_pane_asks_and_none_of_another_arm(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view\n%camera'
+                   ).reply["status"] == "ok"
+    robot = kernel.jl_session.robot
+    panel = live_panels(robot)[-1]
+    before = panel.widget.camera_png
+    assert execute(kernel, "SetJointAngle(1, 90);").reply["status"] == "ok"
+    assert panel.widget.camera_png == before                   # a picture is taken when asked for
+    panel.widget._on_front_end_message(panel.widget, {"type": "camera"}, [])   # the pane's refresh button
+    kernel.iopub_socket.take()                                 # (its update, sent outside a request)
+    assert panel.widget.camera_png != before and panel.status.value == ""
+    np.testing.assert_array_equal(_png_pixels(panel.widget.camera_png), _rendered(robot))
+    assert execute(kernel, "%arm scara").reply["status"] == "ok"
+    assert panel.widget.camera_png == b"" and panel.widget.camera_caption == ""
+
+
+def test_the_camera_picture_png_is_the_same_bytes_every_time():
+    from jointlang_kernel.viewer.camera_view import take_picture
+
+    s = Session("scara_gripper", warn=lambda text: None)
+    s.execute('int b = PlaceBox(30, 10, 6, 4, 4, 30, "red"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);')
+    first, second = take_picture(s.robot), take_picture(s.robot)
+    assert first.png() == second.png() and first.figure_png() == second.figure_png()

@@ -1,0 +1,93 @@
+"""``%camera``: the camera's current picture beside the live 3D view, and under the cell.
+
+Every live ``%view`` panel of the robot shows the picture in the camera pane
+next to its canvas (the widget's ``camera_png`` trait: PNG bytes, one binary
+buffer; its refresh button asks for a fresh picture).  Under the cell goes a
+stored picture -- the figure with u/v axes as ``image/png`` and as
+``text/html`` -- so a saved notebook, ``nbconvert`` and a page without a live
+view still show it.  While a live view shows the picture beside it, the view's
+style sheet hides that duplicate (only its caption stays); without a live view
+it is the picture itself.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+from dataclasses import dataclass
+
+import numpy as np
+
+STORED_CLASS = "jointlang-stored-camera"
+BESIDE_VIEW_CLASS = "jointlang-camera-beside-view"  # the live view's style hides these pictures
+
+
+@dataclass(frozen=True)
+class CameraPicture:
+    """What the camera sees at one moment: the pixels and the line that says when."""
+
+    rgb: np.ndarray      # (rows, cols, 3) uint8, row 1 at the top
+    caption: str
+
+    def png(self) -> bytes:
+        """The pixels themselves as PNG (one pixel per camera pixel; the same bytes every time)."""
+        from matplotlib.image import imsave
+
+        buffer = io.BytesIO()
+        imsave(buffer, self.rgb, format="png", metadata={"Software": None})
+        return buffer.getvalue()
+
+    def figure_png(self) -> bytes:
+        """The picture on u/v axes (as ImShow shows an image), PNG bytes."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        from jointlang_kernel.robot.vision import rgb_figure
+
+        figure = rgb_figure(self.rgb, self.caption)
+        FigureCanvasAgg(figure)
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format="png", bbox_inches="tight", metadata={"Software": None})
+        return buffer.getvalue()
+
+
+def take_picture(robot) -> CameraPicture:
+    """The camera's picture of the table, the things and the arm as they are now."""
+    from jointlang_kernel.robot.camera import camera_for
+
+    camera = camera_for(robot.workspace.camera, robot.arm)
+    rgb = camera.render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+    rows, cols = rgb.shape[:2]
+    return CameraPicture(rgb, f"camera at t = {robot.time:g} s ({cols} \u00d7 {rows} px)")
+
+
+class StoredCamera:
+    """The under-the-cell output of ``%camera`` (a mime bundle IPython displays)."""
+
+    def __init__(self, picture: CameraPicture, *, beside_view: bool) -> None:
+        self.picture = picture
+        self.beside_view = beside_view
+
+    def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
+        png = base64.b64encode(self.picture.figure_png()).decode("ascii")
+        label = html.escape(self.picture.caption, quote=True)
+        classes = STORED_CLASS + (f" {BESIDE_VIEW_CLASS}" if self.beside_view else "")
+        return {
+            "image/png": png,
+            "text/html": (f'<figure class="{classes}" style="margin: 4px 0">'
+                          f'<img src="data:image/png;base64,{png}" alt="{label}">'
+                          f'<figcaption style="font-size: 12px; opacity: 0.8">{label}</figcaption></figure>'),
+            "text/plain": self.picture.caption,
+        }
+
+
+def show_camera(session) -> StoredCamera:
+    """Take the picture, put it beside every live view of the session's robot, and return what
+    goes under the cell."""
+    from .panel import live_panels
+
+    picture = take_picture(session.robot)
+    panels = live_panels(session.robot)
+    for panel in panels:
+        panel.show_camera(picture)
+    return StoredCamera(picture, beside_view=bool(panels))
