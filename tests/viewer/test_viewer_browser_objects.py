@@ -4,7 +4,8 @@ One JupyterLab for all of it.  ``%scene`` puts a green box and an obstacle on th
 pixels appear on the canvas.  The arm grips the box and carries it during a paced run: screenshots
 taken while the run goes on show the box's pixels moving.  ``%camera`` puts the camera's picture in
 a pane beside the canvas (its stored copy under the cell is hidden while the pane shows it), and the
-pane's refresh button brings a fresh one.  Then the run's ``%export html`` page, opened offline from
+pane's refresh button brings a fresh one; saved and reopened without the kernel, the notebook shows
+the stored camera picture under its cell.  Then the run's ``%export html`` page, opened offline from
 ``file://``, draws the box and the obstacle and carries the box when scrubbed.  Screenshots are kept
 under ``artifacts/viewer/objects-*.png``.  In CI (CI=true) a missing Chromium fails the test.
 """
@@ -179,6 +180,22 @@ def test_objects_are_drawn_carried_and_seen_by_the_camera_beside_the_view(tmp_pa
         exported = lab.root / "pick.html"
         assert exported.is_file()
         assert not errors, f"page errors: {errors}"
+
+        # saved, the kernel shut down, reopened: the stored camera picture shows under its cell
+        page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+        page.wait_for_function("!window.jupyterapp.shell.currentWidget.context.model.dirty", timeout=60_000)
+        page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.shutdown()")
+        page.wait_for_function("!window.jupyterapp.shell.currentWidget.sessionContext.session", timeout=60_000)
+        page.reload()
+        _wait_for_kernel(page)
+        page.wait_for_function(
+            "() => { const img = document.querySelector('.jointlang-stored-camera img');"
+            " return !!img && img.complete && img.naturalWidth > 0 && img.checkVisibility(); }", timeout=60_000)
+        reopened = page.locator(".jointlang-stored-camera img").first
+        _save("objects-7-reopened-camera.png", reopened.screenshot())
+        assert reopened.bounding_box()["width"] >= 200
+        assert green_pixels(png_pixels(reopened.screenshot())).sum() > 100
+        assert page.inner_text(".jointlang-stored-camera figcaption") == "camera at t = 0 s (320 \u00d7 240 px)"
         page.context.set_offline(True)
         offline = page.context.new_page()
         offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
