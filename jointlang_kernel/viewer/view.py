@@ -89,8 +89,8 @@ class ArmView:
         elif cleared:
             self.window.send(Delete(path_of("workspace")))
 
-    def _send_things(self, rec=None, k: int | None = None) -> None:
-        """The things' transforms: at sample k of ``rec``, or where they are now."""
+    def _send_things(self, rec=None, k: int | None = None, *, only: int = 0) -> None:
+        """The things' transforms (``only``: that id's alone): at sample k of ``rec``, or where they are now."""
         scene = self._workspace_scene()
         if scene is None or not scene.workspace.things:
             return
@@ -98,9 +98,11 @@ class ArmView:
             positions = rec.objects[k]
         else:
             positions = scene.workspace.positions()
+        wanted = path_of("workspace", f"thing{only}") if only else None
         with self.window.batch():
             for command in scene.pose_commands(positions):
-                self.window.send(command)
+                if wanted is None or command.path == wanted:
+                    self.window.send(command)
 
     def set_axes(self, visible: bool) -> None:
         self.options = SceneOptions(axes=bool(visible))
@@ -150,8 +152,9 @@ class ArmView:
 
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)
-        if getattr(getattr(robot, "workspace", None), "held", 0):
-            self._send_things()
+        held = getattr(getattr(robot, "workspace", None), "held", 0)
+        if held:
+            self._send_things(only=held)
         if self.overlay_text and robot.in_range():
             self.set_overlay("")
 
@@ -187,8 +190,9 @@ class ArmView:
             with self.window.batch():
                 self._send_pending_clear()
                 self._send_pose(rec.pos[k])
-                if getattr(getattr(robot, "workspace", None), "held", 0):
-                    self._send_things(rec, k)
+                held = getattr(getattr(robot, "workspace", None), "held", 0)
+                if held:
+                    self._send_things(rec, k, only=held)
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
                     self._dots_time = t
                     self._send_dots(rec, k + 1)

@@ -6,6 +6,7 @@ import pytest
 from jointlang_kernel.session import Session
 from jointlang_kernel.viewer import HeadlessView
 from jointlang_kernel.viewer.scene import path_of
+from jointlang_kernel.viewer.window import decode
 
 
 def _transforms(view, path):
@@ -147,3 +148,16 @@ def test_the_camera_picture_png_is_the_same_bytes_every_time():
     s.execute('int b = PlaceBox(30, 10, 6, 4, 4, 30, "red"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);')
     first, second = take_picture(s.robot), take_picture(s.robot)
     assert first.png() == second.png() and first.figure_png() == second.figure_png()
+
+
+def test_a_frame_of_a_carrying_run_moves_the_held_object_alone(viewed):
+    s, view = viewed
+    s.execute('int b = PlaceBox(45, 0, 4, 4, 4, 0, "red"); int c = PlaceCylinder(-20, 20, 3, 5, "green");'
+              "int o = PlaceObstacle(0, -30, 10, 5, 8, 0); SetJointAngle(3, 21); Grip(1);")
+    sent = len(view.messages)
+    s.execute("PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
+    frames = view.messages[sent:-1]                          # the live frames, before the run's end
+    assert len(frames) >= 1                                  # (at full speed: one a simulated second)
+    for message in frames:
+        paths = [c["path"] for c in map(decode, message) if "workspace" in c["path"]]
+        assert paths == [path_of("workspace", "thing1")]     # one transform per frame: the box's
