@@ -7,7 +7,7 @@ show only the widgets' Python text.  So each ``%view`` writes two outputs:
 * the panel itself -- the widget view, with a one-line caption as its
   ``text/plain``;
 * a *stored view* -- a picture of the arm (links, joints, hand, trace, drawn
-  with matplotlib from the DH frames) as ``image/png`` and as ``text/html`` (the
+  with matplotlib from the DH frames, over the table's objects and obstacles) as ``image/png`` and as ``text/html`` (the
   same PNG in a ``<figure class="jointlang-stored-view">`` with its caption), a
   one-line caption as ``text/plain``, and the recorded run as
   :data:`REPLAY_MIME` (the packed scene and its meshcat animation) for the
@@ -69,10 +69,37 @@ def _dots(recording) -> np.ndarray:
     return np.asarray(recording.hand)[dot_mask(recording, 0, len(recording))]
 
 
-def picture_png(arm, q, recording) -> bytes:
-    """The arm at pose ``q`` with the run's trace, from above (x, y) and -- when the arm leaves its
-    base plane -- from the side (x, z): PNG bytes.  The same arm, pose and recording give the
-    same bytes (Agg, no timestamp in the file)."""
+def _footprint(thing) -> np.ndarray:
+    """The corners (x, y) of a thing's outline seen from above (a cylinder as a 32-gon)."""
+    x, y, _ = thing.position
+    if thing.shape == "cylinder":
+        angles = np.linspace(0.0, 2 * np.pi, 32, endpoint=False)
+        return np.column_stack([x + thing.size[0] * np.cos(angles), y + thing.size[0] * np.sin(angles)])
+    w, l, _ = thing.size
+    yaw = np.radians(thing.yaw)
+    c, s = np.cos(yaw), np.sin(yaw)
+    corners = np.array([[-w, -l], [w, -l], [w, l], [-w, l]]) / 2
+    return corners @ np.array([[c, s], [-s, c]]) + [x, y]
+
+
+def _draw_things(ax, things, axis_b: int) -> None:
+    """The table's things under the arm: their outlines from above, their extents from the side."""
+    from matplotlib.patches import Polygon
+
+    for thing in things:
+        color = "#%02x%02x%02x" % tuple(thing.color)
+        outline = _footprint(thing)
+        if axis_b == 2:
+            lo, hi = outline[:, 0].min(), outline[:, 0].max()
+            z0, z1 = thing.position[2], thing.position[2] + thing.height
+            outline = np.array([[lo, z0], [hi, z0], [hi, z1], [lo, z1]])
+        ax.add_patch(Polygon(outline, closed=True, facecolor=color, edgecolor="#333333", linewidth=0.6, zorder=1))
+
+
+def picture_png(arm, q, recording, things=()) -> bytes:
+    """The arm at pose ``q`` with the run's trace and the table's ``things``, from above (x, y) and
+    -- when the arm leaves its base plane -- from the side (x, z): PNG bytes.  The same arm, pose,
+    recording and things give the same bytes (Agg, no timestamp in the file)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -81,6 +108,8 @@ def picture_png(arm, q, recording) -> bytes:
     reach = float(sum(abs(j.a) + abs(j.d) for j in arm.joints))
     reach += sum(max(abs(j.range[0]), abs(j.range[1])) for j in arm.joints if not j.revolute)
     limit = 1.1 * (reach or 1.0)
+    if things:
+        limit = max(limit, 1.05 * max(float(np.abs(_footprint(t)).max()) for t in things))
     points = np.vstack([origins, dots]) if len(dots) else origins
     views = [(0, 1, "from above (x, y)")]
     if np.ptp(points[:, 2]) > 1e-3 * limit or any(abs(j.alpha) > 1e-9 for j in arm.joints):
@@ -96,6 +125,7 @@ def picture_png(arm, q, recording) -> bytes:
         ax.set_ylim(-limit, limit)
         ax.tick_params(labelsize=7)
         ax.grid(True, color="#dddddd", linewidth=0.6)
+        _draw_things(ax, things, axis_b)
         ax.plot(origins[:, axis_a], origins[:, axis_b], color=LINK_COLOR, linewidth=4, solid_capstyle="round",
                 zorder=2)
         ax.scatter(origins[:-1, axis_a], origins[:-1, axis_b], s=36, color=JOINT_COLOR, zorder=3)
@@ -138,7 +168,8 @@ def _bundle_of(robot) -> dict:
     text = caption(arm, q, recording)
     data = replay_payload(arm, recording, workspace=getattr(robot, "workspace", None))
     data["caption"] = text
-    png = base64.b64encode(picture_png(arm, q, recording)).decode("ascii")
+    things = tuple(getattr(getattr(robot, "workspace", None), "things", ()) or ())
+    png = base64.b64encode(picture_png(arm, q, recording, things)).decode("ascii")
     return {
         "text/html": stored_view_html(png, text),
         "image/png": png,

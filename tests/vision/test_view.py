@@ -161,3 +161,28 @@ def test_a_frame_of_a_carrying_run_moves_the_held_object_alone(viewed):
     for message in frames:
         paths = [c["path"] for c in map(decode, message) if "workspace" in c["path"]]
         assert paths == [path_of("workspace", "thing1")]     # one transform per frame: the box's
+
+
+def test_the_stored_view_of_a_saved_notebook_shows_the_things_and_replays_their_motion():
+    """What %view writes for saved notebooks and lecture pages: the picture has the objects drawn
+    where they are (the yellow box carried off the table), the replay data carries the box."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    from jointlang_kernel.viewer.publish import REPLAY_MIME, stored_view_bundle
+
+    s = Session("scara_gripper", warn=lambda text: None)
+    bare = np.asarray(Image.open(io.BytesIO(base64.b64decode(stored_view_bundle(s.robot)["image/png"]))).convert("RGB"))
+    s.execute('int b = PlaceBox(45, 0, 16, 16, 4, 30, "yellow"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);'
+              "SetJointAngle(3, 21); Grip(1);"
+              "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
+    bundle = stored_view_bundle(s.robot)
+    px = np.asarray(Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))).convert("RGB")).astype(int)
+    yellow = (px[..., 0] > 200) & (px[..., 1] > 170) & (px[..., 2] < 90)  # the box's (230, 200, 40)
+    gray = (np.abs(px - 90).max(axis=-1) < 6)                        # the obstacle's (90, 90, 90)
+    bare_yellow = (bare[..., 0] > 200) & (bare[..., 1] > 170) & (bare[..., 2] < 90)
+    assert yellow.sum() > 60 and gray.sum() > 30 and bare_yellow.sum() == 0
+    paths = {decode(base64.b64decode(c)).get("path") for c in bundle[REPLAY_MIME]["commands"]}
+    assert path_of("workspace", "thing1", "solid") in paths and path_of("workspace", "thing2", "solid") in paths
