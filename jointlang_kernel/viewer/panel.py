@@ -367,6 +367,7 @@ class ViewPanel:
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
+        self.widget.camera_requested = None  # its camera pane keeps the last picture it was given
         for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
                        self.trace_box, self.keep_box, self.axes_box, self.speed):
             widget.disabled = True

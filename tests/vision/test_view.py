@@ -186,3 +186,18 @@ def test_the_stored_view_of_a_saved_notebook_shows_the_things_and_replays_their_
     assert yellow.sum() > 60 and gray.sum() > 30 and bare_yellow.sum() == 0
     paths = {decode(base64.b64decode(c)).get("path") for c in bundle[REPLAY_MIME]["commands"]}
     assert path_of("workspace", "thing1", "solid") in paths and path_of("workspace", "thing2", "solid") in paths
+
+
+def test_a_view_a_newer_one_took_over_keeps_its_last_camera_picture(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view\n%camera'
+                   ).reply["status"] == "ok"
+    first = live_panels(kernel.jl_session.robot)[-1]
+    kept = first.widget.camera_png
+    assert execute(kernel, "%view\n%view\n%view\nSetJointAngle(1, 90);\n%camera").reply["status"] == "ok"
+    assert first not in live_panels(kernel.jl_session.robot) and first.widget.camera_requested is None
+    assert first.widget.camera_png == kept
+    assert all(p.widget.camera_png not in (b"", kept) for p in live_panels(kernel.jl_session.robot))
