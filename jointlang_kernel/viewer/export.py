@@ -74,14 +74,15 @@ def recorded_things(workspace, recording) -> list:
     return agreeing[: recording.objects.shape[1]]
 
 
-def _workspace_commands(arm_scene, workspace, things, positions) -> list:
-    """The table, ``things`` at ``positions`` (rows by id; NaN: not placed yet) and the camera."""
+def _workspace_commands(arm_scene, workspace, things, positions=None) -> list:
+    """The table, ``things`` (where they stand now, or at ``positions``: rows by id, NaN: not
+    placed yet) and the camera."""
     from jointlang_kernel.robot.camera import camera_for
 
-    shown = _Things(things)
-    scene = WorkspaceScene(arm_scene, shown, camera_for(workspace.camera, arm_scene.arm))
+    scene = WorkspaceScene(arm_scene, _Things(things), camera_for(workspace.camera, arm_scene.arm))
     commands = scene.commands()
-    commands += scene.pose_commands(positions)
+    if positions is not None:
+        commands += scene.pose_commands(positions)
     return commands
 
 
@@ -141,7 +142,7 @@ def scene_commands(arm, recording, *, axes: bool = False,
         for command in scene.pose_commands(arm.home()):
             window.send(command)
         if things:
-            for command in _workspace_commands(scene, workspace, things, workspace.positions()):
+            for command in _workspace_commands(scene, workspace, things):
                 window.send(command)
         return packed, None, 0.0, arm.dt
     for command in scene.pose_commands(recording.pos[0]):

@@ -368,3 +368,16 @@ def test_a_table_refilled_after_the_run_is_not_drawn_into_it(tmp_path):
 def test_exporting_a_pick_twice_writes_the_same_bytes(tmp_path):
     session = _picked(tmp_path)
     assert export_html(session, "a.html").read_bytes() == export_html(session, "b.html").read_bytes()
+
+
+def test_without_a_run_the_page_shows_the_table_as_it_is(tmp_path):
+    from jointlang_kernel.session import Session
+    from jointlang_kernel.viewer.scene import path_of
+
+    session = Session("scara_gripper", workdir=tmp_path, warn=lambda text: None)
+    session.execute('int box = PlaceBox(30, 10, 6, 4, 4, 30, "red");')
+    data = _data(export_html(session, "table.html").read_text(encoding="utf-8"))
+    commands = [decode(base64.b64decode(c)) for c in data["commands"]]
+    assert data["animation"] is None
+    (shown,) = [c for c in commands if c["type"] == "set_transform" and c["path"] == path_of("workspace", "thing1")]
+    np.testing.assert_allclose(np.asarray(shown["matrix"], dtype=float).reshape(4, 4).T[:3, 3], [30, 10, 2], atol=1e-5)
