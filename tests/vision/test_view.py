@@ -6,6 +6,7 @@ import pytest
 from jointlang_kernel.session import Session
 from jointlang_kernel.viewer import HeadlessView
 from jointlang_kernel.viewer.scene import path_of
+from jointlang_kernel.viewer.window import decode
 
 
 def _transforms(view, path):
@@ -58,3 +59,145 @@ def test_an_empty_table_adds_nothing_to_the_view(viewed):
     assert not [c for c in view.replayed() if "workspace" in c.get("path", "")]
     s.execute('int b = PlaceBox(45, 0, 4, 4, 4, 0, "red");')
     assert [c for c in view.replayed() if "workspace" in c.get("path", "")]
+
+
+# -- %camera: the picture beside the live view, and under the cell ---------------------------------
+
+def _png_pixels(png: bytes) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def _rendered(robot) -> np.ndarray:
+    from jointlang_kernel.robot.camera import camera_for
+
+    return camera_for(robot.workspace.camera, robot.arm).render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+
+
+def _camera_outputs(result) -> list[dict]:
+    return [m["content"]["data"] for m in result.of_type("display_data")
+            if "jointlang-stored-camera" in m["content"]["data"].get("text/html", "")]
+
+
+def test_camera_without_a_view_shows_the_picture_under_the_cell(kernel):
+    from kernel_harness import execute
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");').reply["status"] == "ok"
+    result = execute(kernel, "%camera")
+    assert result.reply["status"] == "ok", result.error_text
+    (data,) = _camera_outputs(result)
+    assert set(data) == {"image/png", "text/html", "text/plain"}
+    assert data["text/plain"] == "camera at t = 0 s (320 \u00d7 240 px)"
+    assert f'<img src="data:image/png;base64,{data["image/png"]}"' in data["text/html"]
+    assert "jointlang-camera-beside-view" not in data["text/html"]  # nothing to hide it: it is the picture
+
+
+def test_camera_fills_the_pane_beside_every_live_view_with_png_bytes(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    code = '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view'
+    assert execute(kernel, code).reply["status"] == "ok"
+    robot = kernel.jl_session.robot
+    (panel,) = live_panels(robot)
+    assert panel.widget.camera_png == b""                      # no pane until %camera
+    result = execute(kernel, "%camera")
+    assert result.reply["status"] == "ok", result.error_text
+    png = panel.widget.camera_png
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    np.testing.assert_array_equal(_png_pixels(png), _rendered(robot))   # one PNG pixel per camera pixel
+    assert panel.widget.camera_caption == "camera at t = 0 s (320 \u00d7 240 px)"
+    # the picture travels as a binary buffer of the widget's update, never as text
+    updates = [m["content"]["data"] for m in result.of_type("comm_msg")
+               if m["content"]["data"].get("method") == "update" and "camera_png" in str(m["content"]["data"])]
+    assert updates and all(["camera_png"] in u["buffer_paths"] for u in updates)
+    assert all("camera_png" not in u["state"] or u["state"]["camera_png"] is None for u in updates)
+    # the stored picture under the cell, which the live view's style hides while it shows the pane
+    (data,) = _camera_outputs(result)
+    assert "jointlang-camera-beside-view" in data["text/html"] and data["image/png"]
+
+
+def test_a_fresh_picture_when_the_pane_asks_and_none_of_another_arm(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view\n%camera'
+                   ).reply["status"] == "ok"
+    robot = kernel.jl_session.robot
+    panel = live_panels(robot)[-1]
+    before = panel.widget.camera_png
+    assert execute(kernel, "SetJointAngle(1, 90);").reply["status"] == "ok"
+    assert panel.widget.camera_png == before                   # a picture is taken when asked for
+    panel.widget._on_front_end_message(panel.widget, {"type": "camera"}, [])   # the pane's refresh button
+    kernel.iopub_socket.take()                                 # (its update, sent outside a request)
+    assert panel.widget.camera_png != before and panel.status.value == ""
+    np.testing.assert_array_equal(_png_pixels(panel.widget.camera_png), _rendered(robot))
+    assert execute(kernel, "%arm scara").reply["status"] == "ok"
+    assert panel.widget.camera_png == b"" and panel.widget.camera_caption == ""
+
+
+def test_the_camera_picture_png_is_the_same_bytes_every_time():
+    from jointlang_kernel.viewer.camera_view import take_picture
+
+    s = Session("scara_gripper", warn=lambda text: None)
+    s.execute('int b = PlaceBox(30, 10, 6, 4, 4, 30, "red"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);')
+    first, second = take_picture(s.robot), take_picture(s.robot)
+    assert first.png() == second.png() and first.figure_png() == second.figure_png()
+
+
+def test_a_frame_of_a_carrying_run_moves_the_held_object_alone(viewed):
+    s, view = viewed
+    s.execute('int b = PlaceBox(45, 0, 4, 4, 4, 0, "red"); int c = PlaceCylinder(-20, 20, 3, 5, "green");'
+              "int o = PlaceObstacle(0, -30, 10, 5, 8, 0); SetJointAngle(3, 21); Grip(1);")
+    sent = len(view.messages)
+    s.execute("PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
+    frames = view.messages[sent:-1]                          # the live frames, before the run's end
+    assert len(frames) >= 1                                  # (at full speed: one a simulated second)
+    for message in frames:
+        paths = [c["path"] for c in map(decode, message) if "workspace" in c["path"]]
+        assert paths == [path_of("workspace", "thing1")]     # one transform per frame: the box's
+
+
+def test_the_stored_view_of_a_saved_notebook_shows_the_things_and_replays_their_motion():
+    """What %view writes for saved notebooks and lecture pages: the picture has the objects drawn
+    where they are (the yellow box carried off the table), the replay data carries the box."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    from jointlang_kernel.viewer.publish import REPLAY_MIME, stored_view_bundle
+
+    s = Session("scara_gripper", warn=lambda text: None)
+    bare = np.asarray(Image.open(io.BytesIO(base64.b64decode(stored_view_bundle(s.robot)["image/png"]))).convert("RGB"))
+    s.execute('int b = PlaceBox(45, 0, 16, 16, 4, 30, "yellow"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);'
+              "SetJointAngle(3, 21); Grip(1);"
+              "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
+    bundle = stored_view_bundle(s.robot)
+    px = np.asarray(Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))).convert("RGB")).astype(int)
+    yellow = (px[..., 0] > 200) & (px[..., 1] > 170) & (px[..., 2] < 90)  # the box's (230, 200, 40)
+    gray = (np.abs(px - 90).max(axis=-1) < 6)                        # the obstacle's (90, 90, 90)
+    bare_yellow = (bare[..., 0] > 200) & (bare[..., 1] > 170) & (bare[..., 2] < 90)
+    assert yellow.sum() > 60 and gray.sum() > 30 and bare_yellow.sum() == 0
+    paths = {decode(base64.b64decode(c)).get("path") for c in bundle[REPLAY_MIME]["commands"]}
+    assert path_of("workspace", "thing1", "solid") in paths and path_of("workspace", "thing2", "solid") in paths
+
+
+def test_a_view_a_newer_one_took_over_keeps_its_last_camera_picture(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    assert execute(kernel, '%arm scara_gripper\nint b = PlaceBox(30, 10, 6, 4, 4, 30, "red");\n%view\n%camera'
+                   ).reply["status"] == "ok"
+    first = live_panels(kernel.jl_session.robot)[-1]
+    kept = first.widget.camera_png
+    assert execute(kernel, "%view\n%view\n%view\nSetJointAngle(1, 90);\n%camera").reply["status"] == "ok"
+    assert first not in live_panels(kernel.jl_session.robot) and first.widget.camera_requested is None
+    assert first.widget.camera_png == kept
+    assert all(p.widget.camera_png not in (b"", kept) for p in live_panels(kernel.jl_session.robot))
