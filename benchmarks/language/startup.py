@@ -1,7 +1,9 @@
 """Whole-process start-up, as a grader calls it: `jointlang run` beside CPython, side by side.
 
-Each row runs both commands as fresh processes, alternating them (so both see the same machine
-load), and reports the median wall time of each and their ratio.  The rows:
+Each row runs both commands as fresh processes, one right after the other, alternating which goes
+first, and reports the median wall and CPU time of each and the median of the pairs' ratios (a pair
+runs under the same machine load, so its ratio is steadier than the times when the machine's speed
+drifts).  The rows:
 
 * a trivial program (`int x = 1; printf(...)`) against ``python3 -c "import numpy"``;
 * recursive fib(32) against the same program in CPython (`fib32.py`);
@@ -79,7 +81,8 @@ def run_once(argv: list[str], env: dict[str, str]) -> tuple[float, float, str]:
 
 
 def side_by_side(ours: list[str], theirs: list[str], runs: int, env: dict[str, str], same_output: bool):
-    """Median (wall, CPU) seconds of ours and of theirs, the two run alternately."""
+    """Median (wall, CPU) seconds of ours and of theirs, the two run alternately, and the median
+    (wall, CPU) ratio of the pairs."""
     mine, peer = [], []
     for k in range(runs):
         pair = [(ours, mine), (theirs, peer)]
@@ -93,7 +96,8 @@ def side_by_side(ours: list[str], theirs: list[str], runs: int, env: dict[str, s
         if same_output and outputs[0] != outputs[1]:
             raise SystemExit(f"outputs differ: {outputs}")
     median = lambda xs: (statistics.median(x[0] for x in xs), statistics.median(x[1] for x in xs))  # noqa: E731
-    return median(mine), median(peer)
+    ratios = [(a[0] / b[0], a[1] / b[1]) for a, b in zip(mine, peer)]
+    return median(mine), median(peer), median(ratios)
 
 
 def main() -> None:
@@ -119,14 +123,14 @@ def main() -> None:
              jointlang + [str(files["loop5e6.jc"])], [sys.executable, str(files["loop5e6.py"])], True, 1.4),
         ]
         run_once(jointlang + [str(files["trivial.jc"])], env)      # writes the bytecode and the parser cache
-        print(f"Whole processes, median of {args.runs} alternating runs each; wall time, and the CPU time\n"
-              "(user + system) of the process, which another load on the machine disturbs less:\n")
+        print(f"Whole processes, median of {args.runs} alternating pairs; wall time, and the CPU time\n"
+              "(user + system) of the process; the ratio is the median of the pairs' ratios:\n")
         print("| program | `jointlang run` wall / CPU (s) | CPython peer | peer wall / CPU (s) | ratio wall / CPU | target |")
         print("|---|---:|---|---:|---:|---:|")
         for label, peer_label, ours, theirs, same, target in rows:
-            (a, a_cpu), (b, b_cpu) = side_by_side(ours, theirs, args.runs, env, same)
+            (a, a_cpu), (b, b_cpu), (r, r_cpu) = side_by_side(ours, theirs, args.runs, env, same)
             print(f"| {label} | {a:.3f} / {a_cpu:.3f} | {peer_label} | {b:.3f} / {b_cpu:.3f} | "
-                  f"{a / b:.2f}x / {a_cpu / b_cpu:.2f}x | <= {target}x |")
+                  f"{r:.2f}x / {r_cpu:.2f}x | <= {target}x |")
 
 
 if __name__ == "__main__":

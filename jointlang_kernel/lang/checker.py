@@ -8,7 +8,6 @@ JointLangCompileError.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -474,7 +473,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return sorted(names)
 
     def _undeclared(self, name: str, span: Span, as_type: Type | None = None) -> JointLangCompileError:
-        close = difflib.get_close_matches(name, self._all_names(), n=1, cutoff=0.6)
+        close = _close_match(name, self._all_names())
         if name in self.source_globals and name not in self.declared_here:
             return self.error(f"'{name}' is used before its declaration at line {self.source_globals[name]}", span,
                               hint="move the declaration above its first use")
@@ -753,8 +752,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             lo, hi = b.min_args, len(params)
             returns, signature = b.returns, b.signature
         else:
-            close = difflib.get_close_matches(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS),
-                                              n=1, cutoff=0.6)
+            close = _close_match(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS))
             hint = f"did you mean '{close[0]}'?" if close else "define the function in your program, or check its spelling"
             raise self.error(f"'{name}' is not a function or built-in", e.name_span, hint=hint)
         if not lo <= len(e.args) <= hi:
@@ -801,3 +799,11 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 if problem:
                     raise self.error(problem, a.span)
         return V
+
+
+def _close_match(name: str, names: list[str]) -> list[str]:
+    """The known name nearest to a misspelt one, for "did you mean"; difflib is imported only when a
+    program has such an error (a command-line run that has none does not load it)."""
+    import difflib
+
+    return difflib.get_close_matches(name, names, n=1, cutoff=0.6)
