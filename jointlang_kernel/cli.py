@@ -9,8 +9,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import gc
+import os
 import sys
 from pathlib import Path
+
+# A program's matrices are small (3x3 transforms, 320x240 pictures go through scipy.ndimage, not
+# BLAS), so numpy's BLAS thread pool would only cost start-up: without this line numpy's import
+# spends about 0.15 s of CPU starting it, which a grader running hundreds of these pays on every one.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from jointlang_kernel.errors import JointLangError
 
