@@ -114,24 +114,25 @@ function applyBuffers(viewer, buffers) {
   }
 }
 
+// A new element of the view: its tag, its class and its text.
+function element(tag, className = "", text = "") {
+  const node = document.createElement(tag);
+  if (className) node.className = className;
+  if (text) node.textContent = text;
+  return node;
+}
+
 // The camera pane beside the canvas: the picture, its caption and a refresh button.
 function cameraPane(model) {
-  const aside = document.createElement("figure");
-  aside.className = "jointlang-camera-pane";
-  const head = document.createElement("div");
-  head.className = "jointlang-camera-head";
-  const title = document.createElement("span");
-  title.textContent = "camera";
-  const refresh = document.createElement("button");
+  const aside = element("figure", "jointlang-camera-pane");
+  const head = element("div", "jointlang-camera-head");
+  const refresh = element("button", "jointlang-camera-refresh", "\u21bb");
   refresh.type = "button";
-  refresh.className = "jointlang-camera-refresh";
-  refresh.textContent = "\u21bb";
   refresh.title = "take a fresh camera picture (when the kernel is idle)";
-  head.append(title, refresh);
-  const img = document.createElement("img");
-  img.className = "jointlang-camera-picture";
+  head.append(element("span", "", "camera"), refresh);
+  const img = element("img", "jointlang-camera-picture");
   img.alt = "camera picture";
-  const caption = document.createElement("figcaption");
+  const caption = element("figcaption");
   aside.append(head, img, caption);
 
   let url = null;
@@ -170,17 +171,11 @@ function cameraPane(model) {
 
 function render({ model, el }) {
   el.classList.add("jointlang-arm-view");
-  const row = document.createElement("div");
-  row.className = "jointlang-arm-view-row";
-  const box = document.createElement("div");
-  box.className = "jointlang-arm-view-box";
-  const pane = document.createElement("div");
-  pane.className = "jointlang-arm-view-pane";
-  const overlay = document.createElement("div");
-  overlay.className = "jointlang-arm-view-overlay";
-  const status = document.createElement("div");
-  status.className = "jointlang-arm-view-status";
-  status.textContent = "loading the 3D view\u2026";
+  const row = element("div", "jointlang-arm-view-row");
+  const box = element("div", "jointlang-arm-view-box");
+  const pane = element("div", "jointlang-arm-view-pane");
+  const overlay = element("div", "jointlang-arm-view-overlay");
+  const status = element("div", "jointlang-arm-view-status", "loading the 3D view\u2026");
   box.append(pane, overlay, status);
   const camera = cameraPane(model);
   row.append(box, camera.aside);

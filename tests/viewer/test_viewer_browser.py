@@ -121,6 +121,19 @@ def _wait_for_kernel(page) -> None:
     )
 
 
+def _open_and_show_the_view(page, url: str) -> list[str]:
+    """Open a notebook, run its first cell (%arm and %view) and wait until the view has drawn;
+    the page's JavaScript errors from then on, collected in the list returned."""
+    errors: list[str] = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.goto(url)
+    _wait_for_kernel(page)
+    _run_cell(page, 0)
+    page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
+    page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+    return errors
+
+
 def _view_shot(page) -> bytes:
     page.wait_for_timeout(1200)  # let meshcat render the last commands
     return page.locator(".jointlang-arm-view-box").first.screenshot()
@@ -139,15 +152,8 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
     started = time.monotonic()
     (lab.root / "arm.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
     with chromium_page(lab.chromium) as page:
-        errors: list[str] = []
-        page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.goto(lab.url("lab/tree/arm.ipynb"))
-        _wait_for_kernel(page)
-
         # %arm + %view: the viewer appears and draws the arm at home (folded back, 0 and 180 deg)
-        _run_cell(page, 0)
-        page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
-        page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+        errors = _open_and_show_the_view(page, lab.url("lab/tree/arm.ipynb"))
         home = _view_shot(page)
         _save("1-view-home.png", home)
         assert arm_pixels(home) > 400, "the arm's links are not on the canvas"

@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 from lab_harness import chromium_page, jupyterlab, notebook_json, png_pixels
-from test_viewer_browser import _chromium, _run_cell, _save, _start_cell, _timing, _wait_for_cell, _wait_for_kernel
+from test_viewer_browser import (_chromium, _open_and_show_the_view, _run_cell, _save, _start_cell, _timing,
+                                 _wait_for_cell, _wait_for_kernel)
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -109,15 +110,8 @@ def test_objects_are_drawn_carried_and_seen_by_the_camera_beside_the_view(tmp_pa
     with jupyterlab() as lab, chromium_page(chromium) as page:
         (lab.root / "pick.toml").write_text(SCENE)
         (lab.root / "objects.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
-        errors: list[str] = []
-        page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.goto(lab.url("lab/tree/objects.ipynb"))
-        _wait_for_kernel(page)
-
         # the empty table, then the scene: the box and the obstacle appear on the canvas
-        _run_cell(page, 0)
-        page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
-        page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
+        errors = _open_and_show_the_view(page, lab.url("lab/tree/objects.ipynb"))
         empty = _canvas_shot(page)
         _run_cell(page, 1)
         placed = _canvas_shot(page)

@@ -14,15 +14,6 @@ from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.robot.collision import CollisionError
 from jointlang_kernel.robot.models import available_arms, parse_arm
 from jointlang_kernel.robot.robot import Robot
-from jointlang_kernel.session import Session
-
-
-@pytest.fixture
-def session(tmp_path):
-    out = []
-    s = Session("scara_gripper", write=out.append, workdir=tmp_path, warn=lambda text: None)
-    s.out = out
-    return s
 
 
 class PoseProbe:
