@@ -134,6 +134,20 @@ def _open_and_show_the_view(page, url: str) -> list[str]:
     return errors
 
 
+def _open_offline(page, exported):
+    """The exported page opened from file:// in a new tab of the same browser with the network cut
+    (and everything but file: refused); the tab and the list of URLs it requested."""
+    page.context.set_offline(True)
+    offline = page.context.new_page()
+    offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
+    requests: list[str] = []
+    offline.on("request", lambda req: requests.append(req.url))
+    offline.goto(exported.as_uri())
+    offline.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
+    offline.wait_for_timeout(800)
+    return offline, requests
+
+
 def _view_shot(page) -> bytes:
     page.wait_for_timeout(1200)  # let meshcat render the last commands
     return page.locator(".jointlang-arm-view-box").first.screenshot()
@@ -235,14 +249,7 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
         assert not errors, f"page errors: {errors}"
 
         # the exported page renders offline, with no kernel, in the same browser
-        page.context.set_offline(True)
-        offline = page.context.new_page()
-        offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
-        requests: list[str] = []
-        offline.on("request", lambda req: requests.append(req.url))
-        offline.goto(exported.as_uri())
-        offline.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
-        offline.wait_for_timeout(800)
+        offline, requests = _open_offline(page, exported)
         start = offline.locator(".jointlang-replay-box").screenshot()
         offline.evaluate(
             "() => { const s = document.querySelector('.jointlang-scrub'); s.value = s.max;"

@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from lab_harness import chromium_page, jupyterlab, notebook_json, png_pixels
-from test_viewer_browser import (_chromium, _open_and_show_the_view, _run_cell, _save, _start_cell, _timing,
-                                 _wait_for_cell, _wait_for_kernel)
+from test_viewer_browser import (_chromium, _open_and_show_the_view, _open_offline, _run_cell, _save, _start_cell,
+                                 _timing, _wait_for_cell, _wait_for_kernel)
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -190,14 +190,7 @@ def test_objects_are_drawn_carried_and_seen_by_the_camera_beside_the_view(tmp_pa
         assert reopened.bounding_box()["width"] >= 200
         assert green_pixels(png_pixels(reopened.screenshot())).sum() > 100
         assert page.inner_text(".jointlang-stored-camera figcaption") == "camera at t = 0 s (320 \u00d7 240 px)"
-        page.context.set_offline(True)
-        offline = page.context.new_page()
-        offline.route(lambda url: not url.startswith("file:"), lambda route: route.abort())
-        requests: list[str] = []
-        offline.on("request", lambda req: requests.append(req.url))
-        offline.goto(exported.as_uri())
-        offline.wait_for_function("document.body.dataset.jointlangReady === '1'", timeout=30_000)
-        offline.wait_for_timeout(800)
+        offline, requests = _open_offline(page, exported)
         start = offline.locator(".jointlang-replay-box").screenshot()
         offline.evaluate("() => { const s = document.querySelector('.jointlang-scrub'); s.value = s.max;"
                          " s.dispatchEvent(new Event('input')); }")
