@@ -2,7 +2,8 @@
 
 Every live ``%view`` panel of the robot shows the picture in the camera pane
 next to its canvas (the widget's ``camera_png`` trait: PNG bytes, one binary
-buffer; its refresh button asks for a fresh picture).  Under the cell goes a
+buffer; its refresh button asks for a fresh picture, and the panel retakes it
+when a run ends or the table changes).  Under the cell goes a
 stored picture -- the figure with u/v axes as ``image/png`` and as
 ``text/html`` -- so a saved notebook, ``nbconvert`` and a page without a live
 view still show it.  While a live view shows the picture beside it, the view's

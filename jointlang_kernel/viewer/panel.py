@@ -329,6 +329,12 @@ class ViewPanel:
 
         self.show_camera(take_picture(self.robot))
 
+    def _keep_camera_current(self) -> None:
+        """Retake the pane's picture when a run ends or the table changes, so that it never shows a
+        moment the arm and the objects have left (a pane that %camera never filled stays empty)."""
+        if self.widget.camera_png:
+            self._guard(self._refresh_camera)()
+
     # -- robot observer ---------------------------------------------------------------
     def arm_changed(self, robot) -> None:
         with self.widget.hold_sync():  # a picture of the old arm would mislead
@@ -359,6 +365,10 @@ class ViewPanel:
         self._set_sliders(robot.q)
         self._update_readout(robot.q)
         self._update_replay()
+        self._keep_camera_current()
+
+    def scene_changed(self, robot) -> None:
+        self._keep_camera_current()
 
     def detach(self) -> None:
         """Stop following the robot (a newer panel took over)."""

@@ -3,9 +3,9 @@
 One JupyterLab for all of it.  ``%scene`` puts a green box and an obstacle on the table: their
 pixels appear on the canvas.  The arm grips the box and carries it during a paced run: screenshots
 taken while the run goes on show the box's pixels moving.  ``%camera`` puts the camera's picture in
-a pane beside the canvas (its stored copy under the cell is hidden while the pane shows it), and the
-pane's refresh button brings a fresh one; saved and reopened without the kernel, the notebook shows
-the stored camera picture under its cell.  Then the run's ``%export html`` page, opened offline from
+a pane beside the canvas (its stored copy under the cell is hidden while the pane shows it); the
+pane retakes it when the run ends, and its refresh button takes a fresh one after a move; saved and
+reopened without the kernel, the notebook shows the stored camera picture under its cell.  Then the run's ``%export html`` page, opened offline from
 ``file://``, draws the box and the obstacle and carries the box when scrubbed.  Screenshots are kept
 under ``artifacts/viewer/objects-*.png``.  In CI (CI=true) a missing Chromium fails the test.
 """
@@ -51,6 +51,7 @@ CELLS = [
     "%speed max\nSetJointAngle(1, 90);\nSetJointAngle(3, 19);\nGrip(1);",
     # carry it: 10 cm up while the shoulder turns back 60 degrees, in 3 s shown at half speed
     "%speed 0.5\nPushJointPoly(3, [0; -6.6667; 2.2222], 3);\nPushJointPoly(1, [0; -40; 13.3333], 3);\nStartTimer();",
+    "SetJointAngle(1, 60);",
     "%export html pick.html",
 ]
 
@@ -160,17 +161,23 @@ def test_objects_are_drawn_carried_and_seen_by_the_camera_beside_the_view(tmp_pa
         assert sum(step > 2.0 for step in steps) >= 3, f"the held box did not move between frames: {steps}"
         assert np.linalg.norm(centres[-1] - centres[0]) > 30, centres
 
-        # the pane's refresh button: a fresh picture, of the arm and box where they are now
+        # the pane retook its picture when the run ended: the arm and the box where they are now
+        page.wait_for_function(f"() => {{ const p = ({PANE})(); return p && p.caption.startsWith('camera at t = 3'); }}",
+                               timeout=30_000)
+        retaken = png_pixels(page.locator(".jointlang-camera-pane img").first.screenshot())
+        assert np.count_nonzero(np.abs(retaken - seen).max(axis=-1) > 48) > 300
+
+        # a move outside a run leaves the picture as it is, until the refresh button takes a fresh one
+        _run_cell(page, 5)
         before = page.evaluate(PANE)
         page.locator(".jointlang-camera-refresh").first.click()
         page.wait_for_function(f"(src) => {{ const p = ({PANE})(); return p && p.src !== src; }}",
                                arg=before["src"], timeout=30_000)
-        assert page.evaluate(PANE)["caption"].startswith("camera at t = 3")
         refreshed = png_pixels(page.locator(".jointlang-camera-pane img").first.screenshot())
-        assert np.count_nonzero(np.abs(refreshed - seen).max(axis=-1) > 48) > 300
+        assert np.count_nonzero(np.abs(refreshed - retaken).max(axis=-1) > 48) > 100
 
         # the run's replay page, offline: the box and the obstacle drawn, the box carried by the scrubber
-        _run_cell(page, 5)
+        _run_cell(page, 6)
         exported = lab.root / "pick.html"
         assert exported.is_file()
         assert not errors, f"page errors: {errors}"

@@ -141,6 +141,28 @@ def test_a_fresh_picture_when_the_pane_asks_and_none_of_another_arm(kernel):
     assert panel.widget.camera_png == b"" and panel.widget.camera_caption == ""
 
 
+def test_the_pane_retakes_its_picture_when_a_run_ends_or_the_table_changes(kernel):
+    from kernel_harness import execute
+
+    from jointlang_kernel.viewer.panel import live_panels
+
+    assert execute(kernel, '%arm scara_gripper\n%view').reply["status"] == "ok"
+    robot = kernel.jl_session.robot
+    panel = live_panels(robot)[-1]
+    move = "matrix c = [30];\nPushJointPoly(1, c, 1.0);\nStartTimer();"
+    assert execute(kernel, move).reply["status"] == "ok"
+    assert panel.widget.camera_png == b""                      # a pane %camera never filled stays empty
+    assert execute(kernel, "%camera").reply["status"] == "ok"
+    assert execute(kernel, move).reply["status"] == "ok"
+    assert panel.widget.camera_caption == f"camera at t = {robot.time:g} s (320 \u00d7 240 px)" != \
+        "camera at t = 0 s (320 \u00d7 240 px)"
+    np.testing.assert_array_equal(_png_pixels(panel.widget.camera_png), _rendered(robot))
+    before = panel.widget.camera_png
+    assert execute(kernel, 'int b = PlaceBox(0, 30, 6, 4, 4, 0, "red");').reply["status"] == "ok"
+    assert panel.widget.camera_png != before
+    np.testing.assert_array_equal(_png_pixels(panel.widget.camera_png), _rendered(robot))
+
+
 def test_the_camera_picture_png_is_the_same_bytes_every_time():
     from jointlang_kernel.viewer.camera_view import take_picture
 
