@@ -129,11 +129,7 @@ class Robot:
         q[i] = value
         j = self.arm.joints[i]
         self._check_clear(q, f"joint {i + 1} ({j.name}) cannot be set to {_fmt(value)} {j.unit(self.arm.length_unit)}")
-        self.q = q
-        self.v = np.zeros(self.arm.n)
-        self.workspace.follow(self.arm.frames(self.q)[-1])
-        self._clear_trip_if_in_range()
-        self._notify("pose_changed")
+        self._move_to(q)
 
     def set_pose(self, q) -> None:
         """Set every joint at once (``%pose``, the slider panel), each validated against its range."""
@@ -145,15 +141,17 @@ class Robot:
         for i, value in enumerate(q):
             self._check_in_range(i, float(value))
         self._check_clear(q, "the arm cannot be moved to that pose")
+        self._move_to(q)
+
+    def _move_to(self, q) -> None:
+        """Put the arm at a checked pose at once, at rest, the held object with the hand; a trip
+        is over once the arm is back in range and clear of what it hit."""
         self.q = q.copy()
         self.v = np.zeros(self.arm.n)
         self.workspace.follow(self.arm.frames(self.q)[-1])
-        self._clear_trip_if_in_range()
-        self._notify("pose_changed")
-
-    def _clear_trip_if_in_range(self) -> None:
         if self.trip is not None and self._outside() is None and self.collision_now() is None:
             self.trip = None
+        self._notify("pose_changed")
 
     def in_range(self) -> bool:
         """Whether every joint is inside its range (within the simulator's tolerance)."""

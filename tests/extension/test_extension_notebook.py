@@ -1,16 +1,13 @@
 """notebooks/07_jointlang_in_python.ipynb run on the python3 kernel with nbclient, as a new user
 would run it (``pytest --nbval`` compares its stored outputs separately)."""
 
-import importlib.util
 import re
 from pathlib import Path
 
+from course_build import build
+
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK = REPO / "notebooks" / "07_jointlang_in_python.ipynb"
-# notebooks/build.py, the course's own tooling, under a name no installed package has
-_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
-build = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(build)
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 

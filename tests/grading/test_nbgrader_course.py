@@ -9,7 +9,6 @@ scores are read from the gradebook with nbgrader's Gradebook API.
 from __future__ import annotations
 
 import html
-import importlib.util
 import os
 import re
 import subprocess
@@ -20,11 +19,9 @@ import nbformat
 import pytest
 from nbgrader.api import Gradebook
 
+from course_build import build
+
 REPO = Path(__file__).resolve().parents[2]
-# notebooks/build.py, the course's own tooling, under a name no installed package has
-_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
-build = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(build)
 
 # the module's fixture runs four nbgrader commands (each a new Python process and kernels): on a loaded
 # machine that can pass the suite's 300 s per test

@@ -17,7 +17,6 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
@@ -27,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json
+from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group
 
 pytestmark = pytest.mark.timeout(420)
 
@@ -77,20 +76,6 @@ c.Spawner.environment = {env!r}
 c.Spawner.start_timeout = 180
 c.Spawner.http_timeout = 180
 """
-
-
-def _stop(proc: subprocess.Popen) -> None:
-    """Stop the hub, its proxy and the single-user servers (its own process group)."""
-    if proc.poll() is None:
-        try:
-            os.killpg(proc.pid, signal.SIGTERM)
-            proc.wait(timeout=20)
-        except (ProcessLookupError, subprocess.TimeoutExpired):
-            try:
-                os.killpg(proc.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            proc.wait(timeout=5)
 
 
 def _wait_for_kernel(page) -> None:
@@ -184,7 +169,7 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             assert not errors, f"page errors: {errors}"
         print(f"JupyterHub test: {time.monotonic() - started:.1f} s")
     finally:
-        _stop(hub)
+        stop_process_group(hub, grace=20.0)
         shutil.rmtree(tmp, ignore_errors=True)
 
 

@@ -15,7 +15,7 @@ from queue import Empty
 import jupyter_kernel_test
 import kernels
 import pytest
-from kernels import result_text, run, start_running, stream, wait_idle
+from kernels import messages_until_idle, result_text, run, start_running, stream, wait_idle
 
 REPO = Path(__file__).resolve().parents[2]
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
@@ -97,14 +97,7 @@ def test_interrupt_stops_an_endless_printing_loop_with_its_output_throttled(clie
     km, kc = client
     msg_id = start_running(kc, 'while (1) { printf("spin\\n"); }', settle=0.5)
     km.interrupt_kernel()
-    messages = []
-    while True:
-        msg = kc.get_iopub_msg(timeout=10)
-        if msg["parent_header"].get("msg_id") != msg_id:
-            continue
-        if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
-            break
-        messages.append(msg)
+    messages = messages_until_idle(kc, msg_id, timeout=10)
     kinds = [m["msg_type"] for m in messages]
     assert kinds[-1] == "error"                      # the throttle notice and tail come first
     assert stream(messages, "stdout").count("spin") < 5000
@@ -141,13 +134,7 @@ def test_a_million_printed_lines_are_throttled(client):
 def test_widget_display_is_parented_to_the_request_and_its_comm_is_live(client):
     km, kc = client
     msg_id = kc.execute("%view")
-    messages = []
-    while True:
-        msg = kc.get_iopub_msg(timeout=30)
-        if msg["parent_header"].get("msg_id") == msg_id:
-            if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
-                break
-            messages.append(msg)
+    messages = messages_until_idle(kc, msg_id, timeout=30)
     shown = [m for m in messages if m["msg_type"] == "display_data" and WIDGET_MIME in m["content"]["data"]]
     assert shown, [m["msg_type"] for m in messages]
     model_id = shown[0]["content"]["data"][WIDGET_MIME]["model_id"]

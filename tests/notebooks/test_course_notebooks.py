@@ -13,7 +13,6 @@ lecture page with the JointLang cells highlighted by the Pygments lexer.
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import subprocess
 import sys
@@ -23,14 +22,12 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+from course_build import build
+
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 ASSIGNMENTS = NOTEBOOKS / "assignments"
 SOLUTIONS = NOTEBOOKS / "solutions"
-# notebooks/build.py, the course's own tooling, under a name no installed package has
-_spec = importlib.util.spec_from_file_location("jointlang_course_build", REPO / "notebooks" / "build.py")
-build = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(build)
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 EXPECTED_PAIRS = {
     "03_simple_trajectory.ipynb",

@@ -124,17 +124,18 @@ def jupyterlab(timeout: float = 60.0):
             time.sleep(0.3)
         yield lab
     finally:
-        _stop(proc)
+        stop_process_group(proc)
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _stop(proc: subprocess.Popen) -> None:
-    """Stop JupyterLab and its kernels (its own process group)."""
+def stop_process_group(proc: subprocess.Popen, grace: float = 10.0) -> None:
+    """Stop a server started in its own process group (JupyterLab and its kernels, a hub with its
+    proxy and single-user servers): SIGTERM, then SIGKILL after ``grace`` seconds."""
     if proc.poll() is not None:
         return
     try:
         os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=10)
+        proc.wait(timeout=grace)
     except (ProcessLookupError, subprocess.TimeoutExpired):
         try:
             os.killpg(proc.pid, signal.SIGKILL)
