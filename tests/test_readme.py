@@ -57,15 +57,3 @@ def test_ci_runs_every_step_of_the_readme_test_command_in_order():
         found = ci.find(step, at)
         assert found >= 0, f".ci/run lacks the README's step {step!r} (after position {at})"
         at = found + len(step)
-
-
-def test_the_built_in_and_magic_tables_are_the_declarations_themselves():
-    """The README's tables are written by scripts/readme_tables.py from the one declaration of each
-    built-in and magic: run it after adding or changing one."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("readme_tables", ROOT / "scripts" / "readme_tables.py")
-    tables = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tables)
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert tables.rewrite(text) == text, "README tables are stale: run python scripts/readme_tables.py"

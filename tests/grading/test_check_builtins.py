@@ -75,9 +75,9 @@ def test_help_shows_the_check_docs(client):
     assert "element furthest from its expected value" in text
 
 
-def test_the_readme_lists_the_check_built_ins():
+def test_the_language_reference_lists_the_check_built_ins():
     from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, signature
 
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    readme = (REPO / "docs" / "language.md").read_text(encoding="utf-8")
     for name in ("check", "checkBetween", "checkMatrix"):
         assert f"| `{signature(STANDARD_BUILTINS[name])}` |" in readme

@@ -367,11 +367,11 @@ def test_the_robot_package_never_imports_the_session_or_the_front_ends():
             assert not any(n.startswith(upstairs) for n in names), (path.name, names)
 
 
-def test_the_readme_example_of_when_the_arm_moves(session, sink):
+def test_the_language_reference_example_of_when_the_arm_moves(session, sink):
     import re
 
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
-    program = re.search(r"\*\*When the arm moves\.\*\*.*?```c\n(.*?)```", readme, re.S).group(1)
-    session.execute(program, "README", cell=True)
+    reference = (Path(__file__).resolve().parents[2] / "docs" / "language.md").read_text()
+    program = re.search(r"\*\*When the arm moves\.\*\*.*?```c\n(.*?)```", reference, re.S).group(1)
+    session.execute(program, "language.md", cell=True)
     assert sink.out == ["0\n", "1\n"] and sink.warnings == []
     assert session.robot.recording.duration == 2.1 and session.robot.q[0] == pytest.approx(20.0)

@@ -131,20 +131,19 @@ def test_run_with_a_scene_from_the_command_line(tmp_path, scene):
     assert proc.stderr.startswith("bad.toml: error: objects[1]: missing field 'y'")
 
 
-def test_the_readme_vision_example_finds_the_red_block():
+def test_the_vision_page_example_finds_the_red_block():
     import re
 
     import numpy as np
 
     from jointlang_kernel.session import Session
 
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
-    section = re.search(r"## Vision and pick-and-place\n(.*?)\n## ", readme, re.S).group(1)
+    section = (Path(__file__).resolve().parents[2] / "docs" / "vision.md").read_text()
     program = re.search(r"```c\n(.*?)```", section, re.S).group(1)
     s = Session("scara_gripper")
     s.execute('int block = PlaceBox(30, 10, 10, 5, 2, 30, "red"); int other = PlaceCylinder(-20, 20, 3, 5, "green");'
               "SetJointAngle(1, -120);")
-    s.execute(program, "README")
+    s.execute(program, "vision.md")
     values = {v.name: v.value for v in s.interpreter.variables()}
     assert values["angle"] == pytest.approx(30.0, abs=2.0)
     camera_height = 1.1 * 45 / np.tan(np.radians(30))   # the default camera over this arm (reach 45)
