@@ -59,6 +59,12 @@ class _RobotRunner:
             from jointlang_kernel.session import Session
 
             self.session = Session(args.arm, display=self._display)
+        from jointlang_kernel.robot.models import shadowed_file
+
+        local = shadowed_file(args.arm, Path.cwd())
+        if local is not None:
+            print(f"jointlang: note: --arm {args.arm} is the shipped arm, not the file '{local}' in this folder; "
+                  f"to use that file write --arm ./{local}", file=sys.stderr)
         if args.scene:
             self.session.robot.load_scene(args.scene)
 
@@ -74,14 +80,22 @@ class _RobotRunner:
             self._save(fig, Path(f"{Path(self.args.program).stem}-fig{self.figures}.png"))
 
     def _save(self, fig, out: Path | str) -> None:
-        """Write a figure and say where; a place that cannot be written is reported, and the exit status is 1."""
+        """Write a figure by the write rule (inside the current folder) and say where; a place that
+        cannot be written is reported, and the exit status is 1."""
+        from jointlang_kernel.files import FileWriteError
+        from jointlang_kernel.robot.plots import save
+
         try:
-            fig.savefig(out)
-        except OSError as exc:
+            written = save(fig, out, Path.cwd(), what="jointlang run")
+        except FileWriteError as err:
             self.write_failed = True
-            print(f"jointlang: error: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+            print(f"jointlang: error: cannot write {err.shown}: {err.reason}", file=sys.stderr)
             return
-        print(f"jointlang: wrote {out}", file=sys.stderr)
+        except JointLangError as err:
+            self.write_failed = True
+            print(f"jointlang: error: {err.message}", file=sys.stderr)
+            return
+        print(f"jointlang: wrote {written.relative_to(Path.cwd().resolve()).as_posix()}", file=sys.stderr)
 
     def execute(self, source: str, filename: str):
         try:
@@ -113,7 +127,7 @@ class _RobotRunner:
         if self.args.export_m:
             from jointlang_kernel.robot.mfile import write_m
 
-            write_m(rec, self.args.export_m)
+            write_m(rec, self.args.export_m, Path.cwd(), make_folders=False)
 
 
 @contextlib.contextmanager
@@ -132,13 +146,15 @@ def _collector_paused():
 
 
 def _read(parser: argparse.ArgumentParser, name: str) -> str:
-    try:
-        return Path(name).read_text(encoding="utf-8")
-    except FileNotFoundError:
+    """The program's text by the read rule (a regular UTF-8 file of at most a few MB); else exit 2."""
+    from jointlang_kernel.files import read_text
+
+    if not os.path.lexists(name):
         parser.exit(2, f"jointlang: error: no such file: {name}\n")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else "not a readable UTF-8 text file"
-        parser.exit(2, f"jointlang: error: cannot read {name}: {reason}\n")
+    try:
+        return read_text(name, what="the program file")
+    except JointLangError as err:
+        parser.exit(2, f"jointlang: error: {err.message}\n")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -21,10 +21,14 @@ _MAGIC_ARG = re.compile(r"^[ \t]*%([A-Za-z_]\w*)[ \t]+(?:.*[ \t])?(\S*)$")
 
 
 def _looks_like_arm(path: Path) -> bool:
-    """An arm file has joints tables (pyproject.toml and friends do not)."""
+    """An arm file has joints tables (pyproject.toml and friends do not); read by the read rule, so a
+    FIFO or a device named ``*.toml`` does not hang the completion."""
+    from jointlang_kernel.errors import JointLangError
+    from jointlang_kernel.files import read_text
+
     try:
-        return path.stat().st_size < 1_000_000 and "[[joints]]" in path.read_text(encoding="utf-8", errors="replace")
-    except OSError:
+        return "[[joints]]" in read_text(path, limit=1_000_000)
+    except JointLangError:
         return False
 
 

@@ -80,7 +80,7 @@ def _numbers(name: str, words: list[str]) -> list[float]:
 
 @magic("%arm NAME|PATH", "Load an arm model (a shipped name or a .toml file) and put the arm at home.")
 def _arm(host: MagicHost, args: str) -> None:
-    from jointlang_kernel.robot.models import available_arms
+    from jointlang_kernel.robot.models import available_arms, shadowed_file
 
     words = _words("arm", args)
     if not words:
@@ -92,6 +92,10 @@ def _arm(host: MagicHost, args: str) -> None:
     arm = host.jl_session.load_arm(words[0])
     kinds = ", ".join(j.type for j in arm.joints)
     host.write(f"arm '{arm.name}' loaded: {len(arm.joints)} joints ({kinds}), at home\n")
+    local = shadowed_file(words[0], host.jl_session.workdir)
+    if local is not None:
+        host.write(f"note: '{words[0]}' is the shipped arm, not the file '{local}' in this folder; "
+                   f"to load that file write %arm ./{local}\n")
 
 
 @magic("%view", "Show the 3D view of the arm with joint sliders; runs are then paced at the %speed factor.")

@@ -7,19 +7,18 @@ position and yaw) and ``object_names``, every number as the shortest text that r
 double (``0.3``, not ``0.30000000000000004``), then plots them as the tool does,
 the commanded series dashed.  The plotting is skipped where there is no graphics
 toolkit (``octave-cli`` on a server), so the data always loads.  The file is
-written atomically (temp file + rename) with the permissions of any file the
-user creates (the umask), not the temp file's private ones.
+written by the one write rule (``jointlang_kernel.files``): inside the working
+folder, atomically, with the permissions of any file the user creates.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.files import output_path, write_file
 from jointlang_kernel.robot.recording import Recording
 
 
@@ -118,84 +117,17 @@ def _objects(rec: Recording) -> list[str]:
     ]
 
 
-def write_m(rec: Recording, path: str | Path, *, workdir: str | Path | None = None) -> Path:
-    """Write the .m file atomically; a failure is a JointLangRuntimeError naming the path.
-
-    With ``workdir`` (an ExportM() path, already resolved inside it) missing folders are
-    created and the path is named relative to it in messages.
-    """
-    path = Path(path)
-    shown = _shown(path, workdir)
-    text = m_script(rec)
-    try:
-        if workdir is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
-        mode = _new_file_mode(path)
-        fd, tmp = tempfile.mkstemp(prefix=".jointlang-", suffix=".m.tmp", dir=path.parent)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            os.chmod(tmp, mode)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-    except OSError as exc:
-        raise JointLangRuntimeError(
-            f"cannot write '{shown}': {exc.strerror or exc}",
-            hint="check that the folder is writable and that no file stands where a folder should be",
-        ) from None
-    return path
+def write_m(rec: Recording, path: str | Path, workdir: str | Path, *, make_folders: bool = True) -> Path:
+    """Write the .m file of ``rec`` at ``path`` inside ``workdir`` by the write rule (``files.write_file``);
+    the absolute path written.  A failure is a JointLangRuntimeError naming the path; the old file stays."""
+    return write_file(path, m_script(rec), workdir, what="ExportM()", make_folders=make_folders)
 
 
-def _shown(path: Path, workdir: str | Path | None) -> str:
-    if workdir is not None:
-        try:
-            return path.relative_to(Path(workdir).resolve()).as_posix()
-        except ValueError:
-            pass
-    return str(path)
-
-
-def _new_file_mode(path: Path) -> int:
-    """The mode the file gets: an existing file keeps its own, a new one gets 0o666 less the umask."""
-    try:
-        return path.stat().st_mode & 0o7777
-    except FileNotFoundError:
-        return 0o666 & ~_umask()
-
-
-def _umask() -> int:
-    """The process umask (read from /proc where possible: setting it to read it races other threads)."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as fh:
-            for line in fh:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError):
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def resolve_export_path(path: str, workdir: str | Path) -> Path:
-    """An export path from student code, resolved under ``workdir``; outside it is an error."""
+def resolve_export_path(path: str, workdir: str | Path) -> PurePosixPath:
+    """An export path from student code checked by the write rule: relative to ``workdir``, inside it."""
     if not isinstance(path, str) or not path.strip():
         raise JointLangRuntimeError("ExportM() needs a file name, e.g. ExportM(\"run.m\")")
-    try:
-        root = Path(workdir).resolve()
-        target = (root / path).resolve()
-    except (OSError, ValueError, RuntimeError):
-        raise JointLangRuntimeError(f"ExportM() cannot use the file name {path!r}") from None
-    if target != root and root not in target.parents:
-        raise JointLangRuntimeError(
-            f"ExportM() may only write inside the working directory, and '{path}' is outside it",
-            hint="use a relative path such as \"results/run.m\"",
-        )
+    target = output_path(path, workdir, "ExportM()")
     if not target.name.endswith(".m"):
         raise JointLangRuntimeError(f"ExportM() writes a MATLAB script, so '{path}' must end in .m")
-    if target.is_dir():
-        raise JointLangRuntimeError(f"ExportM() cannot write '{path}': it is a folder")
     return target

@@ -24,18 +24,19 @@ Every problem is an :class:`ArmModelError` naming the file, the joint and the fi
 
 from __future__ import annotations
 
-import math
-import tomllib
+import os
 from pathlib import Path
 
 import numpy as np
 
 from jointlang_kernel.errors import ArmModelError
+from jointlang_kernel.files import parse_toml, read_text, sane_number
 from jointlang_kernel.resources import arms_dir
 from jointlang_kernel.robot.arm import PRISMATIC, REVOLUTE, Arm, Joint, Paper
 
 DEFAULT_DT = 0.1
 MIN_DT = 0.001  # seconds; a finer tick makes a run of a few seconds millions of steps
+MAX_JOINTS = 32  # a joint count beyond any teaching arm; 10,000 would exhaust memory in the first run
 DEFAULTS = {
     REVOLUTE: {"range": (-180.0, 180.0), "max_accel": 180.0},
     PRISMATIC: {"range": (0.0, 100.0), "max_accel": 100.0},
@@ -51,33 +52,41 @@ def available_arms() -> list[str]:
     return sorted(p.stem for p in arms_dir().glob("*.toml"))
 
 
+def is_arm_name(text: str) -> bool:
+    """A bare word (no folder, no ``.toml``) names a shipped arm, never a file: a file in the working
+    folder called ``two_link_planar`` cannot stand in for the shipped arm.  A path is written as one
+    (``./two_link_planar.toml``, ``arms/x.toml``, ``my_arm.toml``)."""
+    return not (text.endswith(".toml") or "/" in text or "\\" in text)
+
+
+def shadowed_file(name: str, folder: str | Path) -> Path | None:
+    """The file in ``folder`` that the shipped arm ``name`` was loaded instead of, if there is one."""
+    if not is_arm_name(name) or not (arms_dir() / f"{name}.toml").is_file():
+        return None
+    for candidate in (name, f"{name}.toml"):
+        if os.path.lexists(Path(folder) / candidate):
+            return Path(candidate)
+    return None
+
+
 def load_arm(name_or_path: str | Path) -> Arm:
-    """Load a shipped arm by name (``two_link_planar``) or an arm file by path."""
+    """Load a shipped arm by name (``two_link_planar``) or an arm file by path (by the read rule)."""
     text = str(name_or_path)
     path = Path(text)
-    if not (text.endswith(".toml") or path.exists() or "/" in text or "\\" in text):
+    if is_arm_name(text):
         path = arms_dir() / f"{text}.toml"
         if not path.is_file():
-            raise ArmModelError(
-                f"there is no arm called '{text}'", filename=text,
-                hint="the shipped arms are: " + ", ".join(available_arms()),
-            )
-    if not path.is_file():
-        raise ArmModelError(f"arm file '{text}' does not exist", hint="give a shipped arm name or a path to a .toml file")
-    try:
-        source = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ArmModelError(f"cannot read the arm file: {exc}", filename=text) from None
-    return parse_arm(source, filename=str(path))
+            hint = "the shipped arms are: " + ", ".join(available_arms())
+            if os.path.lexists(text) or os.path.lexists(f"{text}.toml"):
+                local = text if os.path.lexists(text) else f"{text}.toml"
+                hint = f"a bare name is a shipped arm; to load the file '{local}' write './{local}'"
+            raise ArmModelError(f"there is no arm called '{text}'", filename=text, hint=hint)
+    return parse_arm(read_text(path, what="arm file", error=ArmModelError, shown=text), filename=str(path))
 
 
 def parse_arm(source: str, filename: str = "<arm>") -> Arm:
     """Parse and validate the text of an arm file."""
-    try:
-        data = tomllib.loads(source)
-    except tomllib.TOMLDecodeError as exc:
-        raise ArmModelError(f"not valid TOML: {exc}", filename=filename) from None
-    return arm_from_dict(data, filename=filename)
+    return arm_from_dict(parse_toml(source, filename, ArmModelError), filename=filename)
 
 
 def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
@@ -105,6 +114,9 @@ def arm_from_dict(data: dict, filename: str = "<arm>") -> Arm:
     tables = data.get("joints")
     if not isinstance(tables, list) or not tables:
         raise fail("missing field 'joints'", hint="add one [[joints]] table per joint")
+    if len(tables) > MAX_JOINTS:
+        raise fail(f"field 'joints' has {len(tables)} joints, more than the limit of {MAX_JOINTS}",
+                   hint="the simulator, the plots and the view are made for arms of a few joints")
     joints = tuple(_joint(t, i + 1, where) for i, t in enumerate(tables))
     paper = _paper(data["paper"], where) if "paper" in data else None
     table_z = _number(data.get("table_z", 0.0), lambda m: fail(f"field 'table_z' {m}"))
@@ -139,10 +151,10 @@ def _link_radii(value, count: int, fail) -> tuple[float, ...]:
 
 
 def _number(value, fail) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise fail(f"must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise fail(f"must be finite, got {value!r}")
+    """A finite number of at most MAX_MAGNITUDE in size (a link of 1e308 would put the hand at Inf)."""
+    problem = sane_number(value)
+    if problem is not None:
+        raise fail(problem)
     return float(value)
 
 

@@ -10,12 +10,15 @@ so figures are independent objects the kernel can display and the CLI can save.
 
 from __future__ import annotations
 
-from pathlib import Path
+import io
+from pathlib import Path, PurePosixPath
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.files import write_file
 from jointlang_kernel.robot.recording import Recording
 
 POSITION, VELOCITY, ACCELERATION = "red", "blue", "green"
@@ -120,8 +123,20 @@ def run_figures(rec: Recording) -> list[Figure]:
     return [*joint_figures(rec), trace_figure(rec)]
 
 
-def save(fig: Figure, path: str | Path) -> None:
-    fig.savefig(path)
+def save(fig: Figure, path: str | Path, workdir: str | Path, what: str = "JointLang") -> Path:
+    """Write ``fig`` by the write rule (``files.write_file``), in the format its suffix names
+    (as ``savefig`` does: no suffix is ``.png``); the path written."""
+    path = str(path)
+    suffix = PurePosixPath(path).suffix
+    if not suffix:
+        path, suffix = path + ".png", ".png"
+    buffer = io.BytesIO()
+    try:
+        fig.savefig(buffer, format=suffix[1:].lower())
+    except ValueError:
+        raise JointLangRuntimeError(f"cannot write '{path}': '{suffix}' is not a picture format",
+                                    hint="name the file like 'out.png'") from None
+    return write_file(path, buffer.getvalue(), workdir, what=what)
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

@@ -19,13 +19,13 @@ Every problem is a :class:`JointLangError` naming the file and the field.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
+from jointlang_kernel.files import MAX_MAGNITUDE, load_toml, sane_number
 
 #: RGB of each colour name a program may use (integers: the camera's pixels are exact).
 COLORS: dict[str, tuple[int, int, int]] = {
@@ -182,14 +182,7 @@ class Workspace:
     def load_scene(self, path: str | Path, table_z: float) -> None:
         """Replace the scene by the one in a TOML file (objects first, then obstacles, in file order)."""
         name = str(path)
-        try:
-            data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise JointLangError(f"scene file '{name}' does not exist", filename=name) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise JointLangError(f"cannot read the scene file: {exc}", filename=name) from None
-        except tomllib.TOMLDecodeError as exc:
-            raise JointLangError(f"not valid TOML: {exc}", filename=name) from None
+        data = load_toml(path, what="scene file", shown=name)   # the read rule: a regular file, a few MB
         fresh = Workspace()
         _load_into(fresh, data, name, table_z)
         self.clear()
@@ -236,15 +229,15 @@ def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
                 raise fail(where, f"missing field '{key}'")
             return default
         value = table[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise fail(where, f"field '{key}' must be a finite number, got {value!r}")
+        problem = sane_number(value)
+        if problem is not None:
+            raise fail(where, f"field '{key}' {problem}")
         return float(value)
 
     def vector(table: dict, key: str, where: str):
         value = table[key]
-        if (not isinstance(value, list) or len(value) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)):
-            raise fail(where, f"field '{key}' must be 3 numbers, got {value!r}")
+        if not isinstance(value, list) or len(value) != 3 or any(sane_number(v) for v in value):
+            raise fail(where, f"field '{key}' must be 3 numbers of at most {MAX_MAGNITUDE:g} in size, got {value!r}")
         return tuple(float(v) for v in value)
 
     def tables(key: str) -> list:

@@ -22,6 +22,7 @@ from pathlib import Path
 import ipywidgets as W
 
 from ..errors import JointLangError
+from ..files import write_file
 from ..robot.models import arm_from_dict, arm_to_toml, available_arms
 
 COLUMNS = [
@@ -316,11 +317,10 @@ class DHEditor:
         if not name.endswith(".toml"):
             name += ".toml"
         workdir = Path(getattr(self.session, "workdir", None) or Path.cwd())
-        target = workdir / name
         try:
-            target.write_text(arm_to_toml(arm), encoding="utf-8")
-        except OSError as err:
-            self.status.value = f"<div style='color:#b00020'>could not write '{html.escape(str(target))}': {html.escape(err.strerror or str(err))}</div>"
+            target = write_file(name, arm_to_toml(arm), workdir, what="%dh Save")
+        except JointLangError as err:
+            self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}</div>"
             return None
         self.status.value = (f"<div style='color:#1b5e20'>saved {html.escape(name)}; load it with "
                              f"<code>%arm {html.escape(name)}</code></div>")

@@ -16,13 +16,14 @@ from __future__ import annotations
 import base64
 import html
 import json
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import numpy as np
 import umsgpack
 from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_quaternion
 
 from ..errors import JointLangError
+from ..files import output_path, write_file
 from ..resources import widgets_dir
 from .scene import ArmScene, SceneOptions, WorkspaceScene, frame_path, path_of, thing_transform
 from .trace import TraceLayer, dot_mask
@@ -292,12 +293,11 @@ def page(arm, recording, *, axes: bool = False, workspace=None) -> str:
 
 
 def export_html(session, path) -> Path:
-    """Write the replay page of the session's last run to ``path`` (relative to its working directory)."""
-    target = Path(path).expanduser()
-    if not target.is_absolute():
-        workdir = getattr(session, "workdir", None)
-        target = Path(workdir or Path.cwd()) / target
-    if target.suffix.lower() not in (".html", ".htm"):
+    """Write the replay page of the session's last run to ``path`` inside its working directory
+    (by the write rule of ``jointlang_kernel.files``: no path outside it, no symbolic link, atomic)."""
+    workdir = getattr(session, "workdir", None) or Path.cwd()
+    output_path(path, workdir, "%export html")
+    if PurePosixPath(str(path)).suffix.lower() not in (".html", ".htm"):
         raise JointLangError(
             f"'{path}' does not end in .html",
             hint="name the page like 'demo.html'",
@@ -312,12 +312,4 @@ def export_html(session, path) -> Path:
             hint="run the program again on this arm, then export",
         )
     text = page(robot.arm, recording, axes=False, workspace=getattr(robot, "workspace", None))
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(text, encoding="utf-8")
-    except OSError as err:
-        raise JointLangError(
-            f"could not write '{target}': {err.strerror or err}",
-            hint="check that the folder exists and is writable",
-        ) from None
-    return target
+    return write_file(path, text, workdir, what="%export html", make_folders=True)

@@ -100,7 +100,7 @@ def test_m_numbers_are_the_shortest_text_that_reads_back(value, text):
 def test_export_is_atomic_and_leaves_no_temp_files(tmp_path, recording):
     target = tmp_path / "run.m"
     target.write_text("old")
-    write_m(recording, target)
+    write_m(recording, "run.m", tmp_path)
     assert target.read_text().startswith("% JointLang recording")
     assert [p.name for p in tmp_path.iterdir()] == ["run.m"]
 
@@ -108,18 +108,19 @@ def test_export_is_atomic_and_leaves_no_temp_files(tmp_path, recording):
 def test_export_into_a_missing_folder_outside_an_export_is_a_clear_error(tmp_path, recording):
     """A path not resolved inside a working directory (the CLI's --export-m) gets no folders made for it."""
     with pytest.raises(JointLangRuntimeError, match="cannot write"):
-        write_m(recording, tmp_path / "nowhere" / "run.m")
+        write_m(recording, "nowhere/run.m", tmp_path, make_folders=False)
 
 
 def test_an_export_path_inside_the_working_directory_gets_its_folders(tmp_path, recording):
     target = resolve_export_path("a/b/run.m", tmp_path)
-    write_m(recording, target, workdir=tmp_path)
-    assert target.read_text().startswith("% JointLang recording")
+    written = write_m(recording, target, workdir=tmp_path)
+    assert written == tmp_path.resolve() / "a" / "b" / "run.m"
+    assert written.read_text().startswith("% JointLang recording")
 
 
 def test_export_paths_must_stay_under_the_working_directory(tmp_path):
-    assert resolve_export_path("out/run.m", tmp_path) == (tmp_path / "out" / "run.m").resolve()
-    for bad in ("../run.m", "/tmp/run.m", "a/../../run.m"):
+    assert resolve_export_path("out/./run.m", tmp_path).as_posix() == "out/run.m"
+    for bad in ("../run.m", "/tmp/run.m", "a/../../run.m", "a/../run.m", "~/run.m"):
         with pytest.raises(JointLangRuntimeError, match="inside the working directory"):
             resolve_export_path(bad, tmp_path)
     with pytest.raises(JointLangRuntimeError, match="end in .m"):
@@ -128,7 +129,7 @@ def test_export_paths_must_stay_under_the_working_directory(tmp_path):
 
 @pytest.mark.skipif(shutil.which("octave-cli") is None and not IN_CI, reason="GNU Octave is not installed")
 def test_octave_reads_every_number_of_the_export_back_bit_for_bit(tmp_path, recording):
-    write_m(recording, tmp_path / "run.m")
+    write_m(recording, "run.m", tmp_path)
     series = ["t", "pos", "vel", "acc", "cmd_pos", "cmd_vel", "hand"]
     script = (
         "source('run.m'); "
