@@ -411,7 +411,7 @@ def test_ticked_observers_see_the_state_of_their_own_tick(make_arm):
 
 
 def test_a_runaway_polynomial_trips_a_switch_instead_of_going_nan(make_arm):
-    robot = Robot(make_arm(max_accel=1e308))
+    robot = Robot(make_arm(max_accel=FAST))
     robot.push(1, [1e308, 1e308], 1.0)
     robot.start()
     with pytest.raises(LimitSwitchError):

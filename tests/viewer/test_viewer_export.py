@@ -118,7 +118,7 @@ def test_a_name_without_html_suffix_is_a_student_error(robot, tmp_path):
 def test_an_unwritable_place_is_a_student_error_not_a_traceback(robot, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    with pytest.raises(JointLangError, match="could not write"):
+    with pytest.raises(JointLangError, match="cannot write .file/inside.html.: .file. is a file"):
         export_html(_session(robot, tmp_path), "file/inside.html")
 
 
