@@ -131,11 +131,18 @@ def _open_folder(parent: int, part: str, make: bool, what: str, shown: str, pref
             pass
         return _open_folder(parent, part, False, what, shown, prefix)
     except OSError as exc:
-        if exc.errno == errno.ELOOP:
+        if exc.errno == errno.ELOOP or exc.errno == errno.ENOTDIR and _is_link(parent, part):
             raise _link_refused(what, shown, prefix) from None
         if exc.errno == errno.ENOTDIR:
             raise FileWriteError(shown, f"'{prefix}' is a file, not a folder") from None
         raise
+
+
+def _is_link(folder: int, name: str) -> bool:
+    try:
+        return stat.S_ISLNK(os.stat(name, dir_fd=folder, follow_symlinks=False).st_mode)
+    except OSError:
+        return False
 
 
 def _put(folder: int, leaf: str, data: bytes, what: str, shown: str) -> None:
