@@ -1,8 +1,9 @@
 """The kernel killed with SIGKILL: mid-run, and mid-export of a MATLAB file.
 
 After a restart the notebook continues once it has run ``%arm`` again (the session is new: old
-variables are gone, new cells work).  ExportM writes a temp file and renames it, so a kill while
-the file is being written leaves either no target file or the complete one -- never a part.
+variables are gone, new cells work).  ExportM writes an unnamed file and links it into place when it
+is complete, so a kill while the file is being written leaves either no target file or the complete
+one -- never a part, and no temporary file.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import os
 import signal
 import time
+from pathlib import Path
 
 import pytest
 from kernel_client import SOAK_ARM, kernel_process, run, start
@@ -68,43 +70,59 @@ def test_a_kernel_killed_mid_run_continues_after_arm(kernel):
     record("kernel faults", "SIGKILL mid-run, restart until answering", restart, "s")
 
 
-def test_a_kill_while_exportm_writes_leaves_no_partial_file(kernel):
+def _writing_in(pid: int, folder: Path) -> bool:
+    """Whether process ``pid`` holds a file directly in ``folder`` open for writing (the export's
+    unnamed file shows in /proc as 'FOLDER/#INODE (deleted)'; the history database is in a subfolder)."""
+    fds = Path(f"/proc/{pid}/fd")
+    for fd in fds.iterdir() if fds.is_dir() else ():
+        try:
+            target = os.readlink(fd)
+            flags = int((Path(f"/proc/{pid}/fdinfo") / fd.name).read_text().split("flags:")[1].split()[0], 8)
+        except (OSError, IndexError, ValueError):
+            continue
+        if os.path.dirname(target) == str(folder) and flags & os.O_ACCMODE != os.O_RDONLY:
+            return True
+    return False
+
+
+def test_a_kill_while_exportm_writes_leaves_no_partial_file_and_no_temp_file(kernel):
     km, kc, workdir = kernel
+    folder = workdir.resolve()
     assert run(kc, "%arm soak_arm.toml").status == "ok"
     reply = run(kc, EXPORT.format(name="reference.m"), timeout=120)
     assert reply.status == "ok", reply
     reference = (workdir / "reference.m").read_bytes()
     assert len(reference) > 1_000_000
 
-    attempts, caught_writing, leftovers, partial = 4, 0, 0, []
+    attempts, caught_writing, leftovers, partial = 4, 0, [], []
     for attempt in range(attempts):
         name = f"killed_{attempt}.m"
         before = set(os.listdir(workdir))
+        pid = km.provisioner.process.pid
         kc.execute(EXPORT.format(name=name))
         deadline = time.monotonic() + 60
-        seen = None
-        while time.monotonic() < deadline:       # kill the moment a file of the export appears
-            fresh = set(os.listdir(workdir)) - before
-            if fresh:
-                seen = fresh
+        writing = fresh = False
+        while time.monotonic() < deadline:       # kill the moment the export writes, or its file appears
+            writing = _writing_in(pid, folder)
+            fresh = bool(set(os.listdir(workdir)) - before)
+            if writing or fresh:
                 break
             time.sleep(0.0005)
-        assert seen, "the export never started writing"
+        assert writing or fresh, "the export never started writing"
         kill_and_restart(km, kc)
-        caught_writing += any(n != name for n in seen)   # the temp file was there, not yet renamed
+        caught_writing += writing
         target = workdir / name
         if target.exists() and target.read_bytes() != reference:
             partial.append(f"{name}: {target.stat().st_size} of {len(reference)} bytes")
-        leftovers += sum(1 for n in os.listdir(workdir) if n.endswith(".m.tmp"))
-        for n in os.listdir(workdir):
-            if n.endswith(".m.tmp"):
-                os.unlink(workdir / n)
+        leftovers += sorted(set(os.listdir(workdir)) - before - {name})
         assert run(kc, "%arm soak_arm.toml").status == "ok"
     record("kernel faults", "kills while ExportM was writing", attempts)
     record("kernel faults", "partial target files left", len(partial))
-    record("kernel faults", "kills that caught the temp file", caught_writing)
-    record("kernel faults", "temp files left by SIGKILL (not the target)", leftovers)
+    record("kernel faults", "kills that caught the file being written", caught_writing)
+    record("kernel faults", "temp files left by SIGKILL (not the target)", len(leftovers))
     assert not partial, partial
+    assert caught_writing >= 1, "no kill came while the file was being written"
+    assert leftovers == [], leftovers
     # the kernel still exports after the kills
     reply = run(kc, EXPORT.format(name="after.m"), timeout=120)
     assert reply.status == "ok" and (workdir / "after.m").read_bytes() == reference
