@@ -82,18 +82,15 @@ class _RobotRunner:
     def _save(self, fig, out: Path | str) -> None:
         """Write a figure by the write rule (inside the current folder) and say where; a place that
         cannot be written is reported, and the exit status is 1."""
-        from jointlang_kernel.files import FileWriteError
         from jointlang_kernel.robot.plots import save
 
         try:
             written = save(fig, out, Path.cwd(), what="jointlang run")
-        except FileWriteError as err:
-            self.write_failed = True
-            print(f"jointlang: error: cannot write {err.shown}: {err.reason}", file=sys.stderr)
-            return
         except JointLangError as err:
             self.write_failed = True
-            print(f"jointlang: error: {err.message}", file=sys.stderr)
+            reason = getattr(err, "reason", None)
+            print(f"jointlang: error: {f'cannot write {err.shown}: {reason}' if reason else err.message}",
+                  file=sys.stderr)
             return
         print(f"jointlang: wrote {written.relative_to(Path.cwd().resolve()).as_posix()}", file=sys.stderr)
 

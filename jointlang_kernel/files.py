@@ -35,12 +35,12 @@ _TEMP = re.compile(r"\.jointlang-(\d+)-[0-9a-f]+\.tmp\Z")
 _DIR_FLAGS = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
 
 
-class FileWriteError(JointLangRuntimeError):
-    """A file could not be written (the old one, if any, is unchanged)."""
-
-    def __init__(self, shown: str, reason: str, hint: str | None = None) -> None:
-        super().__init__(f"cannot write '{shown}': {reason}", hint=hint)
-        self.shown, self.reason = shown, reason
+def write_error(shown: str, reason: str, hint: str | None = None) -> JointLangRuntimeError:
+    """A file could not be written (the old one, if any, is unchanged): the error carries the path
+    and the reason apart (``.shown``, ``.reason``) for the CLI's one-line report."""
+    err = JointLangRuntimeError(f"cannot write '{shown}': {reason}", hint=hint)
+    err.shown, err.reason = shown, reason
+    return err
 
 
 # ---- writing ------------------------------------------------------------------------------------
@@ -72,16 +72,16 @@ def output_path(name, workdir, what: str = "JointLang") -> PurePosixPath:
         except FileNotFoundError:
             break
         except OSError as exc:
-            raise FileWriteError(text, exc.strerror or str(exc)) from None
+            raise write_error(text, exc.strerror or str(exc)) from None
         last = i == len(parts) - 1
         if stat.S_ISLNK(st.st_mode):
             raise _link_refused(what, text, shown)
         if not last and not stat.S_ISDIR(st.st_mode):
-            raise FileWriteError(text, f"'{shown}' is a file, not a folder")
+            raise write_error(text, f"'{shown}' is a file, not a folder")
         if last and stat.S_ISDIR(st.st_mode):
             raise JointLangRuntimeError(f"{what} cannot write '{text}': it is a folder")
         if last and not stat.S_ISREG(st.st_mode):
-            raise FileWriteError(text, "it is not a regular file")
+            raise write_error(text, "it is not a regular file")
     return PurePosixPath(*parts)
 
 
@@ -111,7 +111,7 @@ def write_file(name, data: bytes | str, workdir, *, what: str = "JointLang", mak
     except JointLangError:
         raise
     except OSError as exc:
-        raise FileWriteError(shown, exc.strerror or str(exc),
+        raise write_error(shown, exc.strerror or str(exc),
                              hint="check that the folder exists, is writable and has free space") from None
     finally:
         for fd in fds:
@@ -134,7 +134,7 @@ def _open_folder(parent: int, part: str, make: bool, what: str, shown: str, pref
         if exc.errno == errno.ELOOP or exc.errno == errno.ENOTDIR and _is_link(parent, part):
             raise _link_refused(what, shown, prefix) from None
         if exc.errno == errno.ENOTDIR:
-            raise FileWriteError(shown, f"'{prefix}' is a file, not a folder") from None
+            raise write_error(shown, f"'{prefix}' is a file, not a folder") from None
         raise
 
 
@@ -154,7 +154,7 @@ def _put(folder: int, leaf: str, data: bytes, what: str, shown: str) -> None:
     if st is not None and stat.S_ISLNK(st.st_mode):
         raise _link_refused(what, shown, shown)
     if st is not None and not stat.S_ISREG(st.st_mode):
-        raise FileWriteError(shown, "something that is not a regular file stands there")
+        raise write_error(shown, "something that is not a regular file stands there")
     mode = st.st_mode & 0o7777 if st is not None else 0o666 & ~_umask()
     _sweep(folder)
     temp = None

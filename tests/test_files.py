@@ -15,7 +15,7 @@ import pytest
 
 from jointlang_kernel import files
 from jointlang_kernel.errors import ArmModelError, JointLangError, JointLangRuntimeError
-from jointlang_kernel.files import MAX_READ_BYTES, FileWriteError, load_toml, output_path, read_text, write_file
+from jointlang_kernel.files import MAX_READ_BYTES, load_toml, output_path, read_text, write_file
 from jointlang_kernel.robot.models import load_arm, parse_arm
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,7 +78,7 @@ def test_a_link_swapped_in_after_the_check_is_refused_by_the_descriptor_walk(wor
 
 
 def test_folders_are_made_inside_only_when_asked(work):
-    with pytest.raises(FileWriteError, match="No such file or directory"):
+    with pytest.raises(JointLangRuntimeError, match="No such file or directory"):
         write_file("a/b/x.m", "x", work)
     assert write_file("a/b/x.m", "x", work, make_folders=True) == work.resolve() / "a" / "b" / "x.m"
     assert (work / "a" / "b" / "x.m").read_text() == "x"
@@ -119,7 +119,7 @@ def test_a_write_that_fails_half_way_keeps_the_old_file_and_leaves_nothing(work,
         return written[-1]
 
     monkeypatch.setattr(os, "write", write)
-    with pytest.raises(FileWriteError, match="No space left on device"):
+    with pytest.raises(JointLangRuntimeError, match="No space left on device"):
         write_file("page.html", "x" * 100_000, work)
     assert (work / "page.html").read_text() == "old page" and _tree(work) == ["page.html"]
 
@@ -141,7 +141,7 @@ def _small_disk(folder: Path, size: str = "256k"):
 def test_a_real_full_disk_keeps_the_old_file_and_leaves_no_temp_file(tmp_path):
     with _small_disk(tmp_path / "disk") as disk:
         write_file("page.html", "old page", disk)
-        with pytest.raises(FileWriteError, match="No space left on device"):
+        with pytest.raises(JointLangRuntimeError, match="No space left on device"):
             write_file("page.html", b"x" * 1_000_000, disk)
         assert (disk / "page.html").read_text() == "old page" and _tree(disk) == ["page.html"]
         write_file("page.html", "new page", disk)           # the space came back: writes work again
