@@ -269,3 +269,21 @@ def test_a_bare_name_is_the_shipped_arm_even_beside_a_file_of_that_name(tmp_path
     with pytest.raises(ArmModelError, match="there is no arm called 'mine'") as err:
         load_arm("mine")
     assert err.value.hint == "a bare name is a shipped arm; to load the file 'mine' write './mine'"
+
+
+def test_the_dh_editor_saves_by_the_write_rule(work):
+    from types import SimpleNamespace
+
+    from jointlang_kernel.robot.robot import Robot
+    from jointlang_kernel.viewer import dh_editor
+
+    victim = work.parent / "outside" / "victim.toml"
+    victim.write_text("theirs")
+    (work / "linked.toml").symlink_to(victim)
+    editor = dh_editor(SimpleNamespace(robot=Robot("two_link_planar"), workdir=work)).editor
+    editor.file_name.value = "linked.toml"
+    assert editor.save() is None
+    assert "does not write through symbolic links" in editor.status.value and victim.read_text() == "theirs"
+    editor.file_name.value = "mine.toml"
+    assert editor.save() == work.resolve() / "mine.toml"
+    assert load_arm(str(work / "mine.toml")).n == 2
