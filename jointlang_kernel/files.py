@@ -33,6 +33,7 @@ MAX_MAGNITUDE = 1e6                # a length, angle, speed or size in an arm or
 
 _TEMP = re.compile(r"\.jointlang-(\d+)-[0-9a-f]+\.tmp\Z")
 _DIR_FLAGS = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
+_UNNAMED = hasattr(os, "O_TMPFILE") and os.path.isdir("/proc/self/fd")   # linkat() needs /proc's fd links
 
 
 def write_error(shown: str, reason: str, hint: str | None = None) -> JointLangRuntimeError:
@@ -159,6 +160,8 @@ def _put(folder: int, leaf: str, data: bytes, what: str, shown: str) -> None:
     _sweep(folder)
     temp = None
     try:
+        if not _UNNAMED:
+            raise OSError(errno.EOPNOTSUPP, os.strerror(errno.EOPNOTSUPP))
         fd = os.open(".", os.O_TMPFILE | os.O_WRONLY | os.O_CLOEXEC, 0o600, dir_fd=folder)
     except OSError as exc:
         if exc.errno not in (errno.EOPNOTSUPP, errno.EISDIR, errno.EINVAL, errno.ENOENT):

@@ -52,6 +52,14 @@ def test_a_symlinked_file_is_not_written_through(work):
     assert victim.read_text() == "theirs" and (work / "page.html").is_symlink()
 
 
+def test_a_hard_link_to_a_file_outside_is_replaced_not_written_through(work):
+    victim = work.parent / "outside" / "victim.m"
+    victim.write_text("theirs")
+    os.link(victim, work / "run.m")
+    write_file("run.m", "mine", work)
+    assert victim.read_text() == "theirs" and (work / "run.m").read_text() == "mine"
+
+
 @pytest.mark.parametrize("link", ["out", "a/out"])
 def test_a_symlinked_folder_on_the_way_is_refused_and_nothing_is_made_behind_it(work, link):
     (work / link).parent.mkdir(parents=True, exist_ok=True)
