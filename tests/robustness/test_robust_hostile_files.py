@@ -164,7 +164,7 @@ def test_export_html_on_a_full_disk_keeps_the_old_page(tmp_path):
             assert "cannot write 'page.html': No space left on device" in reply.traceback
             STATS["jointlang errors"] += 1
             kept = (disk / "page.html").read_bytes() == old
-            record("hostile files", "full disk during %export html: old page kept byte for byte", "yes" if kept else "no")
+            STATS["full disk"] = "old page kept byte for byte" if kept else "old page lost"
             assert kept and sorted(os.listdir(disk)) == ["filler", "page.html"]
             (disk / "filler").unlink()
             assert run(kc, 'printf("alive");').stdout == "alive"
@@ -216,6 +216,15 @@ def test_the_cli_refuses_hostile_files_with_its_exit_status(place, args, status,
     STATS["cli probes"] += 1
 
 
+def test_the_cli_runs_the_shipped_arm_beside_a_file_of_its_name_and_says_so(place):
+    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "prog.jc", "--arm", "two_link_planar"],
+                          cwd=place / "work", capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(REPO), "HOME": str(place / "home")})
+    assert (proc.returncode, proc.stdout) == (0, "ran\n"), proc
+    assert proc.stderr == ("jointlang: note: --arm two_link_planar is the shipped arm, not the file 'two_link_planar' "
+                           "in this folder; to use that file write --arm ./two_link_planar\n")
+
+
 def test_zz_record_the_figures(place):
     """Runs last in this file: the counts of what was tried and what happened."""
     record("hostile files", "kernel probes (paths out, links, devices, FIFOs, 10 GB, deep TOML, 10,000 joints, 1e308, full disk)",
@@ -223,6 +232,7 @@ def test_zz_record_the_figures(place):
     record("hostile files", "kernel probes refused with a JointLang error, no traceback", STATS["jointlang errors"])
     record("hostile files", "kernel probes after which the next cell ran", STATS["alive after"])
     record("hostile files", "CLI probes with the documented exit status, no traceback", STATS.get("cli probes", 0))
+    record("hostile files", "full disk (8 MB tmpfs) during %export html", STATS.get("full disk", "not run"))
     outside = [p for p in _tree(place / "outside") if p != "victim.html"]
     record("hostile files", "files written outside the working folder", len(outside))
     assert outside == []
