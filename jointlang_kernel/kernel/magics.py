@@ -288,7 +288,7 @@ def _scene(host: MagicHost, args: str) -> None:
         raise _usage_error("scene", "%scene takes one scene file path")
     session = host.jl_session
     path = Path(words[0]).expanduser()
-    session.robot.load_scene(path if path.is_absolute() else Path(session.workdir) / path)
+    session.robot.load_scene(path if path.is_absolute() else Path(session.workdir) / path, shown=words[0])
     things = session.robot.workspace.things
     movable = sum(t.movable for t in things)
     host.write(f"scene '{words[0]}' loaded: {movable} object(s), {len(things) - movable} obstacle(s)\n")

@@ -173,11 +173,12 @@ class Robot:
         self._notify("scene_changed")
         return ident
 
-    def load_scene(self, path) -> None:
-        """Replace the workspace by a scene file's (only with no run in progress)."""
+    def load_scene(self, path, shown: str | None = None) -> None:
+        """Replace the workspace by a scene file's (only with no run in progress); ``shown`` is the
+        file's name in messages (as the student wrote it)."""
         if self.running:
             raise JointLangRuntimeError("the scene cannot be changed while a run is in progress")
-        self.workspace.load_scene(path, self.arm.table_z)
+        self.workspace.load_scene(path, self.arm.table_z, shown)
         self._notify("scene_changed")
 
     def grip(self, close: bool) -> None:

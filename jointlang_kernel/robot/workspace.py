@@ -179,9 +179,9 @@ class Workspace:
         return np.array([[*t.position, t.yaw] for t in self.things])
 
     # ---- scene files ----------------------------------------------------------------------
-    def load_scene(self, path: str | Path, table_z: float) -> None:
+    def load_scene(self, path: str | Path, table_z: float, shown: str | None = None) -> None:
         """Replace the scene by the one in a TOML file (objects first, then obstacles, in file order)."""
-        name = str(path)
+        name = str(path) if shown is None else shown
         data = load_toml(path, what="scene file", shown=name)   # the read rule: a regular file, a few MB
         fresh = Workspace()
         _load_into(fresh, data, name, table_z)

@@ -107,12 +107,12 @@ def test_export_m_follows_the_same_rule(kernel, place):
 
 @pytest.mark.parametrize("cell, expected", [
     ("%scene /dev/zero", "'/dev/zero' is a device, not a regular file"),
-    ("%scene pipe.toml", "is a FIFO, not a regular file"),
-    ("%scene linked", "is a folder, not a regular file"),
-    ("%scene big.toml", "is larger than the limit of 4 MB"),
-    ("%scene deep.toml", "nested more than 8 levels deep"),
+    ("%scene pipe.toml", "scene file 'pipe.toml' is a FIFO, not a regular file"),
+    ("%scene linked", "scene file 'linked' is a folder, not a regular file"),
+    ("%scene big.toml", "scene file 'big.toml' is larger than the limit of 4 MB"),
+    ("%scene deep.toml", "error: the TOML is nested more than 8 levels deep\n    1 | %scene deep.toml"),
     ("%arm /dev/zero", "is a device"),
-    ("%arm big.toml", "is larger than the limit of 4 MB"),
+    ("%arm big.toml", "arm file 'big.toml' is larger than the limit of 4 MB"),
     ("%arm deep.toml", "nested more than 8 levels deep"),
     ("%arm many.toml", "field 'joints' has 10000 joints, more than the limit of 32"),
     ("%arm huge.toml", "joint 1: field 'a' must be at most 1e+06 in size, got 1e+308"),
