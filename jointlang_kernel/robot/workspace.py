@@ -212,6 +212,7 @@ OBJECT_KEYS = {"box": {"shape", "x", "y", "w", "l", "h", "yaw", "color"},
 OBSTACLE_KEYS = {"x", "y", "w", "l", "h", "yaw"}
 CAMERA_KEYS = {"position", "target", "up", "fov", "width", "height"}
 SCENE_KEYS = {"objects", "obstacles", "camera"}
+MAX_SCENE_ITEMS = 256   # objects and obstacles of a scene file; 40,000 made a 2 s run take 30 s
 
 
 def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
@@ -247,6 +248,10 @@ def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
         return value
 
     unknown(data, SCENE_KEYS, "")
+    items = len(tables("objects")) + len(tables("obstacles"))
+    if items > MAX_SCENE_ITEMS:
+        raise fail("", f"the scene has {items} objects and obstacles, more than the limit of {MAX_SCENE_ITEMS}",
+                   hint="every tick checks each link against each of them")
 
     def place(where: str, call) -> None:
         try:

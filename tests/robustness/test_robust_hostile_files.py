@@ -45,6 +45,7 @@ def place(tmp_path_factory):
         fh.truncate(10 * 1024 ** 3)                      # sparse: 10 GB long, no blocks
     (work / "deep.toml").write_text("x = " + "[" * 100_000 + "]" * 100_000 + "\n")
     (work / "many.toml").write_text(_arm("many", joints=10_000))
+    (work / "crowd.toml").write_text("[[obstacles]]\nx = 300\ny = 300\nw = 1\nl = 1\nh = 1\n" * 40_000)
     (work / "huge.toml").write_text(_arm("huge", joints=2, a="1e308"))
     (work / "two_link_planar").write_text(_arm("impostor", joints=3))
     (work / "prog.jc").write_text('PushJointPoly(1, [10], 1.0); StartTimer(); printf("ran\\n");\n')
@@ -110,6 +111,7 @@ def test_export_m_follows_the_same_rule(kernel, place):
     ("%scene pipe.toml", "scene file 'pipe.toml' is a FIFO, not a regular file"),
     ("%scene linked", "scene file 'linked' is a folder, not a regular file"),
     ("%scene big.toml", "scene file 'big.toml' is larger than the limit of 4 MB"),
+    ("%scene crowd.toml", "the scene has 40000 objects and obstacles, more than the limit of 256"),
     ("%scene deep.toml", "error: the TOML is nested more than 8 levels deep\n    1 | %scene deep.toml"),
     ("%arm /dev/zero", "is a device"),
     ("%arm big.toml", "arm file 'big.toml' is larger than the limit of 4 MB"),
@@ -227,7 +229,7 @@ def test_the_cli_runs_the_shipped_arm_beside_a_file_of_its_name_and_says_so(plac
 
 def test_zz_record_the_figures(place):
     """Runs last in this file: the counts of what was tried and what happened."""
-    record("hostile files", "kernel probes (paths out, links, devices, FIFOs, 10 GB, deep TOML, 10,000 joints, 1e308, full disk)",
+    record("hostile files", "kernel probes (paths out, links, devices, FIFOs, 10 GB, deep TOML, 10,000 joints, 40,000 obstacles, 1e308, full disk)",
            STATS["probes"])
     record("hostile files", "kernel probes refused with a JointLang error, no traceback", STATS["jointlang errors"])
     record("hostile files", "kernel probes after which the next cell ran", STATS["alive after"])
