@@ -271,6 +271,7 @@ def test_a_bare_name_is_the_shipped_arm_even_beside_a_file_of_that_name(tmp_path
     Path("two_link_planar").write_text(fake)
     Path("two_link_planar.toml").write_text(fake)
     assert load_arm("two_link_planar").name == "two_link_planar"
+    assert load_arm("two_link_planar.toml").name == "two_link_planar"
     assert load_arm("./two_link_planar").name == "fake"
     assert load_arm("./two_link_planar.toml").name == "fake"
     Path("mine").write_text(fake)

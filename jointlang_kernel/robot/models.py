@@ -52,18 +52,23 @@ def available_arms() -> list[str]:
     return sorted(p.stem for p in arms_dir().glob("*.toml"))
 
 
-def is_arm_name(text: str) -> bool:
-    """A bare word (no folder, no ``.toml``) names a shipped arm, never a file: a file in the working
-    folder called ``two_link_planar`` cannot stand in for the shipped arm.  A path is written as one
-    (``./two_link_planar.toml``, ``arms/x.toml``, ``my_arm.toml``)."""
-    return not (text.endswith(".toml") or "/" in text or "\\" in text)
+def shipped_arm(text: str) -> Path | None:
+    """The shipped arm file that ``text`` names, if it is a bare name (``two_link_planar`` or
+    ``two_link_planar.toml``, no folder).  A shipped name always wins over a file of the working
+    folder, so a submission cannot ship a ``two_link_planar`` of its own; a file is loaded by a path
+    with a folder (``./two_link_planar.toml``, ``arms/x.toml``) or by a name no shipped arm has."""
+    if "/" in text or "\\" in text:
+        return None
+    path = arms_dir() / (text if text.endswith(".toml") else f"{text}.toml")
+    return path if path.is_file() else None
 
 
 def shadowed_file(name: str, folder: str | Path) -> Path | None:
     """The file in ``folder`` that the shipped arm ``name`` was loaded instead of, if there is one."""
-    if not is_arm_name(name) or not (arms_dir() / f"{name}.toml").is_file():
+    if shipped_arm(name) is None:
         return None
-    for candidate in (name, f"{name}.toml"):
+    stem = name[:-5] if name.endswith(".toml") else name
+    for candidate in dict.fromkeys((name, stem, f"{stem}.toml")):
         if os.path.lexists(Path(folder) / candidate):
             return Path(candidate)
     return None
@@ -72,15 +77,13 @@ def shadowed_file(name: str, folder: str | Path) -> Path | None:
 def load_arm(name_or_path: str | Path) -> Arm:
     """Load a shipped arm by name (``two_link_planar``) or an arm file by path (by the read rule)."""
     text = str(name_or_path)
-    path = Path(text)
-    if is_arm_name(text):
-        path = arms_dir() / f"{text}.toml"
-        if not path.is_file():
-            hint = "the shipped arms are: " + ", ".join(available_arms())
-            if os.path.lexists(text) or os.path.lexists(f"{text}.toml"):
-                local = text if os.path.lexists(text) else f"{text}.toml"
-                hint = f"a bare name is a shipped arm; to load the file '{local}' write './{local}'"
-            raise ArmModelError(f"there is no arm called '{text}'", filename=text, hint=hint)
+    path = shipped_arm(text) or Path(text)
+    if path == Path(text) and not (text.endswith(".toml") or "/" in text or "\\" in text):
+        hint = "the shipped arms are: " + ", ".join(available_arms())
+        if os.path.lexists(text) or os.path.lexists(f"{text}.toml"):
+            local = text if os.path.lexists(text) else f"{text}.toml"
+            hint = f"a bare name is a shipped arm; to load the file '{local}' write './{local}'"
+        raise ArmModelError(f"there is no arm called '{text}'", filename=text, hint=hint)
     return parse_arm(read_text(path, what="arm file", error=ArmModelError, shown=text), filename=str(path))
 
 

@@ -48,6 +48,7 @@ def place(tmp_path_factory):
     (work / "crowd.toml").write_text("[[obstacles]]\nx = 300\ny = 300\nw = 1\nl = 1\nh = 1\n" * 40_000)
     (work / "huge.toml").write_text(_arm("huge", joints=2, a="1e308"))
     (work / "two_link_planar").write_text(_arm("impostor", joints=3))
+    (work / "two_link_planar.toml").write_text(_arm("impostor", joints=3))
     (work / "prog.jc").write_text('PushJointPoly(1, [10], 1.0); StartTimer(); printf("ran\\n");\n')
     return base
 
@@ -133,7 +134,13 @@ def test_a_local_file_named_like_a_shipped_arm_does_not_replace_it(kernel):
         "note: 'two_link_planar' is the shipped arm, not the file 'two_link_planar' in this folder; "
         "to load that file write %arm ./two_link_planar"]
     assert run(kernel, "NumJoints()").result == "2"
+    reply = run(kernel, "%arm two_link_planar.toml")
+    assert reply.stdout.splitlines()[1] == (
+        "note: 'two_link_planar.toml' is the shipped arm, not the file 'two_link_planar.toml' in this folder; "
+        "to load that file write %arm ./two_link_planar.toml")
+    assert run(kernel, "NumJoints()").result == "2"
     assert run(kernel, "%arm ./two_link_planar").stdout.startswith("arm 'impostor' loaded: 3 joints")
+    assert run(kernel, "%arm ./two_link_planar.toml").stdout.startswith("arm 'impostor' loaded: 3 joints")
     assert run(kernel, "%arm two_link_planar").status == "ok"
 
 
