@@ -152,29 +152,34 @@ def _mount_tmpfs(folder: Path, size: str) -> None:
         pytest.skip(f"cannot mount a small tmpfs here: {proc.stderr.strip()}")
 
 
-def test_export_html_on_a_full_disk_keeps_the_old_page(tmp_path):
-    """The kernel works in a real 8 MB tmpfs; the disk is filled, then the page is exported again."""
+def test_exports_on_a_full_disk_keep_the_old_files(tmp_path):
+    """The kernel works in a real 8 MB tmpfs; the disk is filled, then the run and the page are
+    exported again (ExportM and %export html)."""
     disk = tmp_path / "disk"
     _mount_tmpfs(disk, "8m")
     try:
         (tmp_path / "home").mkdir()
         km, kc = _start_in(disk, tmp_path)
         try:
+            assert run(kc, 'PushJointPoly(1, [10], 1.0); ExportM("run.m"); StartTimer();').status == "ok"
             assert run(kc, "%export html page.html").status == "ok"
-            old = (disk / "page.html").read_bytes()
+            old, old_m = (disk / "page.html").read_bytes(), (disk / "run.m").read_bytes()
             assert len(old) > 100_000
             with open(disk / "filler", "wb") as fh:   # all but 8 KB of what is left
                 free = os.statvfs(disk).f_bavail * os.statvfs(disk).f_frsize
                 fh.write(b"\0" * max(0, free - 8192))
-            assert run(kc, "PushJointPoly(1, [10], 1.0); StartTimer();").status == "ok"
-            STATS["probes"] += 1
+            STATS["probes"] += 2
+            reply = run(kc, 'PushJointPoly(1, [-5], 20.0); ExportM("run.m"); StartTimer();')
+            assert reply.status == "error" and reply.ename in JOINTLANG_ERRORS, reply
+            assert "error: cannot write 'run.m': No space left on device" in reply.traceback
+            assert 'ExportM("run.m")' in reply.traceback              # located at the call
             reply = run(kc, "%export html page.html")
             assert reply.status == "error" and reply.ename in JOINTLANG_ERRORS, reply
             assert "cannot write 'page.html': No space left on device" in reply.traceback
-            STATS["jointlang errors"] += 1
-            kept = (disk / "page.html").read_bytes() == old
-            STATS["full disk"] = "old page kept byte for byte" if kept else "old page lost"
-            assert kept and sorted(os.listdir(disk)) == ["filler", "page.html"]
+            STATS["jointlang errors"] += 2
+            kept = (disk / "page.html").read_bytes() == old and (disk / "run.m").read_bytes() == old_m
+            STATS["full disk"] = "old files kept byte for byte" if kept else "old files lost"
+            assert kept and sorted(os.listdir(disk)) == ["filler", "page.html", "run.m"]
             (disk / "filler").unlink()
             assert run(kc, 'printf("alive");').stdout == "alive"
             STATS["alive after"] += 1
@@ -241,7 +246,7 @@ def test_zz_record_the_figures(place):
     record("hostile files", "kernel probes refused with a JointLang error, no traceback", STATS["jointlang errors"])
     record("hostile files", "kernel probes after which the next cell ran", STATS["alive after"])
     record("hostile files", "CLI probes with the documented exit status, no traceback", STATS.get("cli probes", 0))
-    record("hostile files", "full disk (8 MB tmpfs) during %export html", STATS.get("full disk", "not run"))
+    record("hostile files", "full disk (8 MB tmpfs) during ExportM and %export html", STATS.get("full disk", "not run"))
     outside = [p for p in _tree(place / "outside") if p != "victim.html"]
     record("hostile files", "files written outside the working folder", len(outside))
     assert outside == []
