@@ -173,6 +173,8 @@ def test_exports_on_a_full_disk_keep_the_old_files(tmp_path):
             assert reply.status == "error" and reply.ename in JOINTLANG_ERRORS, reply
             assert "error: cannot write 'run.m': No space left on device" in reply.traceback
             assert 'ExportM("run.m")' in reply.traceback              # located at the call
+            assert run(kc, 'printf("alive");').stdout == "alive"     # the disk is still full
+            STATS["alive after"] += 1
             reply = run(kc, "%export html page.html")
             assert reply.status == "error" and reply.ename in JOINTLANG_ERRORS, reply
             assert "cannot write 'page.html': No space left on device" in reply.traceback
