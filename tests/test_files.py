@@ -3,7 +3,6 @@ devices and a real full disk (a small tmpfs, where the test may mount one)."""
 
 from __future__ import annotations
 
-import contextlib
 import errno
 import os
 import resource
@@ -12,6 +11,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from disks import small_disk
 
 from jointlang_kernel import files
 from jointlang_kernel.errors import ArmModelError, JointLangError, JointLangRuntimeError
@@ -132,22 +132,8 @@ def test_a_write_that_fails_half_way_keeps_the_old_file_and_leaves_nothing(work,
     assert (work / "page.html").read_text() == "old page" and _tree(work) == ["page.html"]
 
 
-@contextlib.contextmanager
-def _small_disk(folder: Path, size: str = "256k"):
-    """A real tmpfs of ``size`` at ``folder`` (the test is skipped where mounting is not allowed)."""
-    folder.mkdir()
-    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(folder)],
-                          capture_output=True, text=True)
-    if proc.returncode != 0:
-        pytest.skip(f"cannot mount a small tmpfs here: {proc.stderr.strip()}")
-    try:
-        yield folder
-    finally:
-        subprocess.run(["umount", "-l", str(folder)], check=True)
-
-
 def test_a_real_full_disk_keeps_the_old_file_and_leaves_no_temp_file(tmp_path):
-    with _small_disk(tmp_path / "disk") as disk:
+    with small_disk(tmp_path / "disk", "256k") as disk:
         write_file("page.html", "old page", disk)
         with pytest.raises(JointLangRuntimeError, match="No space left on device"):
             write_file("page.html", b"x" * 1_000_000, disk)

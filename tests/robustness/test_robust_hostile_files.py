@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from disks import small_disk
 from kernel_client import run
 from reliability import record
 
@@ -55,18 +56,18 @@ def place(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def kernel(place):
-    km, kc = _start(place)
+    km, kc = _start_in(place / "work", place)
     yield kc
     kc.stop_channels()
     km.shutdown_kernel(now=True)
 
 
-def _start(place: Path):
+def _start_in(work: Path, base: Path):
+    """A kernel working in ``work`` whose HOME, caches and history are under ``base``."""
     import kernels
 
-    return kernels.start("jointlang", place / "work", place / ".ipython", OPENBLAS_NUM_THREADS="1",
-                         HOME=str(place / "home"), XDG_CACHE_HOME=str(place / "cache"),
-                         MPLCONFIGDIR=str(place / "mpl"))
+    return kernels.start("jointlang", work, base / ".ipython", OPENBLAS_NUM_THREADS="1",
+                         HOME=str(base / "home"), XDG_CACHE_HOME=str(base / "cache"), MPLCONFIGDIR=str(base / "mpl"))
 
 
 def _tree(folder: Path) -> list[str]:
@@ -144,20 +145,10 @@ def test_a_local_file_named_like_a_shipped_arm_does_not_replace_it(kernel):
     assert run(kernel, "%arm two_link_planar").status == "ok"
 
 
-def _mount_tmpfs(folder: Path, size: str) -> None:
-    folder.mkdir()
-    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(folder)],
-                          capture_output=True, text=True)
-    if proc.returncode != 0:
-        pytest.skip(f"cannot mount a small tmpfs here: {proc.stderr.strip()}")
-
-
 def test_exports_on_a_full_disk_keep_the_old_files(tmp_path):
     """The kernel works in a real 8 MB tmpfs; the disk is filled, then the run and the page are
     exported again (ExportM and %export html)."""
-    disk = tmp_path / "disk"
-    _mount_tmpfs(disk, "8m")
-    try:
+    with small_disk(tmp_path / "disk", "8m") as disk:
         (tmp_path / "home").mkdir()
         km, kc = _start_in(disk, tmp_path)
         try:
@@ -190,15 +181,6 @@ def test_exports_on_a_full_disk_keep_the_old_files(tmp_path):
         finally:
             kc.stop_channels()
             km.shutdown_kernel(now=True)
-    finally:
-        subprocess.run(["umount", "-l", str(disk)], check=True)
-
-
-def _start_in(work: Path, base: Path):
-    import kernels
-
-    return kernels.start("jointlang", work, base / ".ipython", OPENBLAS_NUM_THREADS="1",
-                         HOME=str(base / "home"), XDG_CACHE_HOME=str(base / "cache"), MPLCONFIGDIR=str(base / "mpl"))
 
 
 CLI_PROBES = [
