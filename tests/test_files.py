@@ -281,4 +281,7 @@ def test_the_dh_editor_saves_by_the_write_rule(work):
     assert "does not write through symbolic links" in editor.status.value and victim.read_text() == "theirs"
     editor.file_name.value = "mine.toml"
     assert editor.save() == work.resolve() / "mine.toml"
-    assert load_arm(str(work / "mine.toml")).n == 2
+    assert load_arm(str(work / "mine.toml")).n == 2 and "<code>%arm mine.toml</code>" in editor.status.value
+    editor.file_name.value = "pen_arm.toml"          # a shipped arm's name: only a path loads the file
+    editor.save()
+    assert "<code>%arm ./pen_arm.toml</code>" in editor.status.value

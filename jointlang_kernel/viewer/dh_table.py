@@ -23,7 +23,7 @@ import ipywidgets as W
 
 from ..errors import JointLangError
 from ..files import write_file
-from ..robot.models import arm_from_dict, arm_to_toml, available_arms
+from ..robot.models import arm_from_dict, arm_to_toml, available_arms, shipped_arm
 
 COLUMNS = [
     ("name", "name", "110px"),
@@ -322,8 +322,9 @@ class DHEditor:
         except JointLangError as err:
             self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}</div>"
             return None
+        load = name if shipped_arm(name) is None else f"./{name}"   # a shipped arm's name loads the shipped arm
         self.status.value = (f"<div style='color:#1b5e20'>saved {html.escape(name)}; load it with "
-                             f"<code>%arm {html.escape(name)}</code></div>")
+                             f"<code>%arm {html.escape(load)}</code></div>")
         return target
 
     def _safely(self, action) -> None:
