@@ -19,13 +19,13 @@ Every problem is a :class:`JointLangError` naming the file and the field.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
+from jointlang_kernel.files import MAX_MAGNITUDE, load_toml, sane_number
 
 #: RGB of each colour name a program may use (integers: the camera's pixels are exact).
 COLORS: dict[str, tuple[int, int, int]] = {
@@ -179,17 +179,10 @@ class Workspace:
         return np.array([[*t.position, t.yaw] for t in self.things])
 
     # ---- scene files ----------------------------------------------------------------------
-    def load_scene(self, path: str | Path, table_z: float) -> None:
+    def load_scene(self, path: str | Path, table_z: float, shown: str | None = None) -> None:
         """Replace the scene by the one in a TOML file (objects first, then obstacles, in file order)."""
-        name = str(path)
-        try:
-            data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise JointLangError(f"scene file '{name}' does not exist", filename=name) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise JointLangError(f"cannot read the scene file: {exc}", filename=name) from None
-        except tomllib.TOMLDecodeError as exc:
-            raise JointLangError(f"not valid TOML: {exc}", filename=name) from None
+        name = str(path) if shown is None else shown
+        data = load_toml(path, what="scene file", shown=name)   # the read rule: a regular file, a few MB
         fresh = Workspace()
         _load_into(fresh, data, name, table_z)
         self.clear()
@@ -219,6 +212,7 @@ OBJECT_KEYS = {"box": {"shape", "x", "y", "w", "l", "h", "yaw", "color"},
 OBSTACLE_KEYS = {"x", "y", "w", "l", "h", "yaw"}
 CAMERA_KEYS = {"position", "target", "up", "fov", "width", "height"}
 SCENE_KEYS = {"objects", "obstacles", "camera"}
+MAX_SCENE_ITEMS = 256   # objects and obstacles of a scene file; 40,000 made a 2 s run take 30 s
 
 
 def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
@@ -236,15 +230,15 @@ def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
                 raise fail(where, f"missing field '{key}'")
             return default
         value = table[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise fail(where, f"field '{key}' must be a finite number, got {value!r}")
+        problem = sane_number(value)
+        if problem is not None:
+            raise fail(where, f"field '{key}' {problem}")
         return float(value)
 
     def vector(table: dict, key: str, where: str):
         value = table[key]
-        if (not isinstance(value, list) or len(value) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)):
-            raise fail(where, f"field '{key}' must be 3 numbers, got {value!r}")
+        if not isinstance(value, list) or len(value) != 3 or any(sane_number(v) for v in value):
+            raise fail(where, f"field '{key}' must be 3 numbers of at most {MAX_MAGNITUDE:g} in size, got {value!r}")
         return tuple(float(v) for v in value)
 
     def tables(key: str) -> list:
@@ -254,6 +248,10 @@ def _load_into(ws: Workspace, data: dict, name: str, table_z: float) -> None:
         return value
 
     unknown(data, SCENE_KEYS, "")
+    items = len(tables("objects")) + len(tables("obstacles"))
+    if items > MAX_SCENE_ITEMS:
+        raise fail("", f"the scene has {items} objects and obstacles, more than the limit of {MAX_SCENE_ITEMS}",
+                   hint="every tick checks each link against each of them")
 
     def place(where: str, call) -> None:
         try:
