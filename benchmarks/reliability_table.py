@@ -1,7 +1,8 @@
 """The README's "Reliability" table from the figures the robustness suites recorded.
 
-The suites in tests/robustness/ append one JSON line per figure to artifacts/reliability.jsonl
-(``{"suite", "figure", "value", "unit", "recorded"}``); the newest value of every
+The suites in tests/robustness/ append one JSON line per figure to ``reliability.jsonl`` in the
+artifacts folder, ``$JOINTLANG_ARTIFACTS`` or a temporary one (tests/support/artifacts.py; CI sets
+it to ``artifacts/``), as ``{"suite", "figure", "value", "unit", "recorded"}``; the newest value of every
 (suite, figure) goes into the table, suites in the order they first appear.
 
     python -m pytest tests/robustness -q          # records the figures
@@ -11,11 +12,19 @@ The suites in tests/robustness/ append one JSON line per figure to artifacts/rel
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import sys
 from pathlib import Path
 
-DEFAULT = Path(__file__).resolve().parents[1] / "artifacts" / "reliability.jsonl"
+
+def default_file() -> Path:
+    """Where the suites wrote their figures (the tests' own definition of the place)."""
+    spec = importlib.util.spec_from_file_location(
+        "jointlang_test_artifacts", Path(__file__).resolve().parents[1] / "tests" / "support" / "artifacts.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.reliability_file()
 
 
 def load(path: Path) -> dict[tuple[str, str], dict]:
@@ -60,7 +69,7 @@ def table(records: dict[tuple[str, str], dict]) -> str:
 
 
 def main(argv: list[str]) -> int:
-    path = Path(argv[0]) if argv else DEFAULT
+    path = Path(argv[0]) if argv else default_file()
     if not path.is_file():
         print(f"{path} does not exist: run `python -m pytest tests/robustness` first", file=sys.stderr)
         return 1

@@ -15,18 +15,23 @@ from typing import Callable, Mapping
 
 from jointlang_kernel.errors import JointLangError
 
-__all__ = ["ENV_VAR", "SPEED_USAGE", "Pacing", "parse_speed"]
+__all__ = ["ENV_VAR", "FULL_SPEED", "SPEED_CHOICES", "SPEED_USAGE", "Pacing", "parse_speed"]
 
 ENV_VAR = "JOINTLANG_SPEED"
-SPEED_USAGE = "%speed FACTOR|max"
+FULL_SPEED = "max"  # the word for "as fast as possible" (%speed, JOINTLANG_SPEED, the view's menu)
+SPEED_USAGE = f"%speed FACTOR|{FULL_SPEED}"
+#: The live view's speed menu: (label, factor), None being full speed.
+SPEED_CHOICES: tuple[tuple[str, float | None], ...] = (
+    ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), (FULL_SPEED, None),
+)
 
 
 def parse_speed(text: str) -> float | None:
     """``'max'`` -> None (full speed); a positive finite number -> that factor."""
     text = text.strip().lower()
-    if text == "max":
+    if text == FULL_SPEED:
         return None
-    problem = JointLangError(f"%speed takes a positive number or 'max', not '{text}'",
+    problem = JointLangError(f"%speed takes a positive number or '{FULL_SPEED}', not '{text}'",
                              hint=f"usage: {SPEED_USAGE}")
     try:
         value = float(text)
@@ -42,7 +47,7 @@ class Pacing:
 
     def __init__(self, environ: Mapping[str, str] | None = None, *, live_view: bool = False) -> None:
         raw = (os.environ if environ is None else environ).get(ENV_VAR, "").strip().lower()
-        self.forced_max = raw == "max"
+        self.forced_max = raw == FULL_SPEED
         self.factor: float | None = 1.0
         if raw and not self.forced_max:
             try:
@@ -61,7 +66,7 @@ class Pacing:
 
     @property
     def label(self) -> str:
-        return "max" if self.factor is None else f"{self.factor:g}x"
+        return FULL_SPEED if self.factor is None else f"{self.factor:g}x"
 
     def apply(self, robot) -> None:
         if robot is not None:

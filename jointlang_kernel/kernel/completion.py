@@ -50,17 +50,12 @@ def _magic_argument(name: str, before: str, session: Any, workdir: Path) -> list
 
     if name == "arm":
         return _arm_names(before, workdir)
-    if name == "trace":
-        return [(w, "keyword") for w in ("on", "off", "keep") if w.startswith(before)]
-    if name == "speed":
-        return [(w, "keyword") for w in ("max",) if w.startswith(before)]
-    if name == "export":
-        return [(w, "keyword") for w in ("m", "html") if w.startswith(before)]
     if name == "help":
         names = _identifiers(session)
         names += [(f"%{m}", "magic") for m in MAGICS]
         return [(n, k) for n, k in names if n.startswith(before)]
-    return []
+    entry = MAGICS.get(name)
+    return [(w, "keyword") for w in (entry.choices if entry else ()) if w.startswith(before)]
 
 
 def _identifiers(session: Any) -> list[tuple[str, str]]:

@@ -11,22 +11,9 @@ from __future__ import annotations
 import re
 from typing import Any, Mapping
 
-__all__ = ["all_builtins", "describe", "name_at", "inspect_reply", "KEYWORD_DOCS"]
+from jointlang_kernel.lang.keywords import KEYWORD_DOCS
 
-KEYWORD_DOCS = {
-    "int": "int: the integer type, e.g. 'int n = 3;'.",
-    "double": "double: the real-number type, e.g. 'double t = 2.5;'.",
-    "string": "string: the text type, e.g. 'string s = \"hi\";'.",
-    "matrix": "matrix: a 2-D matrix of doubles in MATLAB syntax, e.g. 'matrix A = [1 2; 3 4];'.",
-    "void": "void: the return type of a function that returns nothing.",
-    "if": "if (condition) { ... } else { ... }: run a block when the condition is non-zero.",
-    "else": "else: the block an 'if' runs when its condition is zero.",
-    "while": "while (condition) { ... }: repeat the block while the condition is non-zero.",
-    "for": "for (init; condition; step) { ... }: C's counting loop.",
-    "break": "break: leave the innermost loop.",
-    "continue": "continue: go on with the next iteration of the innermost loop.",
-    "return": "return value;: leave the function, giving its result.",
-}
+__all__ = ["all_builtins", "describe", "name_at", "inspect_reply"]
 
 _IDENT = re.compile(r"[A-Za-z_]\w*")
 

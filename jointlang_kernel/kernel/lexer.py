@@ -2,42 +2,56 @@
 rich output highlight cells the way the notebook does.
 
 It is registered as the ``jointlang`` lexer through the ``pygments.lexers`` entry
-point in ``pyproject.toml``. It imports nothing from the language package so that
-highlighting a document does not load the interpreter; ``tests/kernel`` checks
-that the word lists here cover the language's keywords and built-ins.
+point in ``pyproject.toml``. Its word lists are the language's own declarations (the
+keywords of lang/keywords.py, the built-ins and constants of lang/builtins.py and the
+robot interface of robot/builtins.py), read when the lexer is first used: importing it
+(as Pygments does to list its plugins) loads nothing of the interpreter.
 """
 
 from __future__ import annotations
 
+from typing import Callable
+
 from pygments.lexer import RegexLexer, bygroups, words
 from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation, String, Text, Whitespace
 
-__all__ = ["JointLangLexer", "KEYWORD_WORDS", "TYPE_WORDS", "BUILTIN_WORDS", "CONSTANT_WORDS"]
+from jointlang_kernel.lang.keywords import CONTROL_KEYWORDS, TYPE_KEYWORDS
+
+__all__ = ["JointLangLexer", "KEYWORD_WORDS", "TYPE_WORDS", "builtin_words", "constant_words"]
 
 #: Reserved words of the statement language (C's control flow).
-KEYWORD_WORDS = ("if", "else", "while", "for", "break", "continue", "return")
+KEYWORD_WORDS = tuple(sorted(CONTROL_KEYWORDS))
 
 #: The value types.
-TYPE_WORDS = ("int", "double", "string", "matrix", "void")
+TYPE_WORDS = tuple(sorted(TYPE_KEYWORDS))
 
-#: Literal constants.
-CONSTANT_WORDS = ("pi",)
 
-#: Built-in functions: the standard library (with the printf/disp/assert special forms)
-#: and the robot interface.
-BUILTIN_WORDS = (
-    "printf", "disp", "assert",
-    "abs", "sqrt", "exp", "log", "log10", "pow", "fmod", "floor", "ceil", "round", "min", "max",
-    "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
-    "sind", "cosd", "tand", "asind", "acosd", "atand", "atan2d", "deg2rad", "rad2deg",
-    "zeros", "ones", "eye", "rows", "cols", "inv", "det", "transpose", "norm",
-    "check", "checkBetween", "checkMatrix",
-    "PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle",
-    "GetJointVelocity", "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM",
-    "PlaceBox", "PlaceCylinder", "PlaceObstacle", "GetObjectPosition", "GetCameraImage", "GetCameraMatrix",
-    "PixelToTable", "Threshold", "Label", "NumRegions", "RegionArea", "RegionCentroid", "RegionOrientation",
-    "Conv2", "ImShow", "Grip", "Holding",
-)
+def constant_words() -> tuple[str, ...]:
+    """The named constants (``pi``)."""
+    from jointlang_kernel.lang.builtins import CONSTANTS
+
+    return tuple(sorted(CONSTANTS))
+
+
+def builtin_words() -> tuple[str, ...]:
+    """The built-in functions: the standard library (with the printf/disp/assert special forms)
+    and the robot interface (its built-ins are those robot/builtins.py documents)."""
+    from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
+    from jointlang_kernel.robot.builtins import DOCS
+
+    return tuple(sorted({*STANDARD_BUILTINS, *DOCS}))
+
+
+class _declared(words):
+    """A word list read from its declaration when Pygments first builds the lexer's rules."""
+
+    def __init__(self, read: Callable[[], tuple[str, ...]]) -> None:
+        super().__init__((), suffix=r"\b")
+        self.read = read
+
+    def get(self) -> str:
+        self.words = self.read()
+        return super().get()
 
 
 class JointLangLexer(RegexLexer):
@@ -65,8 +79,8 @@ class JointLangLexer(RegexLexer):
             (r"\d+", Number.Integer),
             (words(KEYWORD_WORDS, suffix=r"\b"), Keyword),
             (words(TYPE_WORDS, suffix=r"\b"), Keyword.Type),
-            (words(CONSTANT_WORDS, suffix=r"\b"), Keyword.Constant),
-            (words(BUILTIN_WORDS, suffix=r"\b"), Name.Builtin),
+            (_declared(constant_words), Keyword.Constant),
+            (_declared(builtin_words), Name.Builtin),
             (r"[A-Za-z_]\w*(?=\s*\()", Name.Function),
             (r"[A-Za-z_]\w*", Name),
             (r"\.\*|\./|\.\^|\.'|==|!=|<=|>=|&&|\|\||\+\+|--|[-+*/%^=<>!&|~:']", Operator),

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
-from jointlang_kernel.pacing import ENV_VAR, Pacing, parse_speed
+from jointlang_kernel.pacing import ENV_VAR, FULL_SPEED, SPEED_USAGE, Pacing, parse_speed
 
 __all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "lsmagic_text", "help_text", "queues_text"]
 
@@ -40,15 +40,16 @@ class Magic:
     usage: str
     doc: str
     handler: Callable[[MagicHost, str], None]
+    choices: tuple[str, ...] = ()   # the words its first argument may be (completion offers them)
 
 
 MAGICS: dict[str, Magic] = {}
 
 
-def magic(usage: str, doc: str) -> Callable:
+def magic(usage: str, doc: str, choices: tuple[str, ...] = ()) -> Callable:
     def register(func: Callable[[MagicHost, str], None]) -> Callable[[MagicHost, str], None]:
         name = usage.split()[0].lstrip("%")
-        MAGICS[name] = Magic(name, usage, doc, func)
+        MAGICS[name] = Magic(name, usage, doc, func, choices)
         return func
 
     return register
@@ -127,18 +128,19 @@ def _pose(host: MagicHost, args: str) -> None:
 
 @magic("%trace on|off|keep",
        "Draw (on) or stop drawing (off) the path of the hand in the view and the recording; each run draws a "
-       "fresh trace, keep also keeps the dots of earlier runs.")
+       "fresh trace, keep also keeps the dots of earlier runs.", choices=("on", "off", "keep"))
 def _trace(host: MagicHost, args: str) -> None:
     words = _words("trace", args)
     choice = words[0].lower() if len(words) == 1 else ""
-    if choice not in ("on", "off", "keep"):
+    if choice not in MAGICS["trace"].choices:
         raise _usage_error("trace", "%trace takes 'on', 'off' or 'keep'")
     robot = host.jl_session.robot
     robot.keep_traces = choice == "keep"
     robot.set_trace(choice != "off")  # the views and panels hear of both settings
 
 
-@magic("%speed FACTOR|max", "Pace runs shown in a live view at FACTOR times real time, or as fast as possible (max).")
+@magic(SPEED_USAGE, f"Pace runs shown in a live view at FACTOR times real time, or as fast as possible ({FULL_SPEED}).",
+       choices=(FULL_SPEED,))
 def _speed(host: MagicHost, args: str) -> None:
     words = _words("speed", args)
     pacing = host.pacing
@@ -170,10 +172,11 @@ def _plot(host: MagicHost, args: str) -> None:
         host.display(figure)
 
 
-@magic("%export m|html FILE", "Write the last run as a MATLAB/Octave script (m) or a self-contained replay page (html).")
+@magic("%export m|html FILE", "Write the last run as a MATLAB/Octave script (m) or a self-contained replay page (html).",
+       choices=("m", "html"))
 def _export(host: MagicHost, args: str) -> None:
     words = _words("export", args)
-    if len(words) != 2 or words[0].lower() not in ("m", "html"):
+    if len(words) != 2 or words[0].lower() not in MAGICS["export"].choices:
         raise _usage_error("export", "%export takes 'm' or 'html' and a file name")
     kind, path = words[0].lower(), words[1]
     session = host.jl_session

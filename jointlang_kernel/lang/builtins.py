@@ -69,11 +69,6 @@ class Builtin:
         return format_signature(self.returns, self.name, self.params, self.required, self.variadic)
 
 
-def signature(b: Builtin) -> str:
-    """The C-style prototype, e.g. ``double atan2(double y, double x)``."""
-    return b.signature
-
-
 @dataclass(frozen=True)
 class Constant:
     """A named constant (``pi``): its type, value and doc, read by the checker, compiler and help."""

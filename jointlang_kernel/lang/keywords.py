@@ -1,7 +1,28 @@
-"""Reserved words of JointLang (the kernel's completer and lexer use them too)."""
+"""Reserved words of JointLang, each declared once with the line Shift-Tab and %help show for it
+(the parser, the checker, the kernel's completer and highlighter read them from here)."""
 
-TYPE_KEYWORDS = frozenset({"int", "double", "string", "matrix", "void"})
-CONTROL_KEYWORDS = frozenset({"if", "else", "while", "for", "break", "continue", "return"})
+#: The value types.
+TYPE_KEYWORD_DOCS = {
+    "int": "int: the integer type, e.g. 'int n = 3;'.",
+    "double": "double: the real-number type, e.g. 'double t = 2.5;'.",
+    "string": "string: the text type, e.g. 'string s = \"hi\";'.",
+    "matrix": "matrix: a 2-D matrix of doubles in MATLAB syntax, e.g. 'matrix A = [1 2; 3 4];'.",
+    "void": "void: the return type of a function that returns nothing.",
+}
+#: The statement words (C's control flow).
+CONTROL_KEYWORD_DOCS = {
+    "if": "if (condition) { ... } else { ... }: run a block when the condition is non-zero.",
+    "else": "else: the block an 'if' runs when its condition is zero.",
+    "while": "while (condition) { ... }: repeat the block while the condition is non-zero.",
+    "for": "for (init; condition; step) { ... }: C's counting loop.",
+    "break": "break: leave the innermost loop.",
+    "continue": "continue: go on with the next iteration of the innermost loop.",
+    "return": "return value;: leave the function, giving its result.",
+}
+KEYWORD_DOCS = {**TYPE_KEYWORD_DOCS, **CONTROL_KEYWORD_DOCS}
+
+TYPE_KEYWORDS = frozenset(TYPE_KEYWORD_DOCS)
+CONTROL_KEYWORDS = frozenset(CONTROL_KEYWORD_DOCS)
 KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS
 
 # C words a student may reach for; they are not part of JointLang, and messages say what to use.

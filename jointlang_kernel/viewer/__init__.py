@@ -46,7 +46,7 @@ def dh_editor(session):
 
 def show_camera(session):
     """``%camera``: the camera's picture beside every live view; returns the output for under the cell."""
-    from .camera_view import show_camera as show
+    from .panel import show_camera as show
 
     return show(session)
 

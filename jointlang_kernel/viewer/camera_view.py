@@ -80,15 +80,3 @@ class StoredCamera:
                           f'<figcaption style="font-size: 12px; opacity: 0.8">{label}</figcaption></figure>'),
             "text/plain": self.picture.caption,
         }
-
-
-def show_camera(session) -> StoredCamera:
-    """Take the picture, put it beside every live view of the session's robot, and return what
-    goes under the cell."""
-    from .panel import live_panels
-
-    picture = take_picture(session.robot)
-    panels = live_panels(session.robot)
-    for panel in panels:
-        panel.show_camera(picture)
-    return StoredCamera(picture, beside_view=bool(panels))

@@ -392,6 +392,18 @@ def live_panels(robot) -> list[ViewPanel]:
     return list(_panels.get(robot, []))
 
 
+def show_camera(session):
+    """Take the picture, put it beside every live view of the session's robot, and return what
+    goes under the cell (a :class:`.camera_view.StoredCamera`)."""
+    from .camera_view import StoredCamera, take_picture
+
+    picture = take_picture(session.robot)
+    panels = live_panels(session.robot)
+    for panel in panels:
+        panel.show_camera(picture)
+    return StoredCamera(picture, beside_view=bool(panels))
+
+
 def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:
     """The ``%view`` panel for ``session``; its speed control changes ``pacing`` (the kernel's, or its own)."""
     panel = ViewPanel(session, pacing=pacing)

@@ -17,9 +17,7 @@ octave-cli process, each in a fresh function workspace, with its output captured
 from __future__ import annotations
 
 import math
-import os
 import re
-import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,7 +26,6 @@ from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.interpreter import Interpreter
 
 CASES = Path(__file__).resolve().parent / "cases"
-IN_CI = os.environ.get("CI", "").lower() == "true"
 _SECTION = re.compile(r"^--- (jointlang|c|octave)[ \t]*$", re.M)
 
 
@@ -64,14 +61,6 @@ def run_jointlang(case: Case) -> str:
     except JointLangError as err:
         out.append("\nJOINTLANG ERROR: " + err.render() + "\n")
     return "".join(out)
-
-
-def require(tool: str) -> str | None:
-    """The tool's path; None (the caller skips) when it is missing outside CI, where it is a failure."""
-    found = shutil.which(tool)
-    if found is None and IN_CI:
-        raise RuntimeError(f"{tool} is not installed; .ci/run installs it")
-    return found
 
 
 # ---- gcc ---------------------------------------------------------------------------------------

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from peers import (build_c, load_cases, octave_difference, require, run_c, run_jointlang, run_octave)
+from peers import build_c, load_cases, octave_difference, run_c, run_jointlang, run_octave
+from tools import needed
 
 C_CASES = load_cases("c")
 OCTAVE_CASES = load_cases("octave")
@@ -22,15 +23,14 @@ def _params(cases):
 
 @pytest.fixture(scope="module")
 def c_executable(tmp_path_factory):
-    if require("gcc") is None or require("objcopy") is None:
-        pytest.skip("gcc is not installed")
+    needed("gcc")
+    needed("objcopy")
     return build_c(C_CASES, tmp_path_factory.mktemp("c"))
 
 
 @pytest.fixture(scope="module")
 def octave_outputs(tmp_path_factory):
-    if require("octave-cli") is None:
-        pytest.skip("GNU Octave is not installed")
+    needed("octave-cli")
     return run_octave(OCTAVE_CASES, tmp_path_factory.mktemp("octave"))
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from peers import require
+from tools import needed
 
 from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang import runtime as rt
@@ -131,8 +131,7 @@ def test_the_cli_prints_the_warning_on_stderr_and_the_output_on_stdout(tmp_path)
 
 
 def test_octave_reports_the_same_rcond():
-    if require("octave-cli") is None:
-        pytest.skip("GNU Octave is not installed")
+    needed("octave-cli")
     proc = subprocess.run(["octave-cli", "--no-gui", "--norc", "--eval",
                            'printf("%e\\n", rcond([1 1; 1 1 + 2^-52]))'], capture_output=True, text=True, timeout=120)
     assert proc.stdout == "5.551115e-17\n", proc.stdout + proc.stderr

@@ -52,7 +52,6 @@ def test_the_installed_wheel_alone_gives_the_magics(wheel, tmp_path):
         f"print(jointlang_kernel.__file__.startswith({str(target)!r}))\n"
     )
     env = dict(os.environ, PYTHONPATH=str(target))
-    env["JOINTLANG_SPEED"] = "max"
     proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True,
                           timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr

@@ -76,8 +76,8 @@ def test_help_shows_the_check_docs(client):
 
 
 def test_the_readme_lists_the_check_built_ins():
-    from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, signature
+    from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
 
     readme = (REPO / "README.md").read_text(encoding="utf-8")
     for name in ("check", "checkBetween", "checkMatrix"):
-        assert f"| `{signature(STANDARD_BUILTINS[name])}` |" in readme
+        assert f"| `{STANDARD_BUILTINS[name].signature}` |" in readme

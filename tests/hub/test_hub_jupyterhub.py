@@ -9,7 +9,7 @@ and a paced program, and checks from screenshots taken during the run that the
 canvas shows the arm and moves.  The single-user server gets only what a user
 image would have: the installed packages and the ``jointlang`` kernelspec (here
 the worktree's code through ``PYTHONPATH`` and its ``share/jupyter``).  In CI
-(CI=true) a missing part fails the test; elsewhere it is skipped.
+(CI=true) a missing part fails the test; elsewhere it is skipped (tests/support/tools.py).
 """
 
 from __future__ import annotations
@@ -25,26 +25,20 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from artifacts import artifacts
+from tools import needed
 
 from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group
 
-pytestmark = pytest.mark.timeout(420)
+pytestmark = [pytest.mark.timeout(420), pytest.mark.slow, pytest.mark.hub]
 
-ARTIFACTS = REPO / "artifacts" / "hub"
+ARTIFACTS = artifacts("hub")
 USER = "student"
 CELLS = [
     "%arm two_link_planar\n%speed 0.5\n%view",
     "Trace(1);\nmatrix c1 = [0; 60; -20];\nmatrix c2 = [0; -120; 40];\n"
     "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();",
 ]
-
-
-def _needed(name: str, found) -> str:
-    if not found:
-        if os.environ.get("CI", "").strip().lower() == "true":
-            pytest.fail(f"{name} is missing: the JupyterHub test must run in CI (.ci/run installs it)")
-        pytest.skip(f"{name} is missing (the JupyterHub test runs in CI)")
-    return found
 
 
 def _hub_config(tmp: Path, port: int, hub_port: int, api_port: int) -> str:
@@ -99,9 +93,9 @@ def _run(page, index: int) -> None:
 
 
 def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
-    chromium = _needed("chromium", shutil.which("chromium"))
-    _needed("configurable-http-proxy (npm install -g configurable-http-proxy)", shutil.which("configurable-http-proxy"))
-    _needed("jupyterhub (pip install jupyterhub)", shutil.which("jupyterhub") or _module("jupyterhub"))
+    chromium = needed("chromium")
+    needed("configurable-http-proxy")
+    needed("jupyterhub", shutil.which("jupyterhub") or _module("jupyterhub"))
     started = time.monotonic()
     tmp = Path(tempfile.mkdtemp(prefix="jointlang-hub-"))
     port, hub_port, api_port = free_port(), free_port(), free_port()

@@ -23,8 +23,6 @@ from traitlets.config import Config
 
 from jointlang_kernel.pacing import Pacing
 
-os.environ["JOINTLANG_SPEED"] = "max"
-
 LOG = io.StringIO()
 
 
@@ -90,7 +88,7 @@ def fresh_kernel():
     """The kernel with a new session and default settings."""
     kernel = get_kernel()
     kernel._session = None
-    kernel.pacing = Pacing({"JOINTLANG_SPEED": "max"})  # headless tests run at full speed
+    kernel.pacing = Pacing()  # JOINTLANG_SPEED=max (conftest.py): headless tests run at full speed
     kernel.iopub_socket.take()
     return kernel
 

@@ -39,6 +39,17 @@ def test_trace_and_speed_arguments_complete(kernel):
     assert matches(kernel, "%speed m") == ["max"]
 
 
+def test_a_magic_s_argument_completes_to_the_words_its_declaration_lists(kernel):
+    """@magic(..., choices=...) is read by completion (and the handler's check): nothing is copied."""
+    from jointlang_kernel.kernel.magics import MAGICS
+
+    declared = {name: entry.choices for name, entry in MAGICS.items() if entry.choices}
+    assert declared
+    for name, choices in declared.items():
+        assert matches(kernel, f"%{name} ") == sorted(choices)
+        assert all(word in MAGICS[name].usage.split()[1].split("|") for word in choices), MAGICS[name].usage
+
+
 def test_session_variables_and_functions_complete(kernel):
     execute(kernel, "double elbow_angle = 30;\ndouble elbow_speed(double t) { return t; }")
     assert matches(kernel, "elbow_") == ["elbow_angle", "elbow_speed"]

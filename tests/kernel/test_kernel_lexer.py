@@ -6,7 +6,7 @@ from pathlib import Path
 
 from pygments.token import Comment, Keyword, Name, Number, Operator, String, Error
 
-from jointlang_kernel.kernel.lexer import BUILTIN_WORDS, KEYWORD_WORDS, TYPE_WORDS, JointLangLexer
+from jointlang_kernel.kernel.lexer import KEYWORD_WORDS, TYPE_WORDS, JointLangLexer, builtin_words, constant_words
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -50,17 +50,38 @@ def test_no_error_tokens_on_a_typical_program():
     assert not [v for t, v in JointLangLexer().get_tokens(src) if t is Error]
 
 
-def test_every_language_keyword_is_highlighted():
-    from jointlang_kernel.lang.keywords import CONTROL_KEYWORDS, TYPE_KEYWORDS
+def _completions(word, session=None):
+    from jointlang_kernel.kernel.completion import complete
 
-    assert set(TYPE_KEYWORDS) == set(TYPE_WORDS)
-    assert set(CONTROL_KEYWORDS) == set(KEYWORD_WORDS)
+    return complete(word, len(word), session)[0]
 
 
-def test_every_standard_builtin_is_highlighted():
-    from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
+def test_every_language_keyword_is_highlighted_completed_and_explained():
+    """lang/keywords.py declares each keyword with its help line; the lexer, completion and
+    Shift-Tab take them from there, and highlight no other word as a keyword."""
+    from jointlang_kernel.kernel.inspection import describe
+    from jointlang_kernel.kernel.magics import MAGICS
+    from jointlang_kernel.lang.keywords import C_ONLY_WORDS, CONTROL_KEYWORDS, KEYWORD_DOCS, KEYWORDS, TYPE_KEYWORDS
 
-    assert set(STANDARD_BUILTINS) <= set(BUILTIN_WORDS)
+    for word in KEYWORDS:
+        assert tokens(word) == [(Keyword.Type if word in TYPE_KEYWORDS else Keyword, word)]
+        assert (word, "keyword") in _completions(word)
+        assert describe(word, None, MAGICS) == KEYWORD_DOCS[word]
+    assert (set(TYPE_WORDS), set(KEYWORD_WORDS)) == (TYPE_KEYWORDS, CONTROL_KEYWORDS)
+    for word in set(C_ONLY_WORDS) - KEYWORDS:
+        assert tokens(word) == [(Name, word)] and (word, "keyword") not in _completions(word)
+
+
+def test_every_standard_builtin_and_constant_is_highlighted_and_completed():
+    from jointlang_kernel.lang.builtins import CONSTANTS, STANDARD_BUILTINS
+
+    for name in STANDARD_BUILTINS:
+        assert tokens(name) == [(Name.Builtin, name)]
+        assert (name, "function") in _completions(name)
+    for name in CONSTANTS:
+        assert tokens(name) == [(Keyword.Constant, name)]
+        assert (name, "constant") in _completions(name)
+    assert set(constant_words()) == set(CONSTANTS)
 
 
 def test_entry_point_in_pyproject_names_this_lexer():
@@ -71,7 +92,13 @@ def test_entry_point_in_pyproject_names_this_lexer():
     assert "jointlang" in JointLangLexer.aliases
 
 
-def test_every_robot_builtin_is_highlighted():
+def test_every_robot_builtin_is_highlighted_and_completed_and_no_other_word():
+    """A built-in is one declaration: the lexer's list is exactly what a session can call."""
     from jointlang_kernel.session import Session
 
-    assert set(Session().interpreter.builtins) <= set(BUILTIN_WORDS)
+    session = Session(write=lambda text: None)
+    builtins = set(session.interpreter.builtins)
+    assert set(builtin_words()) == builtins
+    for name in builtins:
+        assert tokens(name) == [(Name.Builtin, name)]
+        assert (name, "function") in _completions(name, session)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from jointlang_kernel.errors import JointLangRuntimeError
-from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin, Param, signature
+from jointlang_kernel.lang.builtins import STANDARD_BUILTINS, Builtin, Param
 from jointlang_kernel.lang.interpreter import Interpreter
 from jointlang_kernel.lang.types import Type
 
@@ -22,9 +22,9 @@ def test_every_builtin_named_in_the_language_exists_with_a_doc():
 
 
 def test_signature_text():
-    assert signature(STANDARD_BUILTINS["atan2"]) == "double atan2(double y, double x)"
-    assert signature(STANDARD_BUILTINS["zeros"]) == "matrix zeros(int rows, int cols)"
-    assert signature(STANDARD_BUILTINS["printf"]) == "void printf(string format, ...)"
+    assert STANDARD_BUILTINS["atan2"].signature == "double atan2(double y, double x)"
+    assert STANDARD_BUILTINS["zeros"].signature == "matrix zeros(int rows, int cols)"
+    assert STANDARD_BUILTINS["printf"].signature == "void printf(string format, ...)"
 
 
 @pytest.mark.parametrize("expr, expected", [

@@ -1,9 +1,6 @@
 """One source for each fact: walkers cover every node type, built-ins and constants are declared
-once and every reader (checker, compiler, help) takes them from there."""
-
-import ast
-import importlib
-import pkgutil
+once and every reader (checker, compiler, help) takes them from there.
+(The floors and import circles of the whole package: tests/test_floors.py.)"""
 
 import pytest
 
@@ -78,39 +75,3 @@ def test_element_assignments_as_statements_and_for_steps_still_work():
     source = ("matrix A = zeros(1, 3);\nint k = 0;\nfor (A[1,1] = 1; k < 2; A[1,2]++) { k++; }\n"
               "A[1,3] = 30; A[1,3] += 5; A[1,1]--;\nprintf(\"%g %g %g\\n\", A[1,1], A[1,2], A[1,3]);")
     assert run(source) == "0 2 35\n"
-
-
-def _imports_of(name: str) -> set[str]:
-    """Every jointlang_kernel module ``name`` imports, at the top or inside a function."""
-    tree = ast.parse(importlib.util.find_spec(name).loader.get_source(name))
-    found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("jointlang_kernel"):
-            found.add(node.module)
-            found.update(f"{node.module}.{a.name}" for a in node.names)
-        elif isinstance(node, ast.Import):
-            found.update(a.name for a in node.names if a.name.startswith("jointlang_kernel"))
-    return found
-
-
-def _lang_modules() -> list[str]:
-    package = importlib.import_module("jointlang_kernel.lang")
-    return [f"jointlang_kernel.lang.{info.name}" for info in pkgutil.iter_modules(package.__path__)]
-
-
-KERNEL_HELP = ["jointlang_kernel.kernel.completion", "jointlang_kernel.kernel.inspection",
-               "jointlang_kernel.kernel.magics", "jointlang_kernel.kernel.cells"]
-
-
-def test_no_two_modules_of_the_language_and_the_kernel_help_import_each_other():
-    imports = {name: _imports_of(name) for name in _lang_modules() + KERNEL_HELP}
-    for name, found in imports.items():
-        for other in found & imports.keys():
-            assert name not in imports[other], f"{name} and {other} import each other"
-
-
-def test_the_language_imports_nothing_from_the_floors_above_it():
-    above = ("jointlang_kernel.robot", "jointlang_kernel.session", "jointlang_kernel.viewer",
-             "jointlang_kernel.kernel", "jointlang_kernel.cli")
-    for name in _lang_modules():
-        assert not [m for m in _imports_of(name) if m.startswith(above)], name

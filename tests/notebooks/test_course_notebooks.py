@@ -87,8 +87,7 @@ def test_every_notebook_is_there():
 
 
 @pytest.mark.parametrize("path", NOTEBOOK_PATHS, ids=_id)
-def test_notebook_runs_like_a_new_users(path: Path, monkeypatch):
-    monkeypatch.setenv("JOINTLANG_SPEED", "max")
+def test_notebook_runs_like_a_new_users(path: Path):
     if path == SOLUTIONS / "03_simple_trajectory.ipynb":
         (path.parent / "assignment1.m").unlink(missing_ok=True)
     nb = nbformat.read(path, as_version=4)

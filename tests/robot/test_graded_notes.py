@@ -30,8 +30,7 @@ def _graded(source: str, grade_id: str):
 def _run(tmp_path, cells):
     nb = nbformat.v4.new_notebook(cells=cells, metadata={
         "kernelspec": {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}})
-    env = dict(os.environ, JOINTLANG_SPEED="max",
-               PYTHONPATH=os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p))
     client = NotebookClient(nb, timeout=60, kernel_name="jointlang", allow_errors=True,
                             resources={"metadata": {"path": str(tmp_path)}})
     client.km = client.create_kernel_manager()

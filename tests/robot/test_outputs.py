@@ -1,20 +1,17 @@
 """Plots and the MATLAB/Octave export of a recording."""
 
-import os
-import shutil
 import struct
 import subprocess
 
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
+from tools import needed
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.robot import plots
 from jointlang_kernel.robot.mfile import m_number, m_script, resolve_export_path, write_m
 from jointlang_kernel.robot.robot import Robot
-
-IN_CI = os.environ.get("CI") == "true"  # in CI a missing Octave is a failure, not a skip
 
 
 @pytest.fixture
@@ -126,8 +123,8 @@ def test_export_paths_must_stay_under_the_working_directory(tmp_path):
         resolve_export_path("run.txt", tmp_path)
 
 
-@pytest.mark.skipif(shutil.which("octave-cli") is None and not IN_CI, reason="GNU Octave is not installed")
 def test_octave_reads_every_number_of_the_export_back_bit_for_bit(tmp_path, recording):
+    needed("octave-cli")
     write_m(recording, tmp_path / "run.m")
     series = ["t", "pos", "vel", "acc", "cmd_pos", "cmd_vel", "hand"]
     script = (
@@ -146,10 +143,10 @@ def test_octave_reads_every_number_of_the_export_back_bit_for_bit(tmp_path, reco
     assert [x for x in lines[1:] if x] == [struct.pack(">d", x).hex() for x in expected.tolist()]
 
 
-@pytest.mark.skipif((shutil.which("octave-cli") is None or shutil.which("gnuplot") is None) and not IN_CI,
-                    reason="GNU Octave with gnuplot is not installed")
 def test_the_plotting_code_of_the_export_runs_in_octave(tmp_path, recording):
     """Forced on (figures invisible), the plotting part makes one figure per joint plus the trace."""
+    needed("octave-cli")
+    needed("gnuplot")
     text = m_script(recording).replace("if jl_can_plot\n", "set(0, 'defaultfigurevisible', 'off');\nif true\n")
     (tmp_path / "forced.m").write_text(text)
     script = ("graphics_toolkit('gnuplot'); source('forced.m'); "

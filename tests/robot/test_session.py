@@ -9,7 +9,6 @@ import pytest
 from matplotlib.figure import Figure
 
 from jointlang_kernel.errors import JointLangError, LimitSwitchError
-from jointlang_kernel.lang.builtins import signature
 from jointlang_kernel.session import Session
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -22,8 +21,8 @@ def test_every_interface_builtin_is_known_with_its_signature_and_doc(session):
     builtins = session.interpreter.builtins
     for name in NAMES:
         assert builtins[name].doc.strip()
-    assert signature(builtins["PushJointPoly"]) == "void PushJointPoly(int joint, matrix c, double duration)"
-    assert signature(builtins["GetHandPosition"]) == "matrix GetHandPosition()"
+    assert builtins["PushJointPoly"].signature == "void PushJointPoly(int joint, matrix c, double duration)"
+    assert builtins["GetHandPosition"].signature == "matrix GetHandPosition()"
 
 
 def test_assignment_1_reaches_its_end_pose(session, sink):
@@ -347,24 +346,6 @@ def test_an_export_over_an_existing_file_keeps_its_permissions(session):
 def test_plot_with_nothing_to_show_warns_at_its_call(session, sink):
     session.execute("int a = 1;\n   Plot();", "In[1]", cell=True)
     assert sink.warnings == ["warning: In[1]:2:4: Plot() had nothing to show: no run was recorded (call StartTimer())"]
-
-
-# ---- the floors of the house ------------------------------------------------------------------------
-
-def test_the_robot_package_never_imports_the_session_or_the_front_ends():
-    """robot/ is below session.py: the session hands itself to the built-ins as a ProgramHost."""
-    import ast
-
-    package = Path(__file__).resolve().parents[2] / "jointlang_kernel"
-    upstairs = ("jointlang_kernel.session", "jointlang_kernel.kernel", "jointlang_kernel.viewer", "jointlang_kernel.cli")
-    for path in sorted((package / "robot").glob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
-            assert not any(n.startswith(upstairs) for n in names), (path.name, names)
 
 
 def test_the_readme_example_of_when_the_arm_moves(session, sink):

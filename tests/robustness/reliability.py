@@ -1,4 +1,5 @@
-"""The figures the robustness suites print, kept as JSON lines in ``artifacts/reliability.jsonl``.
+"""The figures the robustness suites print, kept as JSON lines in the artifacts folder's
+``reliability.jsonl`` (see tests/support/artifacts.py).
 
 Each call of :func:`record` appends one line ``{"suite", "figure", "value", "unit", "recorded"}``
 and prints it; ``benchmarks/reliability_table.py`` turns the newest value of every
@@ -9,11 +10,8 @@ from __future__ import annotations
 
 import datetime
 import json
-import os
-from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-RESULTS = Path(os.environ.get("JOINTLANG_RELIABILITY_FILE", REPO / "artifacts" / "reliability.jsonl"))
+from artifacts import reliability_file
 
 
 def record(suite: str, figure: str, value, unit: str = "") -> None:
@@ -22,7 +20,6 @@ def record(suite: str, figure: str, value, unit: str = "") -> None:
         value = round(value, 3)
     line = {"suite": suite, "figure": figure, "value": value, "unit": unit,
             "recorded": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    with RESULTS.open("a", encoding="utf-8") as fh:
+    with reliability_file().open("a", encoding="utf-8") as fh:
         fh.write(json.dumps(line) + "\n")
     print(f"[reliability] {suite}: {figure} = {value} {unit}".rstrip())

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 from reliability import record
+from tiers import sampled
 
 from jointlang_kernel.errors import ArmModelError
 from jointlang_kernel.robot.models import load_arm
@@ -69,12 +70,13 @@ def field_lines(text: str):
 
 
 def cases():
+    """Every corruption of every arm file; the fast tier checks every 20th of each file's."""
     for arm in ARMS:
         text = arm.read_text()
-        for i, key, section, joint in field_lines(text):
-            for value in corruptions(key) + [None]:
-                yield pytest.param(arm, i, key, section, joint, value, id=f"{arm.stem}-{section}{joint or ''}-{key}-"
-                                                                           f"{'deleted' if value is None else value}")
+        yield from sampled((pytest.param(arm, i, key, section, joint, value,
+                                         id=f"{arm.stem}-{section}{joint or ''}-{key}-{'deleted' if value is None else value}")
+                            for i, key, section, joint in field_lines(text) for value in corruptions(key) + [None]),
+                           20, pytest.mark.corruptions)
 
 
 RESULTS = {"corruptions": 0, "clear errors": 0}

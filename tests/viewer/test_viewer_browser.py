@@ -15,25 +15,26 @@ Run All to the first moving frame is printed), a fresh page on a kernel that
 already showed views, the same notebook in a second tab, a view first shown by
 the cell that runs a long program (JupyterLab and Notebook 7), and the lecture
 page of the saved notebook opened from ``file://`` with the network cut.
-Screenshots are kept under ``artifacts/viewer/``.  In CI (CI=true) a missing
-Chromium fails the test; only elsewhere is it skipped.
+Screenshots are kept in the artifacts folder's ``viewer/`` (tests/support/artifacts.py).  In CI
+(CI=true) a missing Chromium fails the test; only elsewhere is it skipped (tests/support/tools.py).
 """
 
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import time
 
 import pytest
+from artifacts import artifacts
+from tools import needed
 
 from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, jupyterlab, notebook_json
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
-ARTIFACTS = REPO / "artifacts" / "viewer"
+ARTIFACTS = artifacts("viewer")
 
 PROGRAM = """// the paper's Assignment 1: from (0, 180) to (90, 0) degrees in 3 s, at rest at both ends
 Trace(1);
@@ -66,12 +67,7 @@ def _expected_pose_text() -> str:
 
 
 def _chromium() -> str:
-    found = shutil.which("chromium")
-    if found is None:
-        if os.environ.get("CI", "").strip().lower() == "true":
-            pytest.fail("chromium is not installed: the browser test must run in CI (.ci/run installs it)")
-        pytest.skip("chromium is not installed (the browser test runs in CI)")
-    return found
+    return needed("chromium")
 
 
 def _save(name: str, png: bytes) -> None:

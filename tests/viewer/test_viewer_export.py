@@ -145,8 +145,6 @@ STORED_CELLS = [
 @pytest.fixture(scope="module")
 def stored_notebook(tmp_path_factory):
     """The cells above run by a real jointlang kernel (nbclient), saved and read back with nbformat."""
-    import os
-
     import nbformat
     from nbclient import NotebookClient
 
@@ -154,25 +152,12 @@ def stored_notebook(tmp_path_factory):
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
     nb.cells = [nbformat.v4.new_code_cell(src) for src in STORED_CELLS]
-    old = os.environ.get("JOINTLANG_SPEED")
-    os.environ["JOINTLANG_SPEED"] = "max"  # a module fixture cannot use monkeypatch
-    try:
-        # JupyterLab saves no widget state unless told to; neither does this client
-        NotebookClient(nb, kernel_name="jointlang", timeout=120, store_widget_state=False,
-                       resources={"metadata": {"path": str(folder)}}).execute()
-    finally:
-        if old is None:
-            os.environ.pop("JOINTLANG_SPEED", None)
-        else:
-            os.environ["JOINTLANG_SPEED"] = old
+    # JupyterLab saves no widget state unless told to; neither does this client
+    NotebookClient(nb, kernel_name="jointlang", timeout=120, store_widget_state=False,
+                   resources={"metadata": {"path": str(folder)}}).execute()
     path = folder / "stored.ipynb"
     nbformat.write(nb, path)
     return path, nbformat.read(path, as_version=4)
-
-
-@pytest.fixture(autouse=True)
-def _full_speed(monkeypatch):
-    monkeypatch.setenv("JOINTLANG_SPEED", "max")
 
 
 def _stored_views(nb) -> list[dict]:

@@ -18,7 +18,7 @@ def test_nbgrader_gives_the_solution_full_marks_and_the_release_none(tmp_path):
     shutil.copytree(REPO / "notebooks" / "source" / NAME, course / "source" / NAME)
     config = (REPO / "notebooks" / "nbgrader_config.py").read_text()
     (course / "nbgrader_config.py").write_text(config)
-    env = dict(os.environ, PYTHONPATH=str(REPO), JOINTLANG_SPEED="max")
+    env = dict(os.environ, PYTHONPATH=str(REPO))
     nbgrader = [sys.executable, "-m", "nbgrader"]
     subprocess.run(nbgrader + ["generate_assignment", NAME, "--force"], cwd=course, env=env, check=True,
                    capture_output=True, timeout=300)

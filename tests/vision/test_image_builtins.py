@@ -1,12 +1,12 @@
 """The image built-ins against scikit-image's regionprops and GNU Octave's conv2."""
 
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 from skimage.measure import label as sk_label
 from skimage.measure import regionprops
+from tools import needed
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.robot import vision
@@ -83,8 +83,8 @@ def test_region_errors_are_clear():
         vision.region_centroid(np.zeros((2, 2)), 1)
 
 
-@pytest.mark.skipif(shutil.which("octave-cli") is None, reason="GNU Octave is not installed")
 def test_conv2_same_agrees_with_octave(tmp_path):
+    needed("octave-cli")
     rng = np.random.default_rng(3)
     img = rng.integers(0, 256, (7, 9)).astype(float)
     kernels = [rng.integers(-3, 4, shape).astype(float) for shape in [(3, 3), (2, 2), (4, 3), (1, 5), (5, 1)]]
