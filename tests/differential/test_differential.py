@@ -12,6 +12,8 @@ import pytest
 from peers import build_c, load_cases, octave_difference, run_c, run_jointlang, run_octave
 from tools import needed
 
+pytestmark = [pytest.mark.slow, pytest.mark.differential]
+
 C_CASES = load_cases("c")
 OCTAVE_CASES = load_cases("octave")
 

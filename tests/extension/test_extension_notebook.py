@@ -4,7 +4,10 @@ would run it (``pytest --nbval`` compares its stored outputs separately)."""
 import re
 from pathlib import Path
 
+import pytest
 from course_build import build
+
+pytestmark = [pytest.mark.slow, pytest.mark.notebooks]
 
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK = REPO / "notebooks" / "07_jointlang_in_python.ipynb"

@@ -109,6 +109,8 @@ def test_a_bad_value_from_python_is_a_jointlang_error_not_a_traceback(kc):
         assert text.splitlines()[0] == message and "Traceback" not in text
 
 
+@pytest.mark.slow
+@pytest.mark.extension
 def test_out_binds_the_recording_to_a_python_variable_and_octave_reads_the_same_run(kc, workdir):
     messages = ok(kc, f"%%jointlang --out rec\n%arm two_link_planar\n{MOVE}\n%export m run.m")
     assert stream(messages).endswith("wrote run.m\n")
@@ -129,6 +131,8 @@ def test_out_binds_the_recording_to_a_python_variable_and_octave_reads_the_same_
     assert (int(rows), int(cols), float(value)) == (11, 2, float(last))
 
 
+@pytest.mark.slow
+@pytest.mark.extension
 def test_plots_and_the_html_export(kc, workdir):
     ok(kc, f"%%jointlang\n{MOVE}")
     figures = displayed(ok(kc, "%jointlang %plot"), "image/png")
@@ -150,6 +154,8 @@ def test_the_live_view_is_the_anywidget_of_the_kernel(kc):
             if "_esm" in m["content"]["data"]["state"]] == ["AnyModel"]
 
 
+@pytest.mark.slow
+@pytest.mark.extension
 def test_interrupt_during_a_paced_run_is_the_emergency_stop(tmp_path):
     km, kc = start("python3", tmp_path, tmp_path / "ipython", speed="1")
     try:

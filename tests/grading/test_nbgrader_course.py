@@ -25,7 +25,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 # the module's fixture runs four nbgrader commands (each a new Python process and kernels): on a loaded
 # machine that can pass the suite's 300 s per test
-pytestmark = pytest.mark.timeout(900)
+pytestmark = [pytest.mark.timeout(900), pytest.mark.slow, pytest.mark.nbgrader]
 
 NAME = "03_simple_trajectory"
 ALL_TASKS = {"task1_A_and_b", "task2_coefficients", "task3_functions"}

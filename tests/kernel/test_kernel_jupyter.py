@@ -119,6 +119,8 @@ def test_bad_input_over_the_wire_is_answered_and_state_is_kept(client):
     assert result_text(messages) == "13"
 
 
+@pytest.mark.slow
+@pytest.mark.faults
 def test_a_million_printed_lines_are_throttled(client):
     km, kc = client
     reply, messages = run(kc, 'int i;\nfor (i = 0; i < 1000000; i = i + 1) { printf("%d\\n", i); }', timeout=120)
@@ -199,6 +201,8 @@ def test_kernel_listens_only_on_the_jupyter_ports(client):
     assert len(extra) <= 1 and all(address == "0100007F" for address, _ in extra)
 
 
+@pytest.mark.slow
+@pytest.mark.faults
 def test_interrupt_during_a_paced_run_is_the_emergency_stop():
     """This one kernel paces runs (JOINTLANG_SPEED=1 with a live view): an unpaced run ends too
     fast to interrupt. Its first cell is interrupted at once, while the session is being built."""

@@ -9,6 +9,8 @@ import pytest
 
 from jointlang_kernel.lang.interpreter import Interpreter
 
+pytestmark = [pytest.mark.slow, pytest.mark.benchmark]
+
 BENCH = Path(__file__).resolve().parents[2] / "benchmarks" / "language"
 
 

@@ -1,10 +1,13 @@
 """Whatever a student types, the answer is a JointLang error or a result, never a Python exception."""
 
+import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.interpreter import Interpreter, Limits
 from jointlang_kernel.lang.parser import completeness
+
+pytestmark = [pytest.mark.slow, pytest.mark.fuzz]
 
 TOKENS = ["int", "double", "matrix", "string", "void", "x", "y", "A", "f", "(", ")", "[", "]", "{", "}", ";", ",",
           "=", "+", "-", "*", "/", "%", "^", "'", "!", "<", "==", "&&", "||", "++", "+=", "1", "0", "2.5", ".5",

@@ -24,6 +24,8 @@ from nbclient import NotebookClient
 
 from course_build import build
 
+pytestmark = [pytest.mark.slow, pytest.mark.notebooks]
+
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 ASSIGNMENTS = NOTEBOOKS / "assignments"

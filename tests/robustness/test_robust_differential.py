@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+import pytest
 from robust_support import CI, CaseTimeout, cpu_time_limit
 from fuzzgen import Program, programs
 from hypothesis import given, settings
@@ -18,6 +19,8 @@ from reliability import record
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.interpreter import Interpreter
+
+pytestmark = [pytest.mark.slow, pytest.mark.differential]
 
 
 def run_jointlang(program: Program) -> tuple[str, bool]:

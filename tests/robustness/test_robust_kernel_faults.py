@@ -15,6 +15,8 @@ import pytest
 from kernel_client import SOAK_ARM, kernel_process, run, start
 from reliability import record
 
+pytestmark = [pytest.mark.slow, pytest.mark.faults]
+
 LONG_RUN = "SetJointAngle(1, 0); SetJointAngle(2, 180); StartTimer(); while (1) { Wait(0.01); }"
 EXPORT = 'SetJointAngle(1, 0); SetJointAngle(2, 180); PushJointPoly(1, [0.01], 1500); ExportM("{name}"); StartTimer();'
 

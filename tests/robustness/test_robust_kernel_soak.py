@@ -22,6 +22,8 @@ from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.display import format_value
 from jointlang_kernel.session import Session
 
+pytestmark = [pytest.mark.slow, pytest.mark.soak]
+
 CELLS = 1000
 RSS_GROWTH_LIMIT_MB = 40.0
 INTERRUPT_LATENCY_LIMIT_S = 1.0

@@ -26,6 +26,8 @@ from jointlang_kernel.errors import JointLangCompileError, JointLangError, Joint
 from jointlang_kernel.lang.interpreter import Interpreter, Limits
 from jointlang_kernel.session import Session
 
+pytestmark = [pytest.mark.slow, pytest.mark.fuzz]
+
 REPO = Path(__file__).resolve().parents[2]
 SMALL = Limits(max_elements=100_000, max_depth=100)
 CASE_SECONDS = 2.0

@@ -113,6 +113,8 @@ def simulator_figures():
         record("simulator properties", "runs ended by a limit trip", STATS["limit"])
 
 
+@pytest.mark.slow
+@pytest.mark.fuzz
 @settings(CI, max_examples=250, deadline=None)
 @given(scenarios())
 def test_random_runs_obey_the_motion_rules(scenario):

@@ -9,7 +9,7 @@ import pytest
 from lab_harness import chromium_page, jupyterlab, notebook_json
 from test_viewer_browser import CHECK, PROGRAM, _chromium, _expected_pose_text, _run_cell, _wait_for_kernel
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
 RECORD_SLIDERS = """() => {
     window.jointlangSliders = [];

@@ -21,7 +21,7 @@ from lab_harness import chromium_page, jupyterlab, notebook_json, png_pixels
 from test_viewer_browser import (_chromium, _open_and_show_the_view, _open_offline, _run_cell, _save, _start_cell,
                                  _timing, _wait_for_cell, _wait_for_kernel)
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
 SCENE = """
 [[objects]]

@@ -11,7 +11,7 @@ from lab_harness import chromium_page, jupyterlab, notebook_json
 from test_viewer_browser import (ARTIFACTS, PROGRAM, _chromium, _run_cell, _start_cell, _view_shot, _wait_for_cell,
                                  _wait_for_kernel, arm_pixels, changed_pixels)
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
 CELLS = [
     "%load_ext jointlang_kernel",

@@ -166,6 +166,8 @@ def _stored_views(nb) -> list[dict]:
     return [o for cell in nb.cells for o in cell.outputs if REPLAY_MIME in o.get("data", {})]
 
 
+@pytest.mark.slow
+@pytest.mark.notebooks
 def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_notebook):
     """No widget view in a stored view: JupyterLab would prefer it and show "model not found"."""
     from jointlang_kernel.viewer.publish import REPLAY_MIME, WIDGET_VIEW_MIME
@@ -188,6 +190,8 @@ def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_
     assert 2.0 <= first[REPLAY_MIME]["duration"] < 3.0 and first[REPLAY_MIME]["animation"]
 
 
+@pytest.mark.slow
+@pytest.mark.notebooks
 def test_a_view_a_newer_one_took_over_keeps_the_end_of_its_own_last_run(tmp_path):
     """Four %view cells: the first is detached by the fourth and keeps the 3 s run it showed."""
     import nbformat
@@ -204,6 +208,8 @@ def test_a_view_a_newer_one_took_over_keeps_the_end_of_its_own_last_run(tmp_path
     assert re.search(r"end of the last run \(t = 2\.\d\d s\)", last["data"]["text/plain"])
 
 
+@pytest.mark.slow
+@pytest.mark.notebooks
 def test_no_stored_output_shows_python_object_text_and_dh_keeps_its_table(stored_notebook):
     _, nb = stored_notebook
     texts = [str(o.get("data", {}).get("text/plain", "")) + str(o.get("text", ""))
@@ -231,6 +237,8 @@ def test_the_picture_is_drawn_from_the_dh_frames_with_the_trace_and_the_same_byt
     assert blue.sum() > 50 and orange.sum() > 100
 
 
+@pytest.mark.slow
+@pytest.mark.notebooks
 def test_plain_nbconvert_html_shows_the_pictures_and_the_table(stored_notebook, tmp_path):
     import subprocess
     import sys
@@ -257,6 +265,8 @@ def _lecture_page(path, out) -> str:
     return out.read_text(encoding="utf-8")
 
 
+@pytest.mark.slow
+@pytest.mark.notebooks
 def test_lecture_page_embeds_the_bundle_once_and_a_player_per_view(stored_notebook, tmp_path):
     path, _ = stored_notebook
     text = _lecture_page(path, tmp_path / "lecture.html")

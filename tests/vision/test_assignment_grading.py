@@ -7,8 +7,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[2]
 NAME = "07_see_locate_pick_place"
+
+pytestmark = [pytest.mark.slow, pytest.mark.nbgrader]
 
 
 def test_nbgrader_gives_the_solution_full_marks_and_the_release_none(tmp_path):
