@@ -5,7 +5,7 @@ artifacts folder, ``$JOINTLANG_ARTIFACTS`` or a temporary one (tests/support/art
 it to ``artifacts/``), as ``{"suite", "figure", "value", "unit", "recorded"}``; the newest value of every
 (suite, figure) goes into the table, suites in the order they first appear.
 
-    python -m pytest tests/robustness -q          # records the figures
+    python -m pytest tests/robustness -q --all    # records the figures
     python benchmarks/reliability_table.py        # prints the markdown table
     python benchmarks/reliability_table.py FILE   # another results file
 """
@@ -71,7 +71,7 @@ def table(records: dict[tuple[str, str], dict]) -> str:
 def main(argv: list[str]) -> int:
     path = Path(argv[0]) if argv else default_file()
     if not path.is_file():
-        print(f"{path} does not exist: run `python -m pytest tests/robustness` first", file=sys.stderr)
+        print(f"{path} does not exist: run `python -m pytest tests/robustness --all` first", file=sys.stderr)
         return 1
     records = load(path)
     if not records:

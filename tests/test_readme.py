@@ -44,7 +44,7 @@ def test_both_set_up_commands_make_and_activate_a_virtual_environment():
     lab, tests = _commands()
     venv = "python3 -m venv .venv && . .venv/bin/activate && "
     assert lab == venv + 'pip install ".[lab]" && jupyter lab notebooks/'
-    assert venv + 'pip install ".[test]" && python -m pytest' in tests
+    assert tests.endswith(venv + 'pip install ".[test]" && python -m pytest --all')  # every test, as CI
     assert "python3-venv" in tests.split(" && ")[1]  # Debian's venv module is a package of its own
     assert "apt-get install python3-venv" in _section("Set up")
 

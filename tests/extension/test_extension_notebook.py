@@ -6,13 +6,12 @@ from pathlib import Path
 
 import pytest
 from course_build import build
+from kernels import ANSI
 
 pytestmark = [pytest.mark.slow, pytest.mark.notebooks]
 
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK = REPO / "notebooks" / "07_jointlang_in_python.ipynb"
-
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def _text(cell) -> str:

@@ -28,7 +28,8 @@ import pytest
 from artifacts import artifacts
 from tools import needed
 
-from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group
+from lab_harness import (REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group,
+                         wait_for_kernel)
 
 pytestmark = [pytest.mark.timeout(420), pytest.mark.slow, pytest.mark.hub]
 
@@ -70,17 +71,6 @@ c.Spawner.environment = {env!r}
 c.Spawner.start_timeout = 180
 c.Spawner.http_timeout = 180
 """
-
-
-def _wait_for_kernel(page) -> None:
-    page.wait_for_function(
-        "window.jupyterapp && window.jupyterapp.shell.currentWidget"
-        " && window.jupyterapp.shell.currentWidget.sessionContext"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'",
-        timeout=120_000,
-    )
 
 
 def _run(page, index: int) -> None:
@@ -137,14 +127,14 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             page.click("#login_submit")
             page.wait_for_url(f"{base}/user/{USER}/**", timeout=180_000)
             page.goto(f"{base}/user/{USER}/lab/tree/arm.ipynb")
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             assert page.evaluate(
                 "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.name") == "jointlang"
 
             _run(page, 0)
             page.wait_for_selector(".jointlang-arm-view canvas", timeout=90_000)
             page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=90_000)
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             _run(page, 1)
             page.wait_for_function(
                 "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'",
@@ -159,7 +149,7 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             assert page.url.startswith(f"{base}/user/{USER}/"), "the notebook was not served through the hub's proxy"
             assert all(arm_pixels(s) > 400 for s in shots), "the arm is missing from the canvas on the hub"
             assert all(changed_pixels(a, b) > 300 for a, b in zip(shots, shots[1:])), "no frames during the run"
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             assert not errors, f"page errors: {errors}"
         print(f"JupyterHub test: {time.monotonic() - started:.1f} s")
     finally:

@@ -5,12 +5,7 @@ import random
 import time
 
 
-from kernel_harness import LOG, execute, execute_interrupted
-
-
-def ok(result):
-    assert result.reply["status"] == "ok", result.error_text
-    return result
+from kernel_harness import LOG, execute, execute_interrupted, ok
 
 
 def test_hello_world_goes_to_stdout(kernel):

@@ -1,11 +1,6 @@
 """The magics of the issue, through the kernel."""
 
-from kernel_harness import execute
-
-
-def ok(result):
-    assert result.reply["status"] == "ok", result.error_text
-    return result
+from kernel_harness import execute, ok
 
 
 def test_whos_lists_name_type_and_value(kernel):

@@ -1,13 +1,8 @@
 """Runs, the e-stop, figures, exports and the live view through the kernel."""
 
-from kernel_harness import execute, execute_interrupted
+from kernel_harness import execute, execute_interrupted, ok
 
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
-
-
-def ok(result):
-    assert result.reply["status"] == "ok", result.error_text
-    return result
 
 
 def value(result):

@@ -23,6 +23,7 @@ import pytest
 from nbclient import NotebookClient
 
 from course_build import build
+from kernels import ANSI
 
 pytestmark = [pytest.mark.slow, pytest.mark.notebooks]
 
@@ -30,7 +31,6 @@ REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 ASSIGNMENTS = NOTEBOOKS / "assignments"
 SOLUTIONS = NOTEBOOKS / "solutions"
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
 EXPECTED_PAIRS = {
     "03_simple_trajectory.ipynb",
     "04_multi_trajectory_path.ipynb",

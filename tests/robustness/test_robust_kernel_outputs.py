@@ -1,26 +1,16 @@
 """What the kernel shows for values at the edges the fuzzers found: a cell result too long for
 Python's int-to-text conversion, overflowing matrix arithmetic, a math built-in given NaN.
 The student sees a result or a JointLang error -- never "InternalError", never a Python warning
-with a file path on stderr.  (The in-process kernel of tests/kernel/kernel_harness.py.)"""
+with a file path on stderr.  (The in-process kernel of tests/support/kernel_harness.py.)"""
 
 from __future__ import annotations
 
-import sys
 import warnings
-from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "kernel"))
-
-from kernel_harness import execute, fresh_kernel  # noqa: E402
+from kernel_harness import execute
 
 BIG = "int big = 1; int i; for (i = 0; i < 5000; i++) { big = big * 10; }"
-
-
-@pytest.fixture
-def kernel():
-    return fresh_kernel()
 
 
 def test_a_five_thousand_digit_int_result_is_not_an_internal_error(kernel):

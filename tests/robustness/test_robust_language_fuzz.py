@@ -75,6 +75,22 @@ class Tally:
         if self.timeouts:
             record(self.suite, "cases stopped at the CPU-time bound", self.timeouts)
 
+    def run(self, case) -> None:
+        """Run the generated cases; the figures are written even when one fails."""
+        try:
+            case()
+        finally:
+            self.write()
+
+    def judge(self, err: JointLangError, source: str, wrong: bool, failure: str) -> None:
+        """Count a JointLang error of a case: an internal one, or one ``wrong`` for the case, fails it
+        (with ``failure`` and the program); any other must be located in the program."""
+        self.errors += 1
+        if is_internal(err) or wrong:
+            self.internal += 1
+            raise AssertionError(f"{failure}:\n{err.render()}\n--- program ---\n{source}") from None
+        assert_located(err, source)
+
 
 def is_internal(err: JointLangError) -> bool:
     """The interpreter's fallback for a Python failure it did not foresee."""
@@ -111,20 +127,13 @@ def test_well_typed_programs_run_or_stop_with_a_located_runtime_error():
             tally.internal += 1
             raise AssertionError("a program generated to terminate did not finish in time") from None
         except JointLangError as err:
-            tally.errors += 1
-            if is_internal(err) or isinstance(err, (JointLangSyntaxError, JointLangCompileError)):
-                tally.internal += 1
-                raise AssertionError(f"a well-typed program was rejected or hit an internal error:\n"
-                                     f"{err.render()}\n--- program ---\n{program.source}") from None
-            assert_located(err, program.source)
+            tally.judge(err, program.source, isinstance(err, (JointLangSyntaxError, JointLangCompileError)),
+                        "a well-typed program was rejected or hit an internal error")
         except Exception:
             tally.internal += 1
             raise
 
-    try:
-        case()
-    finally:
-        tally.write()
+    tally.run(case)
 
 
 # ------------------------------------------------------------------ broken programs
@@ -176,20 +185,13 @@ def test_broken_examples_give_a_located_error_or_run(tmp_path):
         except CaseTimeout:
             tally.timeouts += 1          # an inserted 'while' can make a loop that never ends
         except JointLangError as err:
-            tally.errors += 1
             kinds[type(err).__name__] = kinds.get(type(err).__name__, 0) + 1
-            if is_internal(err):
-                tally.internal += 1
-                raise AssertionError(f"internal error for a broken {name}:\n{err.render()}\n--- program ---\n{source}")
-            assert_located(err, source)
+            tally.judge(err, source, False, f"internal error for a broken {name}")
         except Exception:
             tally.internal += 1
             raise
 
-    try:
-        case()
-    finally:
-        tally.write()
+    tally.run(case)
     # the mutations must reach every stage: syntax, checking and running
     assert {"JointLangSyntaxError", "JointLangCompileError"} <= set(kinds), kinds
 

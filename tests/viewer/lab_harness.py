@@ -41,6 +41,19 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def wait_for_kernel(page, *, idle: bool = False, timeout: float = 90.0) -> None:
+    """Wait until the open notebook (JupyterLab or Notebook 7) has its kernel (and, with ``idle``,
+    until that kernel is idle)."""
+    page.wait_for_function(
+        "window.jupyterapp && window.jupyterapp.shell.currentWidget"
+        " && window.jupyterapp.shell.currentWidget.sessionContext"
+        " && window.jupyterapp.shell.currentWidget.sessionContext.session"
+        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel"
+        + (" && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'" if idle else ""),
+        timeout=timeout * 1000,
+    )
+
+
 def notebook_json(cells: list[str], kernel: str, language: str) -> str:
     """A notebook (nbformat 4) with one code cell per source string."""
     return json.dumps(

@@ -30,7 +30,7 @@ import pytest
 from artifacts import artifacts
 from tools import needed
 
-from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, jupyterlab, notebook_json
+from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, jupyterlab, notebook_json, wait_for_kernel
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -106,24 +106,13 @@ def _wait_for_cell(page, index: int, timeout: float = 90.0) -> None:
     )
 
 
-def _wait_for_kernel(page) -> None:
-    """Wait until the open notebook (JupyterLab or Notebook 7) has its jointlang kernel."""
-    page.wait_for_function(
-        "window.jupyterapp && window.jupyterapp.shell.currentWidget"
-        " && window.jupyterapp.shell.currentWidget.sessionContext"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel",
-        timeout=90_000,
-    )
-
-
 def _open_and_show_the_view(page, url: str) -> list[str]:
     """Open a notebook, run its first cell (%arm and %view) and wait until the view has drawn;
     the page's JavaScript errors from then on, collected in the list returned."""
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
     page.goto(url)
-    _wait_for_kernel(page)
+    wait_for_kernel(page)
     _run_cell(page, 0)
     page.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
     page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
@@ -382,7 +371,7 @@ def test_every_order_of_events_shows_the_run_live(lab):
         fresh.on("pageerror", lambda exc: errors.append(str(exc)))
         page.close()
         fresh.goto(lab.url("lab/tree/orders.ipynb") + "&reset")
-        _wait_for_kernel(fresh)
+        wait_for_kernel(fresh)
         fresh.wait_for_selector(".jointlang-arm-view canvas", timeout=60_000)
         fresh.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=60_000)
         _start_cell(fresh, 1)
@@ -499,7 +488,7 @@ def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_v
             "!window.jupyterapp.shell.currentWidget.sessionContext.session", timeout=60_000)
 
         page.reload()
-        _wait_for_kernel(page)  # JupyterLab starts a new kernel, which never had the old widgets
+        wait_for_kernel(page)  # JupyterLab starts a new kernel, which never had the old widgets
         page.wait_for_function(
             f"() => {{ const s = ({STORED_VISIBLE})();"
             " return s.length === 1 && s[0].complete && s[0].natural > 0 && s[0].visible; }", timeout=60_000)

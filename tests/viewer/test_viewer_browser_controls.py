@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from lab_harness import chromium_page, jupyterlab, notebook_json
-from test_viewer_browser import CHECK, PROGRAM, _chromium, _expected_pose_text, _run_cell, _wait_for_kernel
+from lab_harness import chromium_page, jupyterlab, notebook_json, wait_for_kernel
+from test_viewer_browser import CHECK, PROGRAM, _chromium, _expected_pose_text, _run_cell
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -30,7 +30,7 @@ def test_sliders_follow_a_paced_run_and_end_at_its_final_pose():
         cells = ["%arm two_link_planar\n%speed 1\n%view", PROGRAM, CHECK]
         (lab.root / "sliders.ipynb").write_text(notebook_json(cells, "jointlang", "jointlang"))
         page.goto(lab.url("lab/tree/sliders.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         _run_cell(page, 0)
         page.wait_for_selector(".jointlang-joint-slider .widget-readout", timeout=60_000)
         page.evaluate(RECORD_SLIDERS)

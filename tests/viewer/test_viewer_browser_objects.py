@@ -17,9 +17,9 @@ import time
 import numpy as np
 import pytest
 
-from lab_harness import chromium_page, jupyterlab, notebook_json, png_pixels
+from lab_harness import chromium_page, jupyterlab, notebook_json, png_pixels, wait_for_kernel
 from test_viewer_browser import (_chromium, _open_and_show_the_view, _open_offline, _run_cell, _save, _start_cell,
-                                 _timing, _wait_for_cell, _wait_for_kernel)
+                                 _timing, _wait_for_cell)
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -188,7 +188,7 @@ def test_objects_are_drawn_carried_and_seen_by_the_camera_beside_the_view(tmp_pa
         page.evaluate("window.jupyterapp.shell.currentWidget.sessionContext.shutdown()")
         page.wait_for_function("!window.jupyterapp.shell.currentWidget.sessionContext.session", timeout=60_000)
         page.reload()
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         page.wait_for_function(
             "() => { const img = document.querySelector('.jointlang-stored-camera img');"
             " return !!img && img.complete && img.naturalWidth > 0 && img.checkVisibility(); }", timeout=60_000)

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import pytest
 
-from lab_harness import chromium_page, jupyterlab, notebook_json
+from lab_harness import chromium_page, jupyterlab, notebook_json, wait_for_kernel
 from test_viewer_browser import (ARTIFACTS, PROGRAM, _chromium, _run_cell, _start_cell, _view_shot, _wait_for_cell,
-                                 _wait_for_kernel, arm_pixels, changed_pixels)
+                                 arm_pixels, changed_pixels)
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -37,7 +37,7 @@ def test_a_jointlang_view_renders_and_moves_in_jupyterlabs_python_kernel():
         errors: list[str] = []
         page.on("pageerror", lambda exc: errors.append(str(exc)))
         page.goto(lab.url("lab/tree/python.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         assert page.evaluate(f"{KERNEL}.name") == "python3"
 
         _run_cell(page, 0)

@@ -1,17 +1,6 @@
-import sys
-from pathlib import Path
+"""Fixtures of the vision tests."""
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "kernel"))
-
-
-@pytest.fixture
-def kernel():
-    """The in-process kernel with a fresh session."""
-    from kernel_harness import fresh_kernel
-
-    return fresh_kernel()
 
 
 @pytest.fixture

@@ -1,10 +1,6 @@
-import sys
-from pathlib import Path
+"""Fixtures shared by the suites (their helper modules are in tests/support/)."""
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 @pytest.fixture

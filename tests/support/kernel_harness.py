@@ -66,6 +66,12 @@ _KERNEL = None
 _REQUESTS = 0
 
 
+def ok(result: Result) -> Result:
+    """``result`` of a request that must have succeeded."""
+    assert result.reply["status"] == "ok", result.error_text
+    return result
+
+
 def get_kernel():
     """The process's kernel (ipykernel's comms talk to the ``Kernel.instance()`` singleton)."""
     global _KERNEL
