@@ -1,10 +1,9 @@
 """`jointlang run` / `jointlang check`: output, the error format on stderr, exit statuses."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from commands import jointlang
 
 from jointlang_kernel import cli
 
@@ -61,8 +60,7 @@ def test_bad_flag_is_a_usage_error(capsys):
 def test_console_script_entry_point_runs_as_a_process(tmp_path):
     prog = tmp_path / "hello.jc"
     prog.write_text('void main() { printf("hello %d\\n", 42); }')
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)],
-                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+    proc = jointlang("run", str(prog), cwd=ROOT)
     assert (proc.returncode, proc.stdout, proc.stderr) == (0, "hello 42\n", "")
 
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 import io
 import math
 import subprocess
-import sys
 from contextlib import redirect_stdout
 from pathlib import Path
 
 import numpy as np
 import pytest
+from commands import jointlang
 from tools import needed
 
 from jointlang_kernel.errors import JointLangError
@@ -122,8 +122,7 @@ def test_an_exactly_singular_matrix_is_still_an_error():
 def test_the_cli_prints_the_warning_on_stderr_and_the_output_on_stdout(tmp_path):
     prog = tmp_path / "near.jc"
     prog.write_text(NEARLY_SINGULAR + 'matrix x = C^-1 * [1; 2];\nprintf("x has %d rows\\n", rows(x));\n')
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)], capture_output=True,
-                          text=True, timeout=120, cwd=tmp_path)
+    proc = jointlang("run", str(prog), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x has 2 rows\n"
     assert proc.stderr.startswith(f"warning: {prog}:2:12: the 2x2 matrix is close to singular"), proc.stderr
@@ -200,8 +199,7 @@ def test_a_caller_of_a_function_redefined_with_a_new_signature_gets_a_clear_erro
 def test_an_error_before_start_timer_is_the_first_line_of_stderr(tmp_path):
     prog = tmp_path / "stopped.jc"
     prog.write_text("PushJointPoly(1, [0 1], 1.0);\nint zero = 0;\nint z = 1 / zero;\nStartTimer();\n")
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)], capture_output=True,
-                          text=True, timeout=120, cwd=tmp_path)
+    proc = jointlang("run", str(prog), cwd=tmp_path)
     assert proc.returncode == 1, proc.stderr
     assert proc.stderr.startswith(f"{prog}:3:"), proc.stderr
     assert "integer division by zero" in proc.stderr.splitlines()[0]

@@ -1,10 +1,8 @@
 """The mistakes C and MATLAB students bring: each either works as they expect, warns while the
 program goes on, or fails with a message that names the construct and the JointLang way."""
 
-import subprocess
-import sys
-
 import pytest
+from commands import jointlang
 
 from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.interpreter import Interpreter
@@ -116,8 +114,7 @@ def test_intended_forms_do_not_warn(source):
 def test_the_cli_prints_compile_time_warnings_on_stderr_and_runs_the_program(tmp_path):
     prog = tmp_path / "warned.jc"
     prog.write_text('int x = 1;\nif (x = 5) printf("x is %d\\n", x);\n')
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", str(prog)], capture_output=True,
-                          text=True, timeout=120, cwd=tmp_path)
+    proc = jointlang("run", str(prog), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x is 5\n"
     assert proc.stderr.startswith(f"warning: {prog}:2:7: the condition of 'if' assigns to 'x'"), proc.stderr

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pytest
+from commands import jointlang
 
 from jointlang_kernel.cli import main
 
@@ -59,16 +60,9 @@ def test_check_knows_the_robot_builtins(tmp_path, capsys):
 
 
 def _jointlang(tmp_path, source):
-    import os
-    import subprocess
-    import sys
-
     prog = tmp_path / "prog.jc"
     prog.write_text(source)
-    repo = str(Path(__file__).resolve().parents[2])
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (repo, os.environ.get("PYTHONPATH", "")) if p))
-    return subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "prog.jc"], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=60)
+    return jointlang("run", "prog.jc", cwd=tmp_path)
 
 
 def test_the_cli_notes_held_back_joints_and_short_pushes_on_stderr(tmp_path):

@@ -1,10 +1,9 @@
 """Scene files, %scene, %camera, %reset and `jointlang run --scene`."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from commands import jointlang
 from kernel_harness import execute
 
 from jointlang_kernel.errors import JointLangError
@@ -117,16 +116,14 @@ def test_run_with_a_scene_from_the_command_line(tmp_path, scene):
     program = tmp_path / "look.jc"
     program.write_text('matrix g = GetCameraImage(); printf("%d %d\\n", rows(g), cols(g));\n'
                        "disp(GetObjectPosition(3)');\nImShow(g);\n")
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "look.jc", "--arm", "scara_gripper",
-                           "--scene", "pick.toml", "--plot", "look.png"], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=120)
+    proc = jointlang("run", "look.jc", "--arm", "scara_gripper", "--scene", "pick.toml", "--plot", "look.png",
+                     cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[0] == "120 160"
     assert proc.stdout.splitlines()[1].split() == ["0", "-30", "0"]
     assert (tmp_path / "look-image1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     (tmp_path / "bad.toml").write_text("[[objects]]\nx = 1.0\n")
-    proc = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "run", "look.jc", "--scene", "bad.toml"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    proc = jointlang("run", "look.jc", "--scene", "bad.toml", cwd=tmp_path)
     assert proc.returncode == 1
     assert proc.stderr.startswith("bad.toml: error: objects[1]: missing field 'y'")
 
