@@ -2,8 +2,8 @@
 
 `pytest --nbval` compares the tours' and solutions' stored outputs cell by cell
 (the student versions have none); these tests check what nbval does not: every
-notebook runs top to bottom on a fresh ``jointlang`` kernel started in the
-notebook's own folder (as JupyterLab starts it) with no error outside the cells
+notebook runs top to bottom on a fresh ``jointlang`` kernel started in a copy of
+the notebook's own folder (as JupyterLab starts it) with no error outside the cells
 tagged ``raises-exception``; those tagged cells really do fail; a student version
 writes no file beside itself; the solution and student versions are what
 ``notebooks/build.py`` makes from the nbgrader source (the executed source, and
@@ -14,6 +14,7 @@ lecture page with the JointLang cells highlighted by the Pygments lexer.
 from __future__ import annotations
 
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -89,23 +90,25 @@ def test_every_notebook_is_there():
 
 
 @pytest.mark.parametrize("path", NOTEBOOK_PATHS, ids=_id)
-def test_notebook_runs_like_a_new_users(path: Path):
-    if path == SOLUTIONS / "03_simple_trajectory.ipynb":
-        (path.parent / "assignment1.m").unlink(missing_ok=True)
+def test_notebook_runs_like_a_new_users(path: Path, tmp_path):
+    # in a copy of the notebook's folder (its files, not its subfolders): what it writes stays there
+    folder = tmp_path / path.parent.name
+    shutil.copytree(path.parent, folder, ignore=lambda d, names: [n for n in names if (Path(d) / n).is_dir()])
+    (folder / "assignment1.m").unlink(missing_ok=True)
     nb = nbformat.read(path, as_version=4)
     assert nb.metadata["kernelspec"] == {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
-    files_before = sorted(p.name for p in path.parent.iterdir())
+    files_before = sorted(p.name for p in folder.iterdir())
     client = NotebookClient(
         nb, kernel_name="jointlang", timeout=300, allow_errors=True, record_timing=False,
-        store_widget_state=False, resources={"metadata": {"path": str(path.parent)}},
+        store_widget_state=False, resources={"metadata": {"path": str(folder)}},
     )
     client.execute()
     if path.parent == ASSIGNMENTS:
-        assert sorted(p.name for p in path.parent.iterdir()) == files_before, \
+        assert sorted(p.name for p in folder.iterdir()) == files_before, \
             "the unfinished skeleton writes no file beside the student notebook"
 
     assert nb.metadata["language_info"]["name"] == "jointlang"
@@ -124,12 +127,12 @@ def test_notebook_runs_like_a_new_users(path: Path):
             # an intended error is the student's mistake, never a failure inside JointLang
             if out.output_type == "error" and (out.ename == "InternalError" or "compiler failed" in out.evalue):
                 problems.append(f"cell {index} hit an internal error:\n{cell.source}\n---> {out.evalue}")
-        if str(REPO) in _text(cell):
+        if str(REPO) in _text(cell) or str(folder) in _text(cell):
             problems.append(f"cell {index} shows an absolute path:\n{_text(cell)}")
     assert not problems, "\n\n".join(problems)
     if path == SOLUTIONS / "03_simple_trajectory.ipynb":
         # ExportM("assignment1.m") wrote the run beside the notebook, as a MATLAB/Octave script
-        script = (path.parent / "assignment1.m").read_text()
+        script = (folder / "assignment1.m").read_text()
         for name in ("t", "pos", "vel", "acc", "hand"):
             assert f"\n{name} = [" in script
         assert "plot(" in script
