@@ -18,8 +18,8 @@ def _text(cell) -> str:
     return "".join(out.get("text", "") + out.get("data", {}).get("text/plain", "") for out in cell.outputs)
 
 
-def test_the_notebook_runs_on_the_python_kernel_and_fails_only_where_it_says():
-    nb = build.executed(NOTEBOOK, allow_errors=True)
+def test_the_notebook_runs_on_the_python_kernel_and_fails_only_where_it_says(tmp_path):
+    nb = build.executed(NOTEBOOK, tmp_path / NOTEBOOK.name, allow_errors=True)   # what it writes stays in tmp_path
     assert nb.metadata["kernelspec"]["name"] == "python3"
     assert nb.metadata["language_info"]["name"] == "python"
     problems = []
@@ -43,4 +43,4 @@ def test_the_notebook_runs_on_the_python_kernel_and_fails_only_where_it_says():
                      "<Figure 700x400: Joint 1 (shoulder) of two_link_planar>",                  # %plot
                      "wrote python_run.m"]:
         assert expected in shown
-    assert (NOTEBOOK.parent / "python_run.m").read_text().count("\npos = [") == 1
+    assert (tmp_path / "python_run.m").read_text().count("\npos = [") == 1
