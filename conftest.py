@@ -64,12 +64,14 @@ def _named_files(config) -> set[Path]:
     return named
 
 
+def pytest_itemcollected(item):
+    if type(item).__module__.startswith("nbval"):   # each notebook runs in a kernel of its own
+        item.add_marker(pytest.mark.slow)
+        item.add_marker(pytest.mark.nbval)
+
+
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
-    for item in items:
-        if type(item).__module__.startswith("nbval"):   # each notebook runs in a kernel of its own
-            item.add_marker(pytest.mark.slow)
-            item.add_marker(pytest.mark.nbval)
     if not _fast_tier(config):
         return
     named = _named_files(config)
