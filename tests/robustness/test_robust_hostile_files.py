@@ -20,6 +20,8 @@ from disks import small_disk
 from kernel_client import run
 from reliability import record
 
+pytestmark = [pytest.mark.slow, pytest.mark.faults]
+
 REPO = Path(__file__).resolve().parents[2]
 JOINT = "[[joints]]\ntheta = 0\nd = 0\na = {a}\nalpha = 0\n"
 ARM_HEAD = 'name = "{name}"\nlength_unit = "cm"\n'
