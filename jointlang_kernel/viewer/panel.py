@@ -13,7 +13,6 @@ panel, never as a traceback.
 
 from __future__ import annotations
 
-import math
 import weakref
 from contextlib import contextmanager
 from typing import Callable
@@ -22,6 +21,9 @@ import ipywidgets as W
 
 from ..errors import JointLangError
 from ..pacing import Pacing
+from .browser_input import guard_messages
+from .joint_sliders import JointSlider, JointSliders
+from .markup import text
 from .view import WidgetView
 from .widget import ArmViewWidget
 
@@ -29,7 +31,6 @@ SPEEDS: list[tuple[str, float | None]] = [
     ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
 ]
 LIVE_PANELS_PER_SESSION = 3
-READOUT_INTERVAL = 0.5  # simulated seconds between readout updates during a run
 
 _panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
 
@@ -57,12 +58,10 @@ def guarded(status: W.HTML):
 
 
 def _message_html(message: str, hint: str | None) -> str:
-    import html
-
-    text = f"<b>{html.escape(message)}</b>"
+    body = f"<b>{text(message)}</b>"
     if hint:
-        text += f"<br><i>hint: {html.escape(hint)}</i>"
-    return f"<div class='jointlang-panel-error' style='color:#b00020'>{text}</div>"
+        body += f"<br><i>hint: {text(hint)}</i>"
+    return f"<div class='jointlang-panel-error' style='color:#b00020'>{body}</div>"
 
 
 class ViewPanel:
@@ -77,9 +76,9 @@ class ViewPanel:
         self.status = W.HTML("")
         self._guard = guarded(self.status)
         self._syncing = False
-        self._pushed: list[set[int]] = []  # per slider: the steps the kernel showed during the last run
-        self.sliders: list[W.FloatSlider] = []
-        self.joint_box = W.VBox()
+        self.joint_sliders = JointSliders(layout=W.Layout(width="100%"))
+        self.joint_sliders.dragged = self._guard(self._slider_dragged)
+        self.sliders: list[JointSlider] = []
         self.title = W.HTML()
         self.readout = W.HTML()
         self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
@@ -112,7 +111,7 @@ class ViewPanel:
         controls = W.VBox(
             [
                 self.title,
-                self.joint_box,
+                self.joint_sliders,
                 W.HBox([self.home_button, self.reset_button]),
                 W.HBox([self.trace_box, self.keep_box]),
                 self.axes_box,
@@ -127,48 +126,66 @@ class ViewPanel:
         self.widget.layout = W.Layout(width="64%")
         self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start"))
         self.root.add_class("jointlang-view-panel")
-        self._readout_time = -1.0
         self.view.frame_listeners.append(self._frame_shown)
         self._build_sliders()
         self._update_readout(self.robot.q)
         self._update_replay()
         self.widget.camera_requested = self._guard(self._refresh_camera)
+        self._guard_browser_messages()
         self.robot.observers.extend((self.view, self))
+
+    def _refuse(self, err: JointLangError) -> None:
+        """A message from the browser that was refused: said in the panel."""
+        self.status.value = _message_html(err.message, err.hint)
+
+    def _guard_browser_messages(self) -> None:
+        """Every widget of the panel takes from the browser only what passes the checks."""
+        guard_messages(self.joint_sliders, self._refuse, accepts_updates=False)
+        guard_messages(self.widget, self._refuse, accepts_updates=False)
+        for widget in (self.home_button, self.reset_button, self.trace_box, self.keep_box, self.axes_box,
+                       self.speed, self.replay, self.replay_play):
+            guard_messages(widget, self._refuse)
 
     # -- building ---------------------------------------------------------------------
     def _build_sliders(self) -> None:
         arm = self.robot.arm
-        self.title.value = f"<b>{arm.name}</b> &nbsp; <span style='color:#666'>{len(arm.joints)} joints</span>"
-        sliders = []
-        for i, (joint, value) in enumerate(zip(arm.joints, self.robot.q)):
+        self.title.value = (f"<b>{text(arm.name)}</b> &nbsp; "
+                            f"<span style='color:#666'>{len(arm.joints)} joints</span>")
+        joints = []
+        for i, joint in enumerate(arm.joints):
             lo, hi = float(joint.range[0]), float(joint.range[1])
-            unit = joint.unit(arm.length_unit) if hasattr(joint, "unit") else ("deg" if joint.type == "revolute" else arm.length_unit)
+            unit = self._unit(joint)
             step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
-            slider = W.FloatSlider(
-                value=float(min(max(value, lo), hi)), min=lo, max=hi, step=step,
-                description=f"{i + 1} {joint.name}", readout_format=".1f",
-                continuous_update=True, style={"description_width": "90px"}, layout=W.Layout(width="100%"),
-                tooltip=f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]",
-            )
-            slider.add_class("jointlang-joint-slider")
-            slider.observe(self._guard(self._slider_moved), names="value")
-            sliders.append(slider)
-        self.sliders = sliders
-        self.joint_box.children = tuple(sliders)
+            joints.append({"label": f"{i + 1} {joint.name}", "unit": unit, "min": lo, "max": hi, "step": step,
+                           "tooltip": f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]"})
+        with self.joint_sliders.hold_sync():
+            self.joint_sliders.joints = joints
+            self.joint_sliders.values = self._clamped(self.robot.q)
+            self.joint_sliders.epoch += 1
+        self.sliders = [JointSlider(self.joint_sliders, i) for i in range(len(joints))]
+
+    def _unit(self, joint) -> str:
+        arm = self.robot.arm
+        return joint.unit(arm.length_unit) if hasattr(joint, "unit") else (
+            "deg" if joint.type == "revolute" else arm.length_unit)
+
+    def _clamped(self, q) -> list[float]:
+        """The pose as the sliders show it (each value inside its slider's range)."""
+        return [float(min(max(float(v), float(j.range[0])), float(j.range[1]))) for j, v in zip(self.robot.arm.joints, q)]
 
     def _update_readout(self, q, t: float | None = None) -> None:
         arm = self.robot.arm
         hand = arm.hand(q)
         rows = "".join(
-            f"<tr><td>{i + 1}</td><td>{j.name}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
-            f"<td>{'deg' if j.type == 'revolute' else arm.length_unit}</td></tr>"
+            f"<tr><td>{i + 1}</td><td>{text(j.name)}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
+            f"<td>{text(self._unit(j))}</td></tr>"
             for i, (j, v) in enumerate(zip(arm.joints, q))
         )
         self.readout.value = (
             "<table class='jointlang-readout' style='font-family:monospace;font-size:12px'>"
             f"{rows}</table>"
             f"<div style='font-family:monospace;font-size:12px'>hand = ({', '.join(_fmt(float(c)) for c in hand)})"
-            f" {arm.length_unit}</div>"
+            f" {text(arm.length_unit)}</div>"
             + (f"<div style='font-family:monospace;font-size:12px'>t = {t:.2f} s (running)</div>" if t is not None else "")
         )
 
@@ -205,59 +222,21 @@ class ViewPanel:
         t = float(rec.t[min(max(k, 0), len(rec) - 1)])
         self.replay_label.value = f"replay: t = {t - start:.2f} s of {end - start:.2f} s"
 
-    def _set_sliders(self, q, *, remember: bool = False) -> None:
-        with self._hold():
-            for i, (slider, value) in enumerate(zip(self.sliders, q)):
-                shown = float(min(max(value, slider.min), slider.max))
-                slider.value = shown
-                if remember and i < len(self._pushed):
-                    steps = (shown - slider.min) / slider.step
-                    self._pushed[i].update((math.floor(steps), math.ceil(steps)))
+    def _set_sliders(self, q) -> None:
+        self.joint_sliders.values = self._clamped(q)
 
     # -- widget callbacks -------------------------------------------------------------
-    def _slider_moved(self, change) -> None:
-        if self._syncing or getattr(self.robot, "running", False):
+    def _slider_dragged(self, i: int, value: float) -> None:
+        """The user dragged slider ``i`` to ``value`` (already checked: finite, in the joint's range)."""
+        if getattr(self.robot, "running", False):
             return
-        q = [float(s.value) for s in self.sliders]
-        if self._is_echo(q):
-            return
-        moved = change.get("owner")
-        if moved in self.sliders and self._is_late_echo(self.sliders.index(moved), float(change["new"])):
-            self._set_sliders(self.robot.q)  # a frame of the last run came back: show where the arm is
-            return
-        self._pushed = []  # the student has taken over: the run's echoes came before this
+        q = [float(v) for v in self.robot.q]
+        q[i] = value
         try:
             self.robot.set_pose(q)
         except JointLangError:
             self._set_sliders(self.robot.q)  # refused (a collision): the sliders show where the arm stayed
             raise
-
-    def _is_late_echo(self, i: int, value: float) -> bool:
-        """Whether ``value`` is slider ``i`` sent back at a step the kernel showed during the last run.
-
-        The browser's messages wait until the cell's run is over, so a frame's value snapped to
-        the slider's step arrives after the run; taken as a drag it would pull the arm back.
-        """
-        if i >= len(self._pushed):
-            return False
-        slider = self.sliders[i]
-        step = round((value - slider.min) / slider.step)
-        if step not in self._pushed[i]:
-            return False
-        self._pushed[i].discard(step)  # each frame comes back at most once
-        return True
-
-    def _is_echo(self, values) -> bool:
-        """Whether slider values are only the robot's pose snapped to the sliders' steps.
-
-        The browser rounds a value the kernel sets (say 89.93) to the slider's step (90.0)
-        and sends it back; taking that as a drag would move the arm by itself.
-        """
-        for slider, value, q in zip(self.sliders, values, self.robot.q):
-            shown = min(max(float(q), slider.min), slider.max)
-            if abs(value - shown) > 0.5 * slider.step + 1e-9:
-                return False
-        return True
 
     def _home(self) -> None:
         self.robot.set_pose(list(self.robot.arm.home()))
@@ -310,12 +289,10 @@ class ViewPanel:
             self._show_replay_clock(int(change["new"]))
 
     def _frame_shown(self, q, t: float) -> None:
-        """Follow a live run: the sliders at every frame the view sends (the stream's throttle),
-        the readout twice per simulated second (its table is larger)."""
-        self._set_sliders(q, remember=True)
-        if t - self._readout_time >= READOUT_INTERVAL - 1e-9:
-            self._readout_time = t
-            self._update_readout(q, t)
+        """Follow a live run: the sliders and the readout together, at every frame the view sends
+        (the stream's throttle)."""
+        self._set_sliders(q)
+        self._update_readout(q, t)
 
     # -- the camera pane ----------------------------------------------------------------
     def show_camera(self, picture) -> None:
@@ -354,13 +331,15 @@ class ViewPanel:
             self.keep_box.value = bool(getattr(robot, "keep_traces", self.keep_box.value))
 
     def run_started(self, robot) -> None:
-        self._readout_time = -1.0
-        self._pushed = [set() for _ in self.sliders]
-        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play):
+        with self.joint_sliders.hold_sync():
+            self.joint_sliders.disabled = True
+            self.joint_sliders.epoch += 1  # a drag made before the run is not applied after it
+        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
 
     def run_ended(self, robot) -> None:
-        for widget in (*self.sliders, self.home_button, self.reset_button):
+        self.joint_sliders.disabled = False
+        for widget in (self.home_button, self.reset_button):
             widget.disabled = False
         self._set_sliders(robot.q)
         self._update_readout(robot.q)
@@ -382,7 +361,8 @@ class ViewPanel:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
         self.widget.camera_requested = None  # its camera pane keeps the last picture it was given
-        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
+        self.joint_sliders.disabled = True
+        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play,
                        self.trace_box, self.keep_box, self.axes_box, self.speed):
             widget.disabled = True
 

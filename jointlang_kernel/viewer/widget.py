@@ -13,7 +13,8 @@ without asking the kernel.  A view of a model the page restored from the kernel
 kernel then replays its window's state when it is next idle.
 
 Messages from the browser: ``{"type": "ready"}`` (a view with no history of the
-scene) and ``{"type": "camera"}`` (the camera pane's refresh button).
+scene) and ``{"type": "camera"}`` (the camera pane's refresh button); any other is
+refused (:mod:`.browser_input` says so in the panel).
 """
 
 from __future__ import annotations
@@ -94,7 +95,6 @@ class ArmViewWidget(anywidget.AnyWidget):
         self.views_ready = 0
         # called when a view's refresh button asks for a fresh camera picture
         self.camera_requested: Callable[[], None] | None = None
-        self.on_msg(self._on_front_end_message)
 
     def _send_commands(self, packed: list[bytes], keys: list) -> None:
         self.send({"type": "commands", "keys": keys}, buffers=packed)
@@ -105,10 +105,19 @@ class ArmViewWidget(anywidget.AnyWidget):
         if state:
             self.send({"type": "commands", "keys": keys, "replay": True}, buffers=state)
 
+    def _handle_custom_msg(self, content, buffers) -> None:
+        self._on_front_end_message(self, content, buffers)
+
     def _on_front_end_message(self, _widget, content, _buffers) -> None:
+        """A message of the view in the browser (a refusal raises, for the panel to show)."""
         kind = content.get("type") if isinstance(content, dict) else None
         if kind == "ready":
             self.views_ready += 1
             self.replay()
-        elif kind == "camera" and self.camera_requested is not None:
-            self.camera_requested()
+        elif kind == "camera":
+            if self.camera_requested is not None:
+                self.camera_requested()
+        else:
+            from .browser_input import BrowserInputError
+
+            raise BrowserInputError(f"the 3D view got a message it does not understand: type {kind!r}")

@@ -15,7 +15,7 @@ from jointlang_kernel.viewer.dh_table import BAD_CLASS
 from jointlang_kernel.viewer.scene import frame_path
 from jointlang_kernel.viewer.trace import TraceLayer
 
-from viewer_helpers import move, session_for
+from viewer_helpers import browser_sends, browser_sets, drag, move, session_for
 
 
 @pytest.fixture
@@ -42,7 +42,7 @@ def test_one_slider_per_joint_bounded_by_its_range(session):
 
 def test_dragging_a_slider_moves_the_arm_and_the_view(session):
     panel = view_panel(session).panel
-    panel.sliders[0].value = 60.0
+    drag(panel, 0, 60.0)
     assert session.robot.q[0] == 60.0
     np.testing.assert_allclose(_last_transform(panel, 2), session.robot.arm.frames([60.0, 180.0])[2], atol=1e-4)
     assert "60" in panel.readout.value
@@ -79,64 +79,109 @@ def test_sliders_follow_the_arm_at_every_frame_of_a_run(session):
 def test_sliders_follow_a_full_speed_run_only_at_its_few_frames(session):
     panel = view_panel(session).panel
     changes = []
-    panel.sliders[0].observe(lambda change: changes.append(change["new"]), names="value")
+    panel.joint_sliders.observe(lambda change: changes.append(change["new"][0]), names="values")
     session.robot.pace = None  # full speed: the stream's frame every simulated second
     move(session.robot, [90.0, 0.0], 3.0)
     assert len(changes) == 3  # t = 1, 2 and 3 s; the final pose is the last frame's
     assert changes[-1] == session.robot.q[0]
 
 
-def test_late_browser_echoes_of_a_run_do_not_pull_the_arm_back(session):
+def test_the_browser_writing_slider_values_back_never_moves_the_arm(session):
     panel = view_panel(session).panel
-    frames = []
-    panel.view.frame_listeners.append(lambda q, t: frames.append(float(q[0])))
     session.robot.pace = 0.1
     move(session.robot, [90.0, 0.0], 3.0)
     after = session.robot.q.copy()
-    slider = panel.sliders[0]
-    assert len(frames) >= 5
-    for value in frames[1:5]:  # frames the browser snapped to the step and sent back after the run
-        slider.value = round(value / slider.step) * slider.step
+    assert after[0] != round(after[0] / 0.5) * 0.5  # the run ended between two slider steps
+    browser_sets(panel.joint_sliders, {"values": [round(after[0] / 0.5) * 0.5, 0.5]})  # snapped, sent back
     np.testing.assert_array_equal(session.robot.q, after)
-    assert slider.value == pytest.approx(after[0])
-    slider.value = 10.0  # then a real drag
-    assert session.robot.q[0] == 10.0
+    assert panel.sliders[0].value == pytest.approx(after[0])
+    assert "only the kernel sets" in panel.status.value
+    drag(panel, 0, 10.0)  # then a real drag
+    assert session.robot.q[0] == 10.0 and session.robot.q[1] == after[1]
 
 
-def test_readout_follows_a_live_run_a_few_times_per_simulated_second(session):
+def test_a_drag_made_before_a_run_is_not_applied_after_it(session):
     panel = view_panel(session).panel
-    values = []
+    epoch = panel.joint_sliders.epoch
+    move(session.robot, [90.0, 0.0], 3.0)
+    after = session.robot.q.copy()
+    browser_sends(panel.joint_sliders, {"type": "drag", "joint": 1, "value": 20.0, "epoch": epoch})
+    np.testing.assert_array_equal(session.robot.q, after)
+    assert panel.joint_sliders.stale_drags == 1
+
+
+def test_readout_and_sliders_follow_a_live_run_together(session):
+    panel = view_panel(session).panel
+    values, sliders = [], []
     panel.readout.observe(lambda change: values.append(change["new"]), names="value")
+    panel.joint_sliders.observe(lambda change: sliders.append(change["new"]), names="values")
     session.robot.pace = None  # full speed: a frame every simulated second
     move(session.robot, [90.0, 0.0], 3.0)
     running = [v for v in values if "running" in v]
-    assert len(running) == 3 and "t = 1.00 s" in running[0]
+    assert len(running) == len(sliders) == 3 and "t = 1.00 s" in running[0]
+    for html, q in zip(running, sliders):
+        assert f">{float(q[0]):.2f}".rstrip("0").rstrip(".") in html
     assert "running" not in values[-1]
 
 
-def test_the_browser_snapping_a_slider_to_its_step_does_not_move_the_arm(session):
-    panel = view_panel(session).panel
-    move(session.robot, [90.0, 0.0], 3.0)
-    after = session.robot.q.copy()
-    assert after[0] != round(after[0] / 0.5) * 0.5  # the run ended between two slider steps
-    panel.sliders[0].value = round(after[0] / 0.5) * 0.5  # what the slider sends back
-    np.testing.assert_array_equal(session.robot.q, after)
-    panel.sliders[0].value = round(after[0] / 0.5) * 0.5 + 0.5  # a real drag by one step
-    assert session.robot.q[0] == round(after[0] / 0.5) * 0.5 + 0.5
-
-
-def test_sliders_ignore_the_browser_during_a_run(session):
+def test_sliders_ignore_drags_during_a_run(session):
     panel = view_panel(session).panel
 
     class Drag:
         def ticked(self, robot, k):
             if k == 3:
-                panel.sliders[1].value = 20.0
+                drag(panel, 1, 20.0)
 
     session.robot.observers.append(Drag())
     move(session.robot, [90.0, 0.0], 3.0)
     assert panel.status.value == ""
     assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
+
+
+@pytest.mark.parametrize("value, says", [
+    (float("nan"), "not a finite number"), (float("inf"), "not a finite number"), ("12", "not a number"),
+    (None, "not a number"), (True, "not a number"), (400.0, "outside [-190, 190]"), (-1e308, "outside"),
+])
+def test_a_bad_slider_value_from_the_browser_is_refused_in_the_panel(session, value, says):
+    panel = view_panel(session).panel
+    before = session.robot.q.copy()
+    drag(panel, 1, value)
+    np.testing.assert_array_equal(session.robot.q, before)
+    assert says in panel.status.value and "slider 2 elbow" in panel.status.value
+    assert [s.value for s in panel.sliders] == list(before)
+
+
+@pytest.mark.parametrize("content, says", [
+    ({"type": "drag", "joint": 7, "value": 1.0, "epoch": 1}, "not one of 0..1"),
+    ({"type": "drag", "joint": "1", "value": 1.0, "epoch": 1}, "not one of 0..1"),
+    ({"type": "drag", "joint": 0, "value": 1.0}, "without its epoch"),
+    ({"type": "jump", "joint": 0}, "do not understand"),
+    ({}, "do not understand"),
+])
+def test_a_malformed_slider_message_is_refused_in_the_panel(session, content, says):
+    panel = view_panel(session).panel
+    before = session.robot.q.copy()
+    browser_sends(panel.joint_sliders, content)
+    np.testing.assert_array_equal(session.robot.q, before)
+    assert says in panel.status.value
+
+
+def test_unknown_messages_and_bad_settings_from_the_browser_are_refused_in_the_panel(session):
+    from viewer_helpers import browser_message
+
+    panel = view_panel(session).panel
+    browser_sends(panel.widget, {"type": "teleport"})
+    assert "does not understand" in panel.status.value and "teleport" in panel.status.value
+    browser_message(panel.widget, {"method": "frobnicate"})
+    assert "does not understand" in panel.status.value
+    browser_sets(panel.trace_box, {"value": "yes please"})
+    assert "refused a value" in panel.status.value and session.robot.trace is False
+    browser_sets(panel.speed, {"no_such_setting": 1})
+    assert "unknown settings (no_such_setting)" in panel.status.value
+    browser_sets(panel.replay, {"value": float("nan")})
+    assert "not a finite number" in panel.status.value
+    browser_sets(panel.trace_box, {"value": True})  # a real click still works
+    assert session.robot.trace is True and panel.status.value == ""
 
 
 def test_home_button_returns_every_joint_home(session):
@@ -255,7 +300,7 @@ def test_a_mistake_in_a_control_shows_in_the_panel_not_as_a_traceback(session):
 
     session.robot.set_pose = refuse
     panel = view_panel(session).panel
-    panel.sliders[1].value = 10.0
+    drag(panel, 1, 10.0)
     assert "the arm is running" in panel.status.value and "hint" in panel.status.value
 
 

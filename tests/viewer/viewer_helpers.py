@@ -33,3 +33,24 @@ def move(robot: Robot, target, seconds: float = 3.0) -> None:
 def session_for(robot: Robot, workdir) -> SimpleNamespace:
     """The part of a Session the viewer uses: its robot and working directory."""
     return SimpleNamespace(robot=robot, workdir=workdir)
+
+
+def browser_message(widget, data: dict, buffers=()) -> None:
+    """Deliver a comm message from the browser to ``widget`` the way ipykernel does (its comm's handler)."""
+    widget.comm.handle_msg({"content": {"comm_id": widget.comm.comm_id, "data": data}, "buffers": list(buffers)})
+
+
+def browser_sends(widget, content: dict) -> None:
+    """A widget's own (custom) message from the browser, e.g. a slider drag."""
+    browser_message(widget, {"method": "custom", "content": content})
+
+
+def browser_sets(widget, state: dict) -> None:
+    """The browser writing synced values of ``widget`` (what ipywidgets' front end sends)."""
+    browser_message(widget, {"method": "update", "state": state, "buffer_paths": []})
+
+
+def drag(panel, joint: int, value) -> None:
+    """The user dragging slider ``joint`` (0-based) of a ``%view`` panel to ``value``."""
+    sliders = panel.joint_sliders
+    browser_sends(sliders, {"type": "drag", "joint": joint, "value": value, "epoch": sliders.epoch})

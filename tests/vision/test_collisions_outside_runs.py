@@ -90,15 +90,22 @@ def test_the_held_object_is_kept_out_of_obstacles_and_the_table(session):
     assert session.robot.workspace.things[0].position == pytest.approx((0.0, 45.0, 12.0), abs=1e-12)
 
 
+def _drag(panel, joint, value):
+    """The user dragging a slider in the browser: the sliders' message over their comm."""
+    sliders = panel.joint_sliders
+    content = {"type": "drag", "joint": joint, "value": value, "epoch": sliders.epoch}
+    sliders.comm.handle_msg({"content": {"data": {"method": "custom", "content": content}}, "buffers": []})
+
+
 def test_a_slider_move_into_contact_is_refused_and_the_sliders_show_where_the_arm_is(session):
     from jointlang_kernel.viewer import view_panel
 
     session.execute("int ob = PlaceObstacle(0, 45, 6, 6, 40, 0);")
     panel = view_panel(session).panel
-    panel.sliders[0].value = 90.0
+    _drag(panel, 0, 90.0)
     assert session.robot.q[0] == 0.0 and panel.sliders[0].value == 0.0
     assert "would hit obstacle 1 (box)" in panel.status.value
-    panel.sliders[0].value = 60.0
+    _drag(panel, 0, 60.0)
     assert session.robot.q[0] == 60.0 and panel.status.value == ""
 
 
