@@ -192,12 +192,13 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
 
         # dragging the shoulder slider moves the arm
         readout_before = page.locator(".jointlang-readout").first.inner_text()
-        handle = page.locator(".jointlang-view-panel .jointlang-joint-slider .noUi-handle").first
-        box = handle.bounding_box()
+        track = page.locator(".jointlang-view-panel .jointlang-joint-slider .jointlang-joint-input").first
+        box = track.bounding_box()
         assert box is not None
-        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        thumb_x = box["x"] + box["width"] * (90.0 + 190.0) / 380.0  # the shoulder at 90 deg of [-190, 190]
+        page.mouse.move(thumb_x, box["y"] + box["height"] / 2)
         page.mouse.down()
-        page.mouse.move(box["x"] + box["width"] / 2 - 90, box["y"] + box["height"] / 2, steps=8)
+        page.mouse.move(thumb_x - 60, box["y"] + box["height"] / 2, steps=8)
         page.mouse.up()
         page.wait_for_function(
             "(before) => document.querySelector('.jointlang-readout').innerText !== before",

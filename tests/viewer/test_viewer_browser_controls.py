@@ -13,8 +13,8 @@ pytestmark = pytest.mark.timeout(300)
 
 RECORD_SLIDERS = """() => {
     window.jointlangSliders = [];
-    const read = () => [...document.querySelectorAll('.jointlang-joint-slider .widget-readout')]
-        .map(e => e.textContent || e.value);
+    const read = () => [...document.querySelectorAll('.jointlang-joint-slider .jointlang-joint-value')]
+        .map(e => e.textContent);
     const tick = () => {
         const now = read(), seen = window.jointlangSliders;
         if (!seen.length || seen[seen.length - 1].join() !== now.join()) seen.push(now);
@@ -32,7 +32,7 @@ def test_sliders_follow_a_paced_run_and_end_at_its_final_pose():
         page.goto(lab.url("lab/tree/sliders.ipynb"))
         _wait_for_kernel(page)
         _run_cell(page, 0)
-        page.wait_for_selector(".jointlang-joint-slider .widget-readout", timeout=60_000)
+        page.wait_for_selector(".jointlang-joint-slider .jointlang-joint-value", timeout=60_000)
         page.evaluate(RECORD_SLIDERS)
         _run_cell(page, 1)
         page.wait_for_timeout(1500)  # the browser's late messages reach the kernel after the run
