@@ -13,7 +13,6 @@ a traceback.
 from __future__ import annotations
 
 import dataclasses
-import html
 import math
 import re
 from dataclasses import dataclass, field
@@ -23,6 +22,8 @@ import ipywidgets as W
 
 from ..errors import JointLangError
 from ..robot.models import arm_from_dict, arm_to_toml, available_arms
+from .browser_input import guard_messages
+from .markup import text as html_text
 
 COLUMNS = [
     ("name", "name", "110px"),
@@ -37,6 +38,10 @@ COLUMNS = [
     ("home", "home", "64px"),
 ]
 NUMERIC = ("theta", "d", "a", "alpha", "min", "max", "max_accel", "home")
+# The largest magnitude a cell may hold: lengths beyond it (a planet-sized link) only overflow the
+# view's scaling, angles beyond it are no angle a student means.
+MAX_MAGNITUDE = 1e6
+MAX_NAME_LENGTH = 60
 BAD_CLASS = "jointlang-bad-cell"
 STYLE = f"""<style>
 .{BAD_CLASS} input, .{BAD_CLASS} select {{ background: #ffe3e3 !important; border-color: #d32f2f !important; }}
@@ -125,9 +130,14 @@ def read_table(rows: list[dict[str, str]], base: dict) -> TableCheck:
             if not math.isfinite(value):
                 bad[(i, key)] = f"joint {i + 1}: {key} must be finite"
                 continue
+            if abs(value) > MAX_MAGNITUDE:
+                bad[(i, key)] = f"joint {i + 1}: {key} = {value:g} is too large (at most {MAX_MAGNITUDE:g} in size)"
+                continue
             values[key] = value
         if not row["name"].strip():
             bad[(i, "name")] = f"joint {i + 1}: the name is empty"
+        elif len(row["name"].strip()) > MAX_NAME_LENGTH:
+            bad[(i, "name")] = f"joint {i + 1}: the name is longer than {MAX_NAME_LENGTH} characters"
         if "min" in values and "max" in values and values["min"] > values["max"]:
             bad[(i, "min")] = bad[(i, "max")] = f"joint {i + 1}: min is greater than max"
         if "max_accel" in values and not values["max_accel"] > 0:
@@ -197,6 +207,14 @@ class DHEditor:
         ])
         self.root.add_class("jointlang-dh-editor")
         self.load_from_arm()
+        for widget in (self.apply_button, self.save_button, self.revert_button, self.add_button,
+                       self.remove_button, self.file_name, self.arm_name):
+            guard_messages(widget, self._refuse)
+
+    def _refuse(self, err: JointLangError) -> None:
+        """A message from the browser that was refused: said under the table."""
+        hint = f"<br><i>hint: {html_text(err.hint)}</i>" if err.hint else ""
+        self.status.value = f"<div style='color:#b00020'>{html_text(err.message)}{hint}</div>"
 
     # -- table <-> arm ----------------------------------------------------------------
     def load_from_arm(self) -> None:
@@ -232,10 +250,11 @@ class DHEditor:
         }
         for widget in row.values():
             widget.layout = W.Layout(width="auto")
+            guard_messages(widget, self._refuse)
         return row
 
     def _layout(self) -> None:
-        header = [W.HTML(f"<span class='jointlang-dh-head'>{html.escape(label)}</span>") for _k, label, _w in COLUMNS]
+        header = [W.HTML(f"<span class='jointlang-dh-head'>{html_text(label)}</span>") for _k, label, _w in COLUMNS]
         self.grid.children = tuple(header + [row[key] for row in self.cells for key, _l, _w in COLUMNS])
 
     def rows(self) -> list[dict[str, str]]:
@@ -270,12 +289,16 @@ class DHEditor:
                     widget.tooltip = None
         if bad:
             reasons = sorted(set(bad.values()))
-            self.status.value = "<div style='color:#b00020'>" + "<br>".join(html.escape(r) for r in reasons) + "</div>"
+            self.status.value = "<div style='color:#b00020'>" + "<br>".join(html_text(r) for r in reasons) + "</div>"
         else:
             self.status.value = ""
 
     def edited_arm(self):
         """The arm the table describes, or None after marking what is wrong."""
+        if len(self.arm_name.value.strip()) > MAX_NAME_LENGTH:
+            self.status.value = (f"<div style='color:#b00020'>the arm name is longer than {MAX_NAME_LENGTH} "
+                                 "characters</div>")
+            return None
         check = read_table(self.rows(), self.base())
         if check.data is None:
             self.mark(check.bad)
@@ -290,7 +313,7 @@ class DHEditor:
             cells = cells_of_error(err.message)
             self.mark({cell: err.message for cell in cells} if cells else {})
             if not cells:
-                self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}</div>"
+                self.status.value = f"<div style='color:#b00020'>{html_text(err.message)}</div>"
             return None
         self.mark({})
         return dataclasses.replace(arm, description=edit_description(self.origin, arm))
@@ -303,7 +326,7 @@ class DHEditor:
         if arm.name == self.proposal and not edit_changes(self.origin, arm):
             arm = self.origin  # nothing edited: the arm keeps its own name
         set_arm(self.session, arm)
-        self.status.value = f"<div style='color:#1b5e20'>applied: '{html.escape(arm.name)}' rebuilt</div>"
+        self.status.value = f"<div style='color:#1b5e20'>applied: '{html_text(arm.name)}' rebuilt</div>"
 
     def save(self) -> Path | None:
         arm = self.edited_arm()
@@ -320,21 +343,21 @@ class DHEditor:
         try:
             target.write_text(arm_to_toml(arm), encoding="utf-8")
         except OSError as err:
-            self.status.value = f"<div style='color:#b00020'>could not write '{html.escape(str(target))}': {html.escape(err.strerror or str(err))}</div>"
+            self.status.value = f"<div style='color:#b00020'>could not write '{html_text(str(target))}': {html_text(err.strerror or str(err))}</div>"
             return None
-        self.status.value = (f"<div style='color:#1b5e20'>saved {html.escape(name)}; load it with "
-                             f"<code>%arm {html.escape(name)}</code></div>")
+        self.status.value = (f"<div style='color:#1b5e20'>saved {html_text(name)}; load it with "
+                             f"<code>%arm {html_text(name)}</code></div>")
         return target
 
     def _safely(self, action) -> None:
         try:
             action()
         except JointLangError as err:
-            hint = f"<br><i>hint: {html.escape(err.hint)}</i>" if err.hint else ""
-            self.status.value = f"<div style='color:#b00020'>{html.escape(err.message)}{hint}</div>"
+            hint = f"<br><i>hint: {html_text(err.hint)}</i>" if err.hint else ""
+            self.status.value = f"<div style='color:#b00020'>{html_text(err.message)}{hint}</div>"
         except Exception as exc:  # a bug in the package; still no traceback for the student
-            self.status.value = (f"<div style='color:#b00020'>internal error: {html.escape(type(exc).__name__)}: "
-                                 f"{html.escape(str(exc))} (a bug in JointLang, not in your arm)</div>")
+            self.status.value = (f"<div style='color:#b00020'>internal error: {html_text(type(exc).__name__)}: "
+                                 f"{html_text(str(exc))} (a bug in JointLang, not in your arm)</div>")
 
 
 def set_arm(session, arm) -> None:

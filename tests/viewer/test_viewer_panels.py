@@ -454,3 +454,45 @@ def test_apply_keeps_the_table_the_gripper_and_the_link_radii_the_table_does_not
     editor.add_button.click()
     grown = editor.edited_arm()
     assert grown.n == before.n + 1 and grown.link_radii == before.link_radii + before.link_radii[-1:]
+
+
+@pytest.mark.parametrize("key, text", [("a", "1e308"), ("d", "-1e7"), ("theta", "1e300"), ("max_accel", "1e9"),
+                                       ("min", "-inf"), ("home", "nan")])
+def test_apply_refuses_a_huge_or_non_finite_cell_and_keeps_the_arm(session, key, text):
+    panel = view_panel(session).panel
+    editor = dh_editor(session).editor
+    before = session.robot.arm
+    _cell(editor, 0, key).value = text
+    editor.apply_button.click()
+    assert session.robot.arm is before
+    assert BAD_CLASS in _cell(editor, 0, key)._dom_classes
+    assert "internal error" not in editor.status.value and "joint 1" in editor.status.value
+    assert panel.status.value == ""
+
+
+def test_a_bad_setting_of_a_dh_cell_from_the_browser_is_refused_under_the_table(session):
+    editor = dh_editor(session).editor
+    browser_sets(_cell(editor, 0, "a"), {"value": 12})
+    assert "refused a value" in editor.status.value
+    browser_sends(editor.apply_button, {"event": "explode"})
+    assert session.robot.arm.joints[0].a == 35.0
+
+
+MARKUP = "<img src=x onerror=window.__pwned=1>"
+
+
+def test_names_from_an_arm_file_reach_the_panel_escaped(tmp_path):
+    text = (f'name = "{MARKUP}"\nlength_unit = "{MARKUP}"\n'
+            '[[joints]]\nname = "<b>shoulder</b>"\ntype = "revolute"\ntheta = 0\nd = 0\na = 35\nalpha = 0\n'
+            'range = [-190, 190]\nmax_accel = 100\nhome = 0\n')
+    robot = Robot(parse_arm(text, "evil.toml"))
+    panel = view_panel(session_for(robot, tmp_path)).panel
+    for html in (panel.title.value, panel.readout.value):
+        assert "<img" not in html and "<b>shoulder" not in html
+    assert "&lt;img src=x onerror=window.__pwned=1&gt;" in panel.title.value
+    assert "&lt;b&gt;shoulder&lt;/b&gt;" in panel.readout.value
+    assert panel.sliders[0].description == "1 <b>shoulder</b>"  # text for the slider's label (textContent)
+    editor = dh_editor(session_for(robot, tmp_path)).editor
+    _cell(editor, 0, "a").value = "x"
+    editor.apply_button.click()
+    assert "<img" not in editor.status.value
