@@ -182,7 +182,7 @@ class DHEditor:
 
     def __init__(self, session) -> None:
         self.session = session
-        self.status = W.HTML("")
+        self.status = W.HTML("", _dom_classes=("jointlang-dh-status",))
         self.apply_button = W.Button(description="Apply", icon="check", button_style="primary",
                                      tooltip="rebuild the arm (and its views) from the table")
         self.save_button = W.Button(description="Save", icon="save", tooltip="write the arm as TOML into the working directory")

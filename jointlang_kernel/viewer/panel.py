@@ -73,7 +73,7 @@ class ViewPanel:
         self.pacing = pacing if pacing is not None else Pacing(live_view=True)
         self.widget = ArmViewWidget(height=height)
         self.view = WidgetView(self.robot, self.widget)
-        self.status = W.HTML("")
+        self.status = W.HTML("", _dom_classes=("jointlang-panel-status",))
         self._guard = guarded(self.status)
         self._syncing = False
         self.joint_sliders = JointSliders(layout=W.Layout(width="100%"))
