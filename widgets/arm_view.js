@@ -16,6 +16,12 @@
 // tab), whose model never saw the scene, asks with {type: "ready"}; the kernel
 // replays the scene when it is next idle.
 //
+// Before a paced run the kernel asks {type: "run", id}; once a view of the model draws (its
+// viewer made, the scene applied, a frame painted) the model answers {type: "drawing", id}, and
+// the run's clock starts (the kernel waits at most a few seconds).  The model says {type:
+// "model"} when a page makes it, so a kernel with no page showing the view does not wait.
+// Both go by the kernel's side lane (a subshell), heard while a cell runs.
+//
 // Beside the canvas, the camera pane shows `camera_png` (the picture `%camera`
 // took, PNG bytes in one binary buffer) with `camera_caption`; its refresh
 // button asks the kernel for a fresh picture with {type: "camera"}.
@@ -38,6 +44,16 @@ class SceneStore {
     this.state = new Map(); // "kind|path|property" -> packed command
     this.paths = new Map(); // same key -> path
     this.viewers = new Set();
+    this.drawing = 0; // how many views of the model draw
+    this.pendingRun = null; // the id of a run the kernel asked about
+  }
+
+  // Answer the kernel's question about run `id` once a view draws and the page has painted.
+  answerRun(model) {
+    if (this.pendingRun === null || !this.drawing) return;
+    const id = this.pendingRun;
+    this.pendingRun = null;
+    requestAnimationFrame(() => requestAnimationFrame(() => model.send({ type: "drawing", id })));
   }
 
   receive(keys, buffers) {
@@ -68,8 +84,13 @@ function initialize({ model }) {
   stores().set(key, store);
   const onMessage = (msg, buffers) => {
     if (msg && msg.type === "commands") store.receive(msg.keys, buffers);
+    else if (msg && msg.type === "run") {
+      store.pendingRun = msg.id;
+      store.answerRun(model);
+    }
   };
   model.on("msg:custom", onMessage);
+  model.send({ type: "model" });
   return () => {
     model.off("msg:custom", onMessage);
     stores().delete(key);
@@ -184,6 +205,7 @@ function render({ model, el }) {
   let viewer = null;
   let resizeObserver = null;
   let destroyed = false;
+  let drawnCounted = false;
   const store = stores().get(model.get("_key"));
 
   const height = () => Math.max(120, model.get("height") || 420);
@@ -213,6 +235,11 @@ function render({ model, el }) {
       if (status.isConnected) {
         clearTimeout(slow);
         status.remove();
+      }
+      if (!drawnCounted && store) {
+        drawnCounted = true; // this view draws the scene: a run the kernel holds may start
+        store.drawing += 1;
+        store.answerRun(model);
       }
     },
   };
@@ -251,6 +278,7 @@ function render({ model, el }) {
     model.off("change:overlay", onOverlay);
     camera.destroy();
     if (store) store.viewers.delete(drawn);
+    if (store && drawnCounted) store.drawing -= 1;
     if (resizeObserver) resizeObserver.disconnect();
     if (viewer) {
       viewer.animate = () => {}; // ends meshcat's requestAnimationFrame loop

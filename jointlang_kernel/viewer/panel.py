@@ -13,6 +13,9 @@ panel, never as a traceback.
 
 from __future__ import annotations
 
+import itertools
+import threading
+import time
 import weakref
 from contextlib import contextmanager
 from typing import Callable
@@ -31,6 +34,11 @@ SPEEDS: list[tuple[str, float | None]] = [
     ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
 ]
 LIVE_PANELS_PER_SESSION = 3
+# Before t = 0 of a paced run, the wall-clock seconds to wait for a page to say it has a view of
+# the panel (none: no browser shows it, nothing to wait for), then for a view to draw.
+FRONT_END_WAIT = 1.0
+DRAWING_WAIT = 2.0
+_run_ids = itertools.count(1)
 
 _panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
 
@@ -336,6 +344,36 @@ class ViewPanel:
             self.joint_sliders.epoch += 1  # a drag made before the run is not applied after it
         for widget in (self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
+        live = live_panels(robot)
+        if getattr(robot, "pace", None) and live and live[-1] is self:
+            self._wait_for_a_drawing_view([p.widget for p in live])
+
+    def _wait_for_a_drawing_view(self, widgets) -> None:
+        """Hold a paced run before t = 0 until a view of it draws (a fresh page may still be
+        loading the viewer), at most DRAWING_WAIT seconds; then it runs anyway and says so.
+        Only wall time passes: the run's simulated time starts at 0 whenever it starts."""
+        widgets = [w for w in widgets if w.has_lane]
+        if not widgets:
+            return
+        drawing = threading.Event()
+        run_id = next(_run_ids)
+        for widget in widgets:
+            widget.ask_drawing(run_id, drawing)
+        start = time.monotonic()
+        while not any(w.front_end_seen.is_set() for w in widgets):
+            if drawing.wait(0.02):
+                return
+            if time.monotonic() - start >= FRONT_END_WAIT:
+                return  # no page has this view: nobody to wait for
+        if drawing.wait(max(0.0, DRAWING_WAIT - (time.monotonic() - start))):
+            return
+        note = (f"warning: the 3D view was not drawing after {DRAWING_WAIT:g} s; the run started without it, "
+                "so its first moments may not be shown (the replay slider shows them)")
+        warn = getattr(self.session, "warn", None)
+        if callable(warn):
+            warn(note)
+        else:
+            self.status.value = _message_html(note, None)
 
     def run_ended(self, robot) -> None:
         self.joint_sliders.disabled = False

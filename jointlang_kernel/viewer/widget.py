@@ -13,13 +13,17 @@ without asking the kernel.  A view of a model the page restored from the kernel
 kernel then replays its window's state when it is next idle.
 
 Messages from the browser: ``{"type": "ready"}`` (a view with no history of the
-scene) and ``{"type": "camera"}`` (the camera pane's refresh button); any other is
+scene), ``{"type": "camera"}`` (the camera pane's refresh button), ``{"type":
+"model"}`` (a page made the model) and ``{"type": "drawing", "id": n}`` (a view of
+it draws, in answer to the kernel's ``{"type": "run", "id": n}`` before a paced
+run; these two go by :mod:`.side_lane`, heard while a cell runs); any other is
 refused (:mod:`.browser_input` says so in the panel).
 """
 
 from __future__ import annotations
 
 import gzip
+import threading
 import uuid
 from functools import lru_cache
 from pathlib import Path
@@ -29,7 +33,15 @@ import anywidget
 import traitlets
 
 from ..resources import widgets_dir
+from . import side_lane
 from .window import MeshcatWindow
+
+LANE_MESSAGES = ("model", "drawing")
+
+
+def _by_the_lane(data) -> bool:
+    content = data.get("content") if isinstance(data, dict) and data.get("method") == "custom" else None
+    return isinstance(content, dict) and content.get("type") in LANE_MESSAGES
 
 
 def _dist() -> Path:
@@ -95,6 +107,14 @@ class ArmViewWidget(anywidget.AnyWidget):
         self.views_ready = 0
         # called when a view's refresh button asks for a fresh camera picture
         self.camera_requested: Callable[[], None] | None = None
+        self.front_end_seen = threading.Event()  # a page made this model (heard even while a cell runs)
+        self._drawing: tuple[int, threading.Event] | None = None
+        self.has_lane = side_lane.route(self, _by_the_lane)
+
+    def ask_drawing(self, run_id: int, drawing: threading.Event) -> None:
+        """Ask the pages whether a view of this model draws; ``drawing`` is set when one answers."""
+        self._drawing = (run_id, drawing)
+        self.send({"type": "run", "id": run_id})
 
     def _send_commands(self, packed: list[bytes], keys: list) -> None:
         self.send({"type": "commands", "keys": keys}, buffers=packed)
@@ -114,6 +134,13 @@ class ArmViewWidget(anywidget.AnyWidget):
         if kind == "ready":
             self.views_ready += 1
             self.replay()
+        elif kind == "model":
+            self.front_end_seen.set()
+        elif kind == "drawing":
+            self.front_end_seen.set()
+            asked = self._drawing
+            if asked is not None and content.get("id") == asked[0]:
+                asked[1].set()
         elif kind == "camera":
             if self.camera_requested is not None:
                 self.camera_requested()

@@ -38,7 +38,9 @@ def test_sliders_follow_a_paced_run_and_end_at_its_final_pose():
         page.wait_for_timeout(1500)  # the browser's late messages reach the kernel after the run
         page.evaluate("() => { window.jointlangSlidersDone = true; }")
         seen = [[float(v) for v in values] for values in page.evaluate("window.jointlangSliders")]
-        assert seen[0] == [0.0, 180.0] and seen[-1] == [90.0, 0.0]
+        final = [float(v) for v in _expected_pose_text().split("=")[1].split()]
+        # the sliders show the kernel's pose itself (to their 0.1 readout), not a step it was rounded to
+        assert seen[0] == [0.0, 180.0] and seen[-1] == pytest.approx([round(v, 1) for v in final], abs=1e-9)
         between = [values for values in seen if 5.0 < values[0] < 85.0]
         assert len(between) >= 5, f"the sliders did not follow the run: {seen}"
         assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:])), seen  # never pulled back
