@@ -36,7 +36,7 @@ SPEEDS: list[tuple[str, float | None]] = [
 LIVE_PANELS_PER_SESSION = 3
 # Before t = 0 of a paced run, the wall-clock seconds to wait for a page to say it has a view of
 # the panel (none: no browser shows it, nothing to wait for), then for a view to draw.
-FRONT_END_WAIT = 1.0
+FRONT_END_WAIT = 0.5
 DRAWING_WAIT = 2.0
 _run_ids = itertools.count(1)
 
