@@ -14,11 +14,13 @@ it is the picture itself.
 from __future__ import annotations
 
 import base64
-import html
 import io
 from dataclasses import dataclass
 
 import numpy as np
+
+from .live import live_panels
+from .markup import text
 
 STORED_CLASS = "jointlang-stored-camera"
 BESIDE_VIEW_CLASS = "jointlang-camera-beside-view"  # the live view's style hides these pictures
@@ -71,7 +73,7 @@ class StoredCamera:
 
     def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
         png = base64.b64encode(self.picture.figure_png()).decode("ascii")
-        label = html.escape(self.picture.caption, quote=True)
+        label = text(self.picture.caption)
         classes = STORED_CLASS + (f" {BESIDE_VIEW_CLASS}" if self.beside_view else "")
         return {
             "image/png": png,
@@ -85,8 +87,6 @@ class StoredCamera:
 def show_camera(session) -> StoredCamera:
     """Take the picture, put it beside every live view of the session's robot, and return what
     goes under the cell."""
-    from .panel import live_panels
-
     picture = take_picture(session.robot)
     panels = live_panels(session.robot)
     for panel in panels:

@@ -16,7 +16,6 @@ from __future__ import annotations
 import itertools
 import threading
 import time
-import weakref
 from contextlib import contextmanager
 from typing import Callable
 
@@ -25,7 +24,9 @@ import ipywidgets as W
 from ..errors import JointLangError
 from ..pacing import Pacing
 from .browser_input import guard_messages
+from .camera_view import take_picture
 from .joint_sliders import JointSlider, JointSliders
+from .live import LIVE_PANELS_PER_SESSION, _panels, live_panels, register  # noqa: F401  (_panels: tests)
 from .markup import text
 from .view import WidgetView
 from .widget import ArmViewWidget
@@ -33,14 +34,11 @@ from .widget import ArmViewWidget
 SPEEDS: list[tuple[str, float | None]] = [
     ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
 ]
-LIVE_PANELS_PER_SESSION = 3
 # Before t = 0 of a paced run, the wall-clock seconds to wait for a page to say it has a view of
 # the panel (none: no browser shows it, nothing to wait for), then for a view to draw.
 FRONT_END_WAIT = 0.5
 DRAWING_WAIT = 2.0
 _run_ids = itertools.count(1)
-
-_panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
 
 
 def _fmt(x: float) -> str:
@@ -129,10 +127,13 @@ class ViewPanel:
                 W.HBox([self.replay_play, self.replay], layout=W.Layout(width="100%")),
                 self.status,
             ],
-            layout=W.Layout(width="36%", min_width="280px", padding="0 0 0 10px"),
+            layout=W.Layout(flex="1 1 320px", min_width="280px", padding="0 0 0 10px"),
         )
-        self.widget.layout = W.Layout(width="64%")
-        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start"))
+        # Side by side while the output is wide enough for both (~900 px); narrower, the controls
+        # wrap under the canvas and take the whole width (sliders with long tracks).
+        self.widget.layout = W.Layout(flex="3 1 560px", min_width="0")
+        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start",
+                                                                     flex_flow="row wrap"))
         self.root.add_class("jointlang-view-panel")
         self.view.frame_listeners.append(self._frame_shown)
         self._build_sliders()
@@ -310,8 +311,6 @@ class ViewPanel:
             self.widget.camera_caption = picture.caption
 
     def _refresh_camera(self) -> None:
-        from .camera_view import take_picture
-
         self.show_camera(take_picture(self.robot))
 
     def _keep_camera_current(self) -> None:
@@ -398,6 +397,10 @@ class ViewPanel:
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
+        self.title.value += (
+            "<div class='jointlang-panel-retired' style='color:#8a4b00;font-size:12px'>"
+            f"no longer live: only the {LIVE_PANELS_PER_SESSION} newest %view panels follow the arm, "
+            "and newer ones were shown since; use the newest, or run %view again</div>")
         self.widget.camera_requested = None  # its camera pane keeps the last picture it was given
         self.joint_sliders.disabled = True
         for widget in (self.home_button, self.reset_button, self.replay, self.replay_play,
@@ -405,17 +408,10 @@ class ViewPanel:
             widget.disabled = True
 
 
-def live_panels(robot) -> list[ViewPanel]:
-    """The robot's panels that still follow it (the newest last)."""
-    return list(_panels.get(robot, []))
-
-
 def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:
     """The ``%view`` panel for ``session``; its speed control changes ``pacing`` (the kernel's, or its own)."""
     panel = ViewPanel(session, pacing=pacing)
-    live = _panels.setdefault(session.robot, [])
-    live.append(panel)
-    while len(live) > LIVE_PANELS_PER_SESSION:
-        live.pop(0).detach()
+    for retired in register(session.robot, panel):
+        retired.detach()
     panel.root.panel = panel  # reachable from the returned widget (tests, the kernel)
     return panel.root

@@ -180,10 +180,14 @@ def _bundle_of(robot) -> dict:
 
 # Shown only where the notebook is trusted (JupyterLab, after it saved the file): the panel
 # output just before a stored view whose live panel is gone -- the widget manager's
-# "Error displaying widget: model not found" -- shrinks to a faint line.
+# "Error displaying widget: model not found" -- says instead how the live view comes back.
+DEAD_PANEL = (".jp-OutputArea-child:has(+ .jp-OutputArea-child .jointlang-stored-view)"
+              ":not(:has(.jointlang-view-panel)) .jupyter-widgets")
+DEAD_PANEL_CAPTION = "the live 3D view was not saved: run this cell to bring it back (below, the last run)"
 DEAD_PANEL_CSS = (
-    ".jp-OutputArea-child:has(+ .jp-OutputArea-child .jointlang-stored-view):not(:has(.jointlang-view-panel))"
-    " .jupyter-widgets { font-size: 11px; opacity: 0.45; min-height: 0; padding: 0; }"
+    f"{DEAD_PANEL} {{ visibility: hidden; font-size: 0; min-height: 0; padding: 0; }}"
+    f' {DEAD_PANEL}::after {{ content: "{DEAD_PANEL_CAPTION}"; visibility: visible; font-size: 12px;'
+    " opacity: 0.8; font-style: italic; }"
 )
 
 

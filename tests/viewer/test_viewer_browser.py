@@ -473,8 +473,9 @@ STORED_VISIBLE = """() => [...document.querySelectorAll('.jointlang-stored-view 
 
 def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_views(lab):
     """Run, save through JupyterLab, shut the kernel down, reload: each view's stored picture shows
-    (the notebook is trusted, and no widget view in the stored output hides it); while the live view
-    runs, that duplicate picture is hidden."""
+    (the notebook is trusted, and no widget view in the stored output hides it) under a caption that
+    says how the live view comes back (never "model not found"); while the live view runs, that
+    duplicate picture is hidden."""
     started = time.monotonic()
     name = "reopen.ipynb"
     (lab.root / name).write_text(notebook_json(REOPEN, "jointlang", "jointlang"))
@@ -517,13 +518,12 @@ def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_v
         caption = page.inner_text(".jointlang-stored-view figcaption")
         assert "end of the last run (t = 3." in caption, caption
         assert not page.locator(".jointlang-arm-view").count()
-        # the dead panel's "model not found" line, if the widget manager writes one, is faint and
-        # sits outside the picture's output
-        notes = page.evaluate(
-            "() => [...document.querySelectorAll('.jp-OutputArea-output')]"
-            ".filter(o => o.innerText.includes('model not found'))"
-            ".map(o => ({inPicture: !!o.querySelector('.jointlang-stored-view'),"
-            " opacity: Number(getComputedStyle(o.querySelector('.jupyter-widgets') || o).opacity)}))")
-        assert all(not n["inPicture"] and n["opacity"] < 0.5 for n in notes), notes
-    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s"
-            f" ({len(notes)} faint 'model not found' line(s))")
+        # the dead panel (the widget manager gives up on its model once it has asked the new
+        # kernel) says how the live view comes back, never "model not found"
+        page.wait_for_selector(".jp-OutputArea-child .jupyter-widgets", state="attached", timeout=60_000)
+        assert "model not found" not in page.inner_text(".jp-Notebook")
+        captions = page.evaluate(
+            "() => [...document.querySelectorAll('.jp-OutputArea-child .jupyter-widgets')]"
+            ".map(w => getComputedStyle(w, '::after').content)")
+        assert captions and all("run this cell to bring it back" in c for c in captions), captions
+    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s")

@@ -309,6 +309,8 @@ def test_older_panels_stop_following_the_robot(session):
     live = [p for p in panels if p.view in session.robot.observers]
     assert live == panels[-3:]
     assert all(s.disabled for s in panels[0].sliders)
+    assert "no longer live: only the 3 newest %view panels follow the arm" in panels[0].title.value
+    assert "no longer live" not in panels[-1].title.value
 
 
 # ------------------------------------------------------------------------------- %dh
