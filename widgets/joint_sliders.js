@@ -19,13 +19,15 @@ function shown(value) {
 
 function render({ model, el }) {
   el.classList.add("jointlang-joint-sliders");
+  const grid = element("div", "jointlang-joint-grid");
+  el.replaceChildren(grid);
   let rows = [];
 
   const build = () => {
-    el.replaceChildren();
+    grid.replaceChildren();
     rows = (model.get("joints") || []).map((joint, i) => {
       const row = element("div", "jointlang-joint-slider");
-      row.title = joint.tooltip || "";
+      const tip = joint.tooltip || "";
       const label = element("label", "jointlang-joint-label", joint.label || String(i + 1));
       const input = element("input", "jointlang-joint-input");
       input.type = "range";
@@ -40,8 +42,10 @@ function render({ model, el }) {
         value.textContent = shown(v);
         model.send({ type: "drag", joint: i, value: v, epoch: model.get("epoch") });
       });
+      label.title = tip;
+      input.title = tip;
       row.append(label, input, value, unit);
-      el.appendChild(row);
+      grid.appendChild(row);
       return { input, value };
     });
     update();
@@ -57,7 +61,7 @@ function render({ model, el }) {
       if (!held) row.value.textContent = shown(v);
       row.input.disabled = disabled;
     });
-    el.classList.toggle("jointlang-joint-sliders-disabled", disabled);
+    grid.classList.toggle("jointlang-joint-sliders-disabled", disabled);
   };
 
   build();
