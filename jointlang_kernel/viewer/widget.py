@@ -34,6 +34,7 @@ import traitlets
 
 from ..resources import widgets_dir
 from . import side_lane
+from .browser_input import BrowserInputError
 from .window import MeshcatWindow
 
 LANE_MESSAGES = ("model", "drawing")
@@ -145,6 +146,4 @@ class ArmViewWidget(anywidget.AnyWidget):
             if self.camera_requested is not None:
                 self.camera_requested()
         else:
-            from .browser_input import BrowserInputError
-
             raise BrowserInputError(f"the 3D view got a message it does not understand: type {kind!r}")
