@@ -55,6 +55,16 @@ def _finite_everywhere(value: object) -> bool:
     return True
 
 
+def _expects(widget, content: dict) -> bool:
+    """Whether a custom message is one the widget has a use for: a button's click, or any message
+    to a widget that reads its own (and refuses what it does not know)."""
+    from ipywidgets import Button, Widget
+
+    if type(widget)._handle_custom_msg is not Widget._handle_custom_msg:
+        return True
+    return isinstance(widget, Button) and content.get("event") == "click"
+
+
 def guard_messages(widget, report: Report, *, accepts_updates: bool = True) -> None:
     """Route ``widget``'s comm messages through checks: an update of a trait the widget does not
     sync, a value its trait refuses or a non-finite number, and any method but ``update``,
@@ -95,6 +105,8 @@ def guard_messages(widget, report: Report, *, accepts_updates: bool = True) -> N
             elif method == "request_state":
                 widget.send_state()
             elif method == "custom" and isinstance(data.get("content"), dict):
+                if not _expects(widget, data["content"]):
+                    raise BrowserInputError(f"the {name} got a message it does not understand: {_short(data)}")
                 widget._handle_custom_msg(data["content"], msg.get("buffers") or [])
             else:
                 raise BrowserInputError(f"the {name} got a message it does not understand: {_short(data)}")

@@ -180,6 +180,8 @@ def test_unknown_messages_and_bad_settings_from_the_browser_are_refused_in_the_p
     assert "unknown settings (no_such_setting)" in panel.status.value
     browser_sets(panel.replay, {"value": float("nan")})
     assert "not a finite number" in panel.status.value
+    browser_sends(panel.trace_box, {"event": "click"})
+    assert "the Checkbox got a message it does not understand" in panel.status.value
     browser_sets(panel.trace_box, {"value": True})  # a real click still works
     assert session.robot.trace is True and panel.status.value == ""
 
@@ -477,7 +479,9 @@ def test_a_bad_setting_of_a_dh_cell_from_the_browser_is_refused_under_the_table(
     browser_sets(_cell(editor, 0, "a"), {"value": 12})
     assert "refused a value" in editor.status.value
     browser_sends(editor.apply_button, {"event": "explode"})
-    assert session.robot.arm.joints[0].a == 35.0
+    assert "does not understand" in editor.status.value and session.robot.arm.joints[0].a == 35.0
+    browser_sends(editor.apply_button, {"event": "click"})  # a real click still applies
+    assert "applied" in editor.status.value
 
 
 MARKUP = "<img src=x onerror=window.__pwned=1>"
