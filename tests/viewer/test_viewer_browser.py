@@ -177,12 +177,13 @@ def test_arm_view_renders_moves_and_exports_in_jupyterlab(lab):
 
         # dragging the shoulder slider moves the arm
         readout_before = page.locator(".jointlang-readout").first.inner_text()
-        handle = page.locator(".jointlang-view-panel .jointlang-joint-slider .noUi-handle").first
-        box = handle.bounding_box()
+        track = page.locator(".jointlang-view-panel .jointlang-joint-slider .jointlang-joint-input").first
+        box = track.bounding_box()
         assert box is not None
-        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        thumb_x = box["x"] + box["width"] * (90.0 + 190.0) / 380.0  # the shoulder at 90 deg of [-190, 190]
+        page.mouse.move(thumb_x, box["y"] + box["height"] / 2)
         page.mouse.down()
-        page.mouse.move(box["x"] + box["width"] / 2 - 90, box["y"] + box["height"] / 2, steps=8)
+        page.mouse.move(thumb_x - 60, box["y"] + box["height"] / 2, steps=8)
         page.mouse.up()
         page.wait_for_function(
             "(before) => document.querySelector('.jointlang-readout').innerText !== before",
@@ -457,8 +458,9 @@ STORED_VISIBLE = """() => [...document.querySelectorAll('.jointlang-stored-view 
 
 def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_views(lab):
     """Run, save through JupyterLab, shut the kernel down, reload: each view's stored picture shows
-    (the notebook is trusted, and no widget view in the stored output hides it); while the live view
-    runs, that duplicate picture is hidden."""
+    (the notebook is trusted, and no widget view in the stored output hides it) under a caption that
+    says how the live view comes back (never "model not found"); while the live view runs, that
+    duplicate picture is hidden."""
     started = time.monotonic()
     name = "reopen.ipynb"
     (lab.root / name).write_text(notebook_json(REOPEN, "jointlang", "jointlang"))
@@ -501,13 +503,12 @@ def test_a_notebook_saved_in_jupyterlab_and_reopened_shows_the_pictures_of_its_v
         caption = page.inner_text(".jointlang-stored-view figcaption")
         assert "end of the last run (t = 3." in caption, caption
         assert not page.locator(".jointlang-arm-view").count()
-        # the dead panel's "model not found" line, if the widget manager writes one, is faint and
-        # sits outside the picture's output
-        notes = page.evaluate(
-            "() => [...document.querySelectorAll('.jp-OutputArea-output')]"
-            ".filter(o => o.innerText.includes('model not found'))"
-            ".map(o => ({inPicture: !!o.querySelector('.jointlang-stored-view'),"
-            " opacity: Number(getComputedStyle(o.querySelector('.jupyter-widgets') || o).opacity)}))")
-        assert all(not n["inPicture"] and n["opacity"] < 0.5 for n in notes), notes
-    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s"
-            f" ({len(notes)} faint 'model not found' line(s))")
+        # the dead panel (the widget manager gives up on its model once it has asked the new
+        # kernel) says how the live view comes back, never "model not found"
+        page.wait_for_selector(".jp-OutputArea-child .jupyter-widgets", state="attached", timeout=60_000)
+        assert "model not found" not in page.inner_text(".jp-Notebook")
+        captions = page.evaluate(
+            "() => [...document.querySelectorAll('.jp-OutputArea-child .jupyter-widgets')]"
+            ".map(w => getComputedStyle(w, '::after').content)")
+        assert captions and all("run this cell to bring it back" in c for c in captions), captions
+    _timing(f"saved, reopened, stored picture shown in JupyterLab: {time.monotonic() - started:.1f} s")
