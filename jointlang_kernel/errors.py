@@ -9,6 +9,7 @@ line, a caret under the construct, and a hint where one exists.
 
 from __future__ import annotations
 
+import traceback
 from typing import NamedTuple
 
 
@@ -134,3 +135,18 @@ class LimitSwitchError(JointLangRuntimeError):
 
 class EmergencyStop(JointLangRuntimeError):
     """The run was interrupted by the user; the arm stopped where it was."""
+
+
+def release(exc: BaseException | None) -> None:
+    """Let go of what a caught exception keeps alive: the locals of the finished frames on its
+    traceback (a deep recursion's matrices) and the exceptions it was raised during.  A traceback
+    and the frame that caught it form a cycle that only the cyclic collector would free, maybe
+    many cells later; the message and location of a JointLangError stay."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        traceback.clear_frames(exc.__traceback__)   # frames still running are left as they are
+        exc.__traceback__ = None
+        earlier = exc.__cause__ or exc.__context__
+        exc.__cause__ = exc.__context__ = None
+        exc = earlier

@@ -39,7 +39,8 @@ def _stderr_warn(message: str) -> None:
     print(message, file=sys.stderr)
 
 
-LIMIT_VARIABLES = {"JOINTLANG_MAX_ELEMENTS": "max_elements", "JOINTLANG_MAX_DEPTH": "max_depth"}
+LIMIT_VARIABLES = {"JOINTLANG_MAX_ELEMENTS": "max_elements", "JOINTLANG_MAX_DEPTH": "max_depth",
+                   "JOINTLANG_MEMORY_MB": "memory_mb"}
 
 
 def limits_from_env(warn: Callable[[str], None] = _stderr_warn) -> Limits:
@@ -246,6 +247,11 @@ class Session:
                 if req.site is not None:
                     exc.located(*req.site)
                 raise
+
+    def abandon_run(self) -> None:
+        """After an internal error: a run left in progress is ended, and the queues are the last good ones."""
+        self.robot.abort()
+        self._discard_unstarted()
 
     # ---- arm and state -------------------------------------------------------------------------
     def load_arm(self, name_or_path: str | Path | Arm) -> Arm:

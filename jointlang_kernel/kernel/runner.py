@@ -15,6 +15,7 @@ modules half imported.
 from __future__ import annotations
 
 import base64
+import gc
 import io
 import logging
 import os
@@ -23,7 +24,7 @@ import threading
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from jointlang_kernel.errors import JointLangError
+from jointlang_kernel.errors import JointLangError, release
 from jointlang_kernel.kernel.cells import split_cell
 from jointlang_kernel.kernel.magics import run_magic
 from jointlang_kernel.kernel.output import ThrottledWriter
@@ -176,25 +177,39 @@ class CellRunner:
         except JointLangError as err:
             if err.filename == "<cell>":
                 err.filename = filename
-            return self._failed(type(err).__name__, err.message, err.render())
-        except KeyboardInterrupt:
+            return self._failed(err, type(err).__name__, err.message, err.render())
+        except KeyboardInterrupt as exc:
             err = JointLangError(
                 "the cell was interrupted",
                 hint="variables assigned before the interrupt keep their values",
             )
-            return self._failed("Interrupted", err.message, err.render())
+            return self._failed(exc, "Interrupted", err.message, err.render())
         except Exception as exc:  # a bug in the package, not the student's doing
             self.log.error("internal error while running a cell", exc_info=True)
+            self._recover()
             detail = str(exc).strip().split("\n")[0][:200]
             text = (
                 f"internal error: {type(exc).__name__}: {detail}\n"
                 "hint: this is a bug in JointLang, not in your code; your variables and the arm are kept"
             )
-            return self._failed("InternalError", detail, text)
+            return self._failed(exc, "InternalError", detail, text)
         finally:
             self.output.finish()
 
-    def _failed(self, ename: str, evalue: str, text: str) -> CellError:
+    def _recover(self) -> None:
+        """After an internal error, no run is left in progress: the next cell starts from a stopped arm."""
+        session = self._session
+        if session is not None:
+            try:
+                session.abandon_run()
+            except Exception:
+                self.log.error("stopping the run after an internal error failed", exc_info=True)
+
+    def _failed(self, exc: BaseException, ename: str, evalue: str, text: str) -> CellError:
+        """The failed cell's error; what the failure held (a recursion's frames and matrices) is freed."""
+        release(exc)
+        del exc
+        gc.collect()                # cycles made by code the cell ran, before the next cell allocates
         self.output.finish()        # throttled output's tail comes before the error, not after it
         _flush()
         return CellError(ename, evalue, text)

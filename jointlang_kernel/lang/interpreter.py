@@ -11,7 +11,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span
+from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span, release
 from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
 from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
@@ -240,16 +240,19 @@ class Interpreter:
                 g["jf_main"]()
         except JointLangError as exc:
             self._locate(exc, exc.__traceback__)
-            raise exc.with_traceback(None) from None
+            release(exc)        # the program's frames (and their matrices) go now, not at some later gc
+            raise exc from None
         except RecursionError as exc:
             err = JointLangRuntimeError(
                 f"too many nested function calls (the limit is {self.limits.max_depth})",
                 hint="check that every recursive call moves toward a base case that returns without recursing")
             self._locate(err, exc.__traceback__)
+            release(exc)
             raise err from None
         except Exception as exc:  # a Python-level failure must still reach the student as a JointLang error
             err = _translate(exc)
             self._locate(err, exc.__traceback__)
+            release(exc)
             raise err from None
         finally:
             errstate.__exit__(None, None, None)

@@ -53,7 +53,7 @@ class Recording:
     length_unit: str
     dt: float
     paper: Paper | None = None
-    end_reason: str | None = None  # "done", "stopped", "limit", "estop", "cap"; None while running
+    end_reason: str | None = None  # "done", "stopped", "limit", "estop", "cap", "error"; None while running
     message: str = ""
     _n: int = field(default=0, repr=False)
     _t: np.ndarray = field(default=None, repr=False)

@@ -349,6 +349,14 @@ class Robot:
                     self._end(block.reason)
         except KeyboardInterrupt:
             raise self.emergency_stop() from None
+        except Exception:
+            self.abort()    # whatever failed, no run stays "in progress" behind it
+            raise
+
+    def abort(self) -> None:
+        """End a run that cannot go on (an internal error) where the arm is; a no-op with no run."""
+        if self.running:
+            self._end("error", message=f"the run stopped at t = {_fmt(self.time)} s on an internal error")
 
     def _collide(self, block: Block):
         """Cut the block at its first colliding tick; also the held object's poses along it."""
