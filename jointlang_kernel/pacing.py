@@ -21,18 +21,21 @@ ENV_VAR = "JOINTLANG_SPEED"
 SPEED_USAGE = "%speed FACTOR|max"
 
 
+MIN_SPEED, MAX_SPEED = 0.01, 1000.0   # a tick at 0.01x lasts 10 s of wall time per 0.1 s simulated
+
+
 def parse_speed(text: str) -> float | None:
-    """``'max'`` -> None (full speed); a positive finite number -> that factor."""
+    """``'max'`` -> None (full speed); a number from MIN_SPEED to MAX_SPEED -> that factor."""
     text = text.strip().lower()
     if text == "max":
         return None
-    problem = JointLangError(f"%speed takes a positive number or 'max', not '{text}'",
-                             hint=f"usage: {SPEED_USAGE}")
+    problem = JointLangError(f"%speed takes a number from {MIN_SPEED:g} to {MAX_SPEED:g} or 'max', not '{text}'",
+                             hint=f"usage: {SPEED_USAGE} (1 is real time, 'max' as fast as possible)")
     try:
         value = float(text)
     except ValueError:
         raise problem from None
-    if not value > 0 or value == float("inf"):
+    if not MIN_SPEED <= value <= MAX_SPEED:     # NaN and the infinities fail too
         raise problem
     return value
 

@@ -11,7 +11,8 @@ its error goes to ``warn``, one line each, starting with ``warning: `` (the
 location follows where there is one): the notes on joints the acceleration limit
 held back at the end of a run, polynomials too short to act, polynomials left
 without StartTimer(), Plot()/ExportM() with nothing to show.  The CLI prints them
-on stderr; in a graded notebook the course's nbgrader configuration drops stderr
+on stderr (when the program failed, the notes on its runs are ``note: `` lines of its error
+instead, after the error's first line); in a graded notebook the course's nbgrader configuration drops stderr
 output matching ``^warning: ``, so a correct cell with a note still scores.
 
 The queues stay trustworthy across cells: polynomials pushed by a cell that stops
@@ -89,6 +90,7 @@ class Session:
         self._pending: list[_Request] = []
         self._ended: Recording | None = None  # the run that ended during the current execute()
         self._warned_places: set = set()      # (file, line, col, message) warned in the current execute()
+        self._notes: list[str] = []           # the current execute()'s notes on its runs, shown at its end
         self._queued_before = self.robot.controller.snapshot()  # the queues no failed cell may touch
         self._stop_before: float | None = None                  # and the StopTimerAt() time with them
         self._warned_unstarted = self._queued_before            # the queues last warned about
@@ -107,8 +109,8 @@ class Session:
             if req.recording is None:
                 req.recording = robot.recording
         if robot.recording is not None and robot.recording.end_reason in ("done", "stopped", "limit"):
-            for held in robot.recording.held_back():
-                self.warn("warning: " + held_back_note(robot.recording, held))
+            # told when execute() ends: after the error when there is one, so the error comes first
+            self._notes.extend(held_back_note(robot.recording, held) for held in robot.recording.held_back())
 
     def _forget_queues(self) -> None:
         """The queues were emptied (a run ended, a new arm): nothing earlier is pending any more."""
@@ -153,6 +155,7 @@ class Session:
         self._pending = []
         self._ended = None
         self._warned_places = set()
+        self._notes = []
         robot = self.robot
         error: JointLangError | None = None
         result = ExecResult()
@@ -163,6 +166,7 @@ class Session:
                 discarded = self._discard_unstarted()
                 if discarded and cell:
                     self.warn(f"warning: {self._discarded_text(discarded, 'was interrupted')}")
+                self._tell_notes()
                 raise
             error = robot.emergency_stop()
         except JointLangError as exc:
@@ -177,7 +181,7 @@ class Session:
                 if error is None:
                     error = exc
                 else:
-                    self._warn_at(self.run_origin, f"after the error the arm moved on, and {exc.message}")
+                    self._notes.append(f"after the error the arm moved on, and {exc.message}")
         try:
             self._perform()
         except JointLangError as exc:
@@ -186,11 +190,18 @@ class Session:
         if error is not None:
             discarded = self._discard_unstarted()
             if discarded and cell:
-                error.notes = (*error.notes, self._discarded_text(discarded, "stopped with this error"))
+                self._notes.append(self._discarded_text(discarded, "stopped with this error"))
+            error.notes, self._notes = (*error.notes, *self._notes), []
             raise error
+        self._tell_notes()
         self._queued_before, self._stop_before = robot.controller.snapshot(), robot.stop_time
         self._warn_unstarted(cell)
         return result
+
+    def _tell_notes(self) -> None:
+        notes, self._notes = self._notes, []
+        for note in notes:
+            self.warn("warning: " + note)
 
     def _discard_unstarted(self) -> int:
         """Drop the polynomials (and a StopTimerAt() time) given since the queues were last known

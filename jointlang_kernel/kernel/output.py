@@ -52,6 +52,7 @@ class ThrottledWriter:
         self.chars_shown = 0
         self.lines_dropped = 0
         self.throttled = False
+        self.fired = ""             # which budget stopped the forwarding: "lines" or "characters"
         self._partial = ""          # an unfinished dropped line
         self._tail: deque[str] = deque(maxlen=self.tail_lines)
 
@@ -79,8 +80,10 @@ class ThrottledWriter:
             pos = text.find("\n", pos + 1, cut)
             if pos < 0:
                 break
-        if pos >= 0 and newlines >= lines_left:
+        lines_fired = newlines >= lines_left and (lines_left == 0 or pos >= 0)
+        if lines_fired and pos >= 0:
             cut = pos + 1
+        self.fired = "lines" if lines_fired else "characters"
         shown = text[:cut]
         if shown:
             self.sink(shown)
@@ -108,9 +111,12 @@ class ThrottledWriter:
         if self.lines_dropped or self._partial:
             hidden = self.lines_dropped - len(self._tail)
             if hidden > 0:
+                budget = (f"{self.max_lines} lines" if self.fired == "lines"
+                          else f"{self.max_chars:,} characters")
                 self.notice_sink(
-                    f"\n... output throttled: {hidden} line{'s' if hidden != 1 else ''} not shown "
-                    f"(a cell shows at most {self.max_lines} lines; the last {len(self._tail) + bool(self._partial)} follow) ...\n"
+                    f"warning: output throttled: the cell printed more than {budget}, the most a cell shows; "
+                    f"{hidden} line{'s' if hidden != 1 else ''} not shown, the last "
+                    f"{len(self._tail) + bool(self._partial)} follow\n"
                 )
             tail = "\n".join(self._tail)
             if self._tail:

@@ -15,6 +15,9 @@ except ImportError:      # not on Windows
     resource = None
 
 MB = 1 << 20
+MAX_SOURCE_CHARS = 10_000_000   # one cell or file; the front end reads about a megabyte a second
+MAX_STRING_CHARS = 2_000_000    # one string literal, between its quotes
+MAX_NUMBER_CHARS = 4_300        # one number literal (Python reads no longer int from text)
 MEMORY_CAP_MB = 4096         # the default budget never exceeds this, however large the machine
 MEMORY_FLOOR_MB = 256
 CHECKED_FROM_BYTES = 1 * MB  # smaller requests are not checked: reading the resident size costs a system call

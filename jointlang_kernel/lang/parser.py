@@ -19,6 +19,7 @@ from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.builder import Builder, missing_rules
 from jointlang_kernel.lang.keywords import MATLAB_WORDS
 from jointlang_kernel.lang.lexer import OneRegexLexer
+from jointlang_kernel.lang.limits import MAX_SOURCE_CHARS
 from jointlang_kernel.lang.source import Positions, prepare
 from jointlang_kernel.lang.syntax_errors import explain
 
@@ -109,8 +110,17 @@ def _parse_prepared(text: str, pos: Positions) -> tuple[N.Program, JointLangSynt
 
 def parse(source: str, filename: str = "<cell>", *, cell: bool = False) -> N.Program:
     """Parse a whole source; raises JointLangSyntaxError with the first problem found."""
+    if len(source) > MAX_SOURCE_CHARS:
+        raise JointLangSyntaxError(f"the program has {len(source):,} characters, more than the limit of "
+                                   f"{MAX_SOURCE_CHARS:,}", hint="a program this long is data: compute it in a "
+                                   "loop instead of writing it out", source=None, filename=filename)
     pos = Positions(source)
     prep = prepare(source)
+    if prep.oversized is not None:
+        offset, what, limit = prep.oversized
+        raise JointLangSyntaxError(f"this {what} literal is longer than the limit of {limit:,} characters",
+                                   pos.span(offset), hint="write shorter literals, or compute the value in a loop",
+                                   source=source, filename=filename)
     if prep.unclosed_comment is not None:
         raise JointLangSyntaxError("comment '/*' is never closed", pos.span(prep.unclosed_comment, prep.unclosed_comment + 2),
                                    hint="end the comment with '*/'", source=source, filename=filename)

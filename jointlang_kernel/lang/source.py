@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from jointlang_kernel.errors import Span
 from jointlang_kernel.lang.keywords import KEYWORDS
+from jointlang_kernel.lang.limits import MAX_NUMBER_CHARS, MAX_STRING_CHARS
 
 
 class Positions:
@@ -50,6 +51,7 @@ class Prepared:
     mismatch: tuple[int, str, str | None, int | None] | None = None  # (offset, closer, opener, opener offset)
     unclosed_string: int | None = None
     unclosed_comment: int | None = None
+    oversized: tuple[int, str, int] | None = None   # (offset, "string" or "number", limit) of a literal too long
 
 
 _CLOSER = {")": "(", "]": "[", "}": "{"}
@@ -109,6 +111,11 @@ def prepare(source: str) -> Prepared:
             j = i + 1
             while j < n and source[j] != '"' and source[j] != "\n":
                 j += 2 if source[j] == "\\" else 1
+                if j - i > MAX_STRING_CHARS + 1:
+                    result.oversized = (i, "string", MAX_STRING_CHARS)
+                    break
+            if result.oversized is not None:
+                break
             if j >= n or source[j] != '"':
                 if result.unclosed_string is None:
                     result.unclosed_string = i
@@ -124,6 +131,8 @@ def prepare(source: str) -> Prepared:
             continue
         m = _NUMBER.match(source, i)
         if m:
+            if m.end() - i > MAX_NUMBER_CHARS and result.oversized is None:
+                result.oversized = (i, "number", MAX_NUMBER_CHARS)
             prev = "value"
             i = m.end()
             continue

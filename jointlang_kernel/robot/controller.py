@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 EPS = 1e-9
+MAX_QUEUED = 10_000   # polynomials waiting on one joint: far more than a course program pushes, and
+                      # few enough that a push loop stops at once instead of filling the memory
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitS
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.camera import reach
 from jointlang_kernel.robot.collision import TABLE, CollisionError, can_collide, first_hit, touching
-from jointlang_kernel.robot.controller import Controller
+from jointlang_kernel.robot.controller import MAX_QUEUED, Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Block, Simulator,
@@ -235,6 +235,11 @@ class Robot:
         duration = float(duration)
         if not np.isfinite(duration) or duration <= 0:
             raise JointLangRuntimeError(f"the duration of a polynomial must be positive, got {_fmt(duration)}")
+        if len(self.controller.queues[i]) >= MAX_QUEUED:
+            raise JointLangRuntimeError(
+                f"joint {joint} already has {MAX_QUEUED} polynomials queued, the most one joint can hold",
+                hint="a polynomial can last many seconds: push fewer, longer ones (or let a run use some up "
+                     "with Wait() before pushing more)")
         return self.controller.push(i, c.ravel(), duration, self.time if self.running else 0.0)
 
     def start(self) -> None:

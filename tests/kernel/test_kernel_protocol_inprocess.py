@@ -52,7 +52,7 @@ def test_lsmagic_lists_every_magic_of_the_issue(kernel):
 def test_speed_magic_rejects_nonsense_with_a_usage_hint(kernel):
     result = execute(kernel, "%speed fast")
     assert result.reply["status"] == "error"
-    assert "%speed takes a positive number or 'max'" in result.error_text
+    assert "%speed takes a number from 0.01 to 1000 or 'max'" in result.error_text
     assert "hint: usage: %speed FACTOR|max" in result.error_text
 
 
