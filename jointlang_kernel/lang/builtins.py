@@ -18,7 +18,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.degrees import cosd, sind, tand
 from jointlang_kernel.lang.limits import check_elements
-from jointlang_kernel.lang.runtime import inverse, size
+from jointlang_kernel.lang.runtime import interruptible, inverse, size
 from jointlang_kernel.lang.types import Type
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
@@ -186,7 +186,33 @@ def _norm(a: np.ndarray) -> float:
         return float(np.linalg.norm(a.ravel()))
     if not np.isfinite(a).all():  # no singular values: NaN if any element is NaN, else Inf (as MATLAB)
         return math.nan if np.isnan(a).any() else math.inf
-    return float(np.linalg.norm(a, 2))
+    if min(a.shape) < _GRAM_FROM:
+        return float(np.linalg.norm(a, 2))
+    return _largest_singular_value(a)
+
+
+_GRAM_FROM = 200   # from this size on, norm() computes only the largest singular value
+
+
+def _largest_singular_value(a: np.ndarray) -> float:
+    """sqrt of the largest eigenvalue of the Gram matrix of A scaled to |A| <= 1, found by Lanczos
+    (ARPACK): for the largest singular value forming A'A loses nothing (the relative error stays
+    near eps), and numpy's norm(A, 2) computes all min(m, n) singular values by a full SVD to keep
+    one (19 s for 2500x2500 on one core).  Both steps stop at once on an interrupt: the product
+    runs on a worker thread, the Lanczos iteration steps in Python."""
+    from scipy.sparse.linalg import ArpackNoConvergence, eigsh   # scipy: imported on first use
+
+    scale = float(np.abs(a).max())
+    if scale == 0:
+        return 0.0
+    b = a / scale
+    gram = interruptible(np.matmul, b.T, b) if a.shape[1] <= a.shape[0] else interruptible(np.matmul, b, b.T)
+    start = np.random.default_rng(0).standard_normal(gram.shape[0])     # the same answer every time
+    try:
+        top = float(eigsh(gram, k=1, which="LA", tol=0, v0=start, return_eigenvectors=False)[0])
+    except ArpackNoConvergence:
+        top = float(interruptible(np.linalg.eigvalsh, gram)[-1])
+    return scale * math.sqrt(max(top, 0.0))
 
 
 def _check(what: str, actual: float, expected: float, tol: float) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextvars
 import math
 import sys
+import threading
 import weakref
 from typing import Callable
 
@@ -44,6 +45,30 @@ WARN: contextvars.ContextVar[Callable[[str], None]] = contextvars.ContextVar("jo
 
 def warn(message: str) -> None:
     WARN.get()(message)
+
+
+def interruptible(work: Callable, *args):
+    """``work(*args)`` on a worker thread, the program waiting for it in slices of 50 ms: an
+    interrupt (which only the main thread receives, and only between bytecodes) stops the program
+    at once even while a long LAPACK call, which releases the GIL, runs on.  The abandoned call
+    finishes in the background and its result is dropped.  It runs in a copy of the caller's
+    context (numpy's error state, the limits)."""
+    box: dict = {}
+    context = contextvars.copy_context()
+
+    def run() -> None:
+        try:
+            box["value"] = context.run(work, *args)
+        except BaseException as exc:   # handed to the waiting program
+            box["error"] = exc
+
+    worker = threading.Thread(target=run, name="jointlang-numeric", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+    if "error" in box:
+        raise box.pop("error")
+    return box.pop("value")
 
 
 def size(a: np.ndarray) -> str:
