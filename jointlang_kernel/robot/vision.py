@@ -2,8 +2,8 @@
 
 Pixel coordinates are MATLAB's: u the column and v the row, both 1-based.  Labelling is
 scipy.ndimage's (8-connected with a full 3x3 structure: regions numbered in row-major scan
-order); convolution is scipy.signal's (FFT or direct, in interruptible pieces), cut to MATLAB's conv2(A, K, 'same')
-window.
+order); convolution is scipy.signal's FFT for large kernels and the direct sum for small ones, in
+interruptible steps, cut to MATLAB's conv2(A, K, 'same') window.
 Orientation follows MATLAB's regionprops: the second central moments with 1/12 added for the
 pixel's own extent, the angle counterclockwise from the u axis as the image is shown.
 """
@@ -150,51 +150,49 @@ def region_orientation(labels: np.ndarray, k: int) -> float:
 
 
 CONV_DIRECT_WORK = 2e10      # multiply-adds of a direct convolution that is still done (about a minute)
-_TILE_FFT = 512              # image and kernel tiles of an FFT convolution: pieces of at most 1023x1023
-_PIECE_DIRECT = 2e7          # multiply-adds of one piece of a direct convolution (a few tens of ms)
+_TILE_FFT = 1024             # image and kernel tiles of an FFT convolution: pieces of at most 2047x2047
 
 
 def conv2(img: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """MATLAB's conv2(img, kernel, 'same'): a true convolution (kernel flipped), zero outside the image.
 
-    Worked in pieces (overlap-add over tiles of the image and the kernel), so that an interrupt
-    stops it between two pieces, each a fraction of a second: scipy's FFT convolution where it is
-    faster (large kernels), its direct one (convolve2d) otherwise.  Integer
-    images and kernels give exact integers either way: an FFT result is rounded when its
-    rounding error is provably below 0.5, and where it might not be the direct sum is used."""
+    Worked in steps of a fraction of a second each, so that an interrupt stops it between two:
+    scipy's FFT convolution over tiles of the image and the kernel (overlap-add) where it is the
+    faster (large kernels), else the direct sum as Octave does it, one pass over the image per
+    kernel element.  Integer images and kernels give exact integers either way: an FFT result is
+    rounded when its error is provably below 0.5, and where it might not be the direct sum is used."""
     img, kernel = _image(img), _image(kernel, "the kernel")
-    from scipy import signal
-
     (m, n), (p, q) = img.shape, kernel.shape
     full_shape = (m + p - 1, n + q - 1)
     check_elements(*full_shape)
-    size = full_shape[0] * full_shape[1]
-    # scipy's convolve2d costs about as much per multiply-add as its FFT per N log2 N (measured)
-    method = "fft" if m * n * p * q > 2 * size * math.log2(max(size, 2)) else "direct"
+    size, work = full_shape[0] * full_shape[1], m * n * p * q
+    # measured: a direct pass costs about 5 ns per multiply-add, scipy's FFT about 7 ns per N log2 N
+    use_fft = work > 1.5 * size * math.log2(max(size, 2))
     integers = bool((img == np.round(img)).all() and (kernel == np.round(kernel)).all())
-    if method == "fft" and integers and not _fft_rounds_exactly(img, kernel, full_shape):
-        method = "direct"
-    if method == "direct" and m * n * p * q > CONV_DIRECT_WORK:
+    if use_fft and integers and not _fft_rounds_exactly(img, kernel, size):
+        use_fft = False
+    if not use_fft and work > CONV_DIRECT_WORK:
         raise JointLangRuntimeError(
-            f"Conv2 of a {m}x{n} image with a {p}x{q} kernel would take {m * n * p * q:.2g} multiply-adds, "
+            f"Conv2 of a {m}x{n} image with a {p}x{q} kernel would take {work:.2g} multiply-adds, "
             f"more than the limit of {CONV_DIRECT_WORK:.0e}",
-            hint="use a smaller image or kernel (a kernel of whole numbers this large needs the exact direct sum)")
+            hint="use a smaller image or kernel (whole numbers this large need the exact direct sum)")
     full = np.zeros(full_shape)
-    if method == "fft":
-        img_tiles, kernel_tiles = _tiles(img.shape, _TILE_FFT), _tiles(kernel.shape, _TILE_FFT)
-        piece = signal.fftconvolve
+    if use_fft:
+        from scipy import signal   # imported on first use: scipy costs seconds at session start-up
+
+        for (r0, r1), (c0, c1) in _tiles(kernel.shape, _TILE_FFT):
+            k = kernel[r0:r1, c0:c1]
+            for (i0, i1), (j0, j1) in _tiles(img.shape, _TILE_FFT):
+                part = signal.fftconvolve(img[i0:i1, j0:j1], k, mode="full")
+                full[i0 + r0:i0 + r0 + part.shape[0], j0 + c0:j0 + c0 + part.shape[1]] += part
+        if integers:
+            np.round(full, out=full)
     else:
-        kernel_tiles = _tiles(kernel.shape, 64)
-        side = max(1, int(math.sqrt(_PIECE_DIRECT / min(p * q, 64 * 64))))
-        img_tiles = _tiles(img.shape, side)
-        piece = signal.convolve2d
-    for (r0, r1), (c0, c1) in kernel_tiles:
-        k = kernel[r0:r1, c0:c1]
-        for (i0, i1), (j0, j1) in img_tiles:
-            part = piece(img[i0:i1, j0:j1], k, mode="full")
-            full[i0 + r0:i0 + r0 + part.shape[0], j0 + c0:j0 + c0 + part.shape[1]] += part
-    if method == "fft" and integers:
-        np.round(full, out=full)
+        term = np.empty_like(img)
+        for (i, j), weight in np.ndenumerate(kernel):
+            if weight != 0:
+                np.multiply(img, weight, out=term)
+                full[i:i + m, j:j + n] += term
     r0, c0 = p // 2, q // 2   # ceil((p-1)/2): where MATLAB cuts 'same' from 'full'
     return full[r0:r0 + m, c0:c0 + n].copy()
 
@@ -206,11 +204,10 @@ def _tiles(shape: tuple[int, int], side: int) -> list[tuple[tuple[int, int], tup
     return [(r, c) for r in rows for c in cols]
 
 
-def _fft_rounds_exactly(img: np.ndarray, kernel: np.ndarray, full_shape: tuple[int, int]) -> bool:
+def _fft_rounds_exactly(img: np.ndarray, kernel: np.ndarray, size: int) -> bool:
     """Whether rounding an FFT convolution of these integer matrices gives the exact sums: its error
     is below c * eps * log2(N) * |img|_2 * |kernel|_2 (c = 8 here, a margin over the published
     bounds), which must stay under 0.5; and every sum must be an exact double."""
-    size = full_shape[0] * full_shape[1]
     bound = 8 * np.finfo(float).eps * math.log2(max(size, 2)) * np.linalg.norm(img) * np.linalg.norm(kernel)
     largest = float(np.abs(img).max()) * float(np.abs(kernel).sum())
     return bound < 0.5 and largest < 2.0 ** 53
