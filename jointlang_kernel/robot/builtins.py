@@ -17,6 +17,7 @@ import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.builtins import Builtin, Param
+from jointlang_kernel.lang.limits import check_memory
 from jointlang_kernel.lang.types import Type
 from jointlang_kernel.robot import vision
 from jointlang_kernel.robot.camera import camera_for, gray
@@ -217,6 +218,9 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         return camera_for(robot.workspace.camera, robot.arm)
 
     def camera_image(channel="gray"):
+        settings = robot.workspace.camera
+        # the render's depth and id buffers, its colour picture and the matrix made from it
+        check_memory(32 * settings.width * settings.height, f"a {settings.width}x{settings.height} camera picture")
         rgb = camera().render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
         channels = {"red": 0, "green": 1, "blue": 2}
         if channel == "gray":
