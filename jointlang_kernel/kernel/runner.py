@@ -209,7 +209,7 @@ class CellRunner:
         """The failed cell's error; what the failure held (a recursion's frames and matrices) is freed."""
         release(exc)
         del exc
-        gc.collect()                # cycles made by code the cell ran, before the next cell allocates
+        gc.collect(1)               # young cycles the cell made (a full collection costs 0.2 s: not on the reply's path)
         self.output.finish()        # throttled output's tail comes before the error, not after it
         _flush()
         return CellError(ename, evalue, text)
