@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
-from jointlang_kernel.lang.limits import CURRENT, check_elements
+from jointlang_kernel.lang.limits import CURRENT, check_elements, check_memory
 
 
 class JointLangWarning(JointLangError):
@@ -398,6 +398,7 @@ def _grow_vector(a: np.ndarray, k: int, along_rows: bool) -> np.ndarray:
     if k > capacity:
         check_elements(*((k, 1) if along_rows else (1, k)))
         capacity = max(k, min(2 * a.size, CURRENT.get().max_elements))
+        check_memory(8 * capacity, f"growing a vector to {k} elements")
         fresh = np.zeros((capacity, 1) if along_rows else (1, capacity))
         fresh.ravel()[: a.size] = a.ravel()
         key = id(fresh)
