@@ -15,7 +15,7 @@ from typing import Callable, Mapping
 
 from jointlang_kernel.errors import JointLangError
 
-__all__ = ["ENV_VAR", "SPEED_USAGE", "Pacing", "parse_speed"]
+__all__ = ["ENV_VAR", "MAX_SPEED", "MIN_SPEED", "SPEED_USAGE", "Pacing", "parse_speed"]
 
 ENV_VAR = "JOINTLANG_SPEED"
 SPEED_USAGE = "%speed FACTOR|max"

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
-from jointlang_kernel.pacing import ENV_VAR, Pacing, parse_speed
+from jointlang_kernel.pacing import ENV_VAR, MAX_SPEED, MIN_SPEED, Pacing, parse_speed
 
 __all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "lsmagic_text", "help_text", "queues_text"]
 
@@ -138,7 +138,8 @@ def _trace(host: MagicHost, args: str) -> None:
     robot.set_trace(choice != "off")  # the views and panels hear of both settings
 
 
-@magic("%speed FACTOR|max", "Pace runs shown in a live view at FACTOR times real time, or as fast as possible (max).")
+@magic("%speed FACTOR|max", f"Pace runs shown in a live view at FACTOR times real time ({MIN_SPEED:g} to "
+                             f"{MAX_SPEED:g}), or as fast as possible (max).")
 def _speed(host: MagicHost, args: str) -> None:
     words = _words("speed", args)
     pacing = host.pacing
