@@ -18,7 +18,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.degrees import cosd, sind, tand
 from jointlang_kernel.lang.limits import check_elements
-from jointlang_kernel.lang.runtime import interruptible, inverse, size
+from jointlang_kernel.lang.runtime import interruptible, inverse, numeric, size
 from jointlang_kernel.lang.types import Type
 
 I, D, S, M, V = Type.INT, Type.DOUBLE, Type.STRING, Type.MATRIX, Type.VOID
@@ -175,7 +175,7 @@ def _eye(n: int) -> np.ndarray:
 def _det(a: np.ndarray) -> float:
     if a.shape[0] != a.shape[1]:
         raise JointLangRuntimeError(f"det needs a square matrix; this one is {size(a)}")
-    return float(np.linalg.det(a)) if a.size else 1.0
+    return float(numeric(a.shape[0] ** 3, np.linalg.det, a)) if a.size else 1.0
 
 
 def _norm(a: np.ndarray) -> float:

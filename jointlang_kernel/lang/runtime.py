@@ -71,6 +71,14 @@ def interruptible(work: Callable, *args):
     return box.pop("value")
 
 
+LONG_WORK = 2e7   # multiply-adds from which a BLAS/LAPACK call runs on the worker (about 10 ms and up)
+
+
+def numeric(work: float, func: Callable, *args):
+    """``func(*args)``, on the worker thread when ``work`` (its multiply-adds) makes it long."""
+    return interruptible(func, *args) if work > LONG_WORK else func(*args)
+
+
 def size(a: np.ndarray) -> str:
     return f"{a.shape[0]}x{a.shape[1]}"
 
@@ -187,7 +195,9 @@ def mmul(a, b) -> np.ndarray:
                 return np.multiply(a, b, dtype=np.float64)
             raise _product_mismatch(a, b)
         check_elements(a.shape[0], b.shape[1])  # an outer product can be far larger than its factors
-        return a @ b
+        if a.shape[0] * a.shape[1] * b.shape[1] <= LONG_WORK:     # the 3x3 and 4x4 products of a course
+            return a @ b
+        return interruptible(np.matmul, a, b)
     return np.multiply(a, b, dtype=np.float64)
 
 
@@ -240,7 +250,7 @@ def inverse(a: np.ndarray) -> np.ndarray:
     if a.size == 0:
         return a.copy()
     try:
-        a_inv = np.linalg.inv(a)
+        a_inv = numeric(a.shape[0] ** 3, np.linalg.inv, a)
     except np.linalg.LinAlgError:
         raise _singular(a) from None
     _check_conditioning(a, a_inv)
@@ -263,7 +273,7 @@ def solve(a: np.ndarray, b) -> np.ndarray:
             identity = _IDENTITY[n] = np.eye(n)
         k = b.shape[1]
         try:
-            both = np.linalg.solve(a, np.concatenate((b, identity), axis=1))
+            both = numeric(n ** 3 + n * n * (k + n), np.linalg.solve, a, np.concatenate((b, identity), axis=1))
         except np.linalg.LinAlgError:
             raise _singular(a) from None
         _check_conditioning(a, both[:, k:])
@@ -285,8 +295,8 @@ def mpow(a: np.ndarray, n) -> np.ndarray:
     if n == -1:
         return inverse(a)
     if n < 0:
-        return np.linalg.matrix_power(inverse(a), -n)
-    return np.linalg.matrix_power(a, n).astype(np.float64)
+        return numeric(a.shape[0] ** 3 * (-n).bit_length() * 2, np.linalg.matrix_power, inverse(a), -n)
+    return numeric(a.shape[0] ** 3 * n.bit_length() * 2, np.linalg.matrix_power, a, n).astype(np.float64)
 
 
 # ---- literals and concatenation ----------------------------------------------------------
