@@ -15,7 +15,7 @@ from typing import Callable, Mapping
 
 from jointlang_kernel.errors import JointLangError
 
-__all__ = ["ENV_VAR", "FULL_SPEED", "SPEED_CHOICES", "SPEED_USAGE", "Pacing", "parse_speed"]
+__all__ = ["ENV_VAR", "FULL_SPEED", "MAX_SPEED", "MIN_SPEED", "SPEED_CHOICES", "SPEED_USAGE", "Pacing", "parse_speed"]
 
 ENV_VAR = "JOINTLANG_SPEED"
 FULL_SPEED = "max"  # the word for "as fast as possible" (%speed, JOINTLANG_SPEED, the view's menu)
@@ -26,18 +26,21 @@ SPEED_CHOICES: tuple[tuple[str, float | None], ...] = (
 )
 
 
+MIN_SPEED, MAX_SPEED = 0.01, 1000.0   # a tick at 0.01x lasts 10 s of wall time per 0.1 s simulated
+
+
 def parse_speed(text: str) -> float | None:
-    """``'max'`` -> None (full speed); a positive finite number -> that factor."""
+    """``'max'`` -> None (full speed); a number from MIN_SPEED to MAX_SPEED -> that factor."""
     text = text.strip().lower()
     if text == FULL_SPEED:
         return None
-    problem = JointLangError(f"%speed takes a positive number or '{FULL_SPEED}', not '{text}'",
-                             hint=f"usage: {SPEED_USAGE}")
+    problem = JointLangError(f"%speed takes a number from {MIN_SPEED:g} to {MAX_SPEED:g} or '{FULL_SPEED}', not '{text}'",
+                             hint=f"usage: {SPEED_USAGE} (1 is real time, '{FULL_SPEED}' as fast as possible)")
     try:
         value = float(text)
     except ValueError:
         raise problem from None
-    if not value > 0 or value == float("inf"):
+    if not MIN_SPEED <= value <= MAX_SPEED:     # NaN and the infinities fail too
         raise problem
     return value
 

@@ -10,13 +10,14 @@ from __future__ import annotations
 import contextvars
 import math
 import sys
+import threading
 import weakref
 from typing import Callable
 
 import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
-from jointlang_kernel.lang.limits import CURRENT, check_elements
+from jointlang_kernel.lang.limits import CURRENT, check_elements, check_memory
 
 
 class JointLangWarning(JointLangError):
@@ -44,6 +45,38 @@ WARN: contextvars.ContextVar[Callable[[str], None]] = contextvars.ContextVar("jo
 
 def warn(message: str) -> None:
     WARN.get()(message)
+
+
+def interruptible(work: Callable, *args):
+    """``work(*args)`` on a worker thread, the program waiting for it in slices of 50 ms: an
+    interrupt (which only the main thread receives, and only between bytecodes) stops the program
+    at once even while a long LAPACK call, which releases the GIL, runs on.  The abandoned call
+    finishes in the background and its result is dropped.  It runs in a copy of the caller's
+    context (numpy's error state, the limits)."""
+    box: dict = {}
+    context = contextvars.copy_context()
+
+    def run() -> None:
+        try:
+            box["value"] = context.run(work, *args)
+        except BaseException as exc:   # handed to the waiting program
+            box["error"] = exc
+
+    worker = threading.Thread(target=run, name="jointlang-numeric", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+    if "error" in box:
+        raise box.pop("error")
+    return box.pop("value")
+
+
+LONG_WORK = 2e7   # multiply-adds from which a BLAS/LAPACK call runs on the worker (about 10 ms and up)
+
+
+def numeric(work: float, func: Callable, *args):
+    """``func(*args)``, on the worker thread when ``work`` (its multiply-adds) makes it long."""
+    return interruptible(func, *args) if work > LONG_WORK else func(*args)
 
 
 def size(a: np.ndarray) -> str:
@@ -162,7 +195,9 @@ def mmul(a, b) -> np.ndarray:
                 return np.multiply(a, b, dtype=np.float64)
             raise _product_mismatch(a, b)
         check_elements(a.shape[0], b.shape[1])  # an outer product can be far larger than its factors
-        return a @ b
+        if a.shape[0] * a.shape[1] * b.shape[1] <= LONG_WORK:     # the 3x3 and 4x4 products of a course
+            return a @ b
+        return interruptible(np.matmul, a, b)
     return np.multiply(a, b, dtype=np.float64)
 
 
@@ -215,7 +250,7 @@ def inverse(a: np.ndarray) -> np.ndarray:
     if a.size == 0:
         return a.copy()
     try:
-        a_inv = np.linalg.inv(a)
+        a_inv = numeric(a.shape[0] ** 3, np.linalg.inv, a)
     except np.linalg.LinAlgError:
         raise _singular(a) from None
     _check_conditioning(a, a_inv)
@@ -238,7 +273,7 @@ def solve(a: np.ndarray, b) -> np.ndarray:
             identity = _IDENTITY[n] = np.eye(n)
         k = b.shape[1]
         try:
-            both = np.linalg.solve(a, np.concatenate((b, identity), axis=1))
+            both = numeric(n ** 3 + n * n * (k + n), np.linalg.solve, a, np.concatenate((b, identity), axis=1))
         except np.linalg.LinAlgError:
             raise _singular(a) from None
         _check_conditioning(a, both[:, k:])
@@ -260,8 +295,8 @@ def mpow(a: np.ndarray, n) -> np.ndarray:
     if n == -1:
         return inverse(a)
     if n < 0:
-        return np.linalg.matrix_power(inverse(a), -n)
-    return np.linalg.matrix_power(a, n).astype(np.float64)
+        return numeric(a.shape[0] ** 3 * (-n).bit_length() * 2, np.linalg.matrix_power, inverse(a), -n)
+    return numeric(a.shape[0] ** 3 * n.bit_length() * 2, np.linalg.matrix_power, a, n).astype(np.float64)
 
 
 # ---- literals and concatenation ----------------------------------------------------------
@@ -373,6 +408,7 @@ def _grow_vector(a: np.ndarray, k: int, along_rows: bool) -> np.ndarray:
     if k > capacity:
         check_elements(*((k, 1) if along_rows else (1, k)))
         capacity = max(k, min(2 * a.size, CURRENT.get().max_elements))
+        check_memory(8 * capacity, f"growing a vector to {k} elements")
         fresh = np.zeros((capacity, 1) if along_rows else (1, capacity))
         fresh.ravel()[: a.size] = a.ravel()
         key = id(fresh)

@@ -31,7 +31,7 @@ from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitS
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.camera import reach
 from jointlang_kernel.robot.collision import TABLE, CollisionError, can_collide, first_hit, touching
-from jointlang_kernel.robot.controller import Controller
+from jointlang_kernel.robot.controller import MAX_QUEUED, Controller
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.simulator import (LIMIT_TOLERANCE, MAX_RUN_SECONDS, Block, Simulator,
@@ -236,6 +236,11 @@ class Robot:
         duration = float(duration)
         if not np.isfinite(duration) or duration <= 0:
             raise JointLangRuntimeError(f"the duration of a polynomial must be positive, got {_fmt(duration)}")
+        if len(self.controller.queues[i]) >= MAX_QUEUED:
+            raise JointLangRuntimeError(
+                f"joint {joint} already has {MAX_QUEUED} polynomials queued, the most one joint can hold",
+                hint="a polynomial can last many seconds: push fewer, longer ones (or let a run use some up "
+                     "with Wait() before pushing more)")
         return self.controller.push(i, c.ravel(), duration, self.time if self.running else 0.0)
 
     def start(self) -> None:
@@ -350,6 +355,14 @@ class Robot:
                     self._end(block.reason)
         except KeyboardInterrupt:
             raise self.emergency_stop() from None
+        except Exception:
+            self.abort()    # whatever failed, no run stays "in progress" behind it
+            raise
+
+    def abort(self) -> None:
+        """End a run that cannot go on (an internal error) where the arm is; a no-op with no run."""
+        if self.running:
+            self._end("error", message=f"the run stopped at t = {_fmt(self.time)} s on an internal error")
 
     def _collide(self, block: Block):
         """Cut the block at its first colliding tick; also the held object's poses along it."""

@@ -37,4 +37,5 @@ def test_the_environment_forcing_max_wins_over_a_live_view_and_a_factor():
 def test_a_speed_that_is_not_a_positive_number_is_refused_with_the_usage(text):
     with pytest.raises(JointLangError) as caught:
         parse_speed(text)
-    assert caught.value.hint == "usage: %speed FACTOR|max"
+    assert caught.value.hint.startswith("usage: %speed FACTOR|max")
+    assert "from 0.01 to 1000" in caught.value.message
