@@ -13,7 +13,8 @@ from __future__ import annotations
 import pytest
 
 from lab_harness import chromium_page, jupyterlab, notebook_json
-from test_viewer_browser import PROGRAM, _chromium, _run_all, _wait_for_cell, _wait_for_kernel
+from test_viewer_browser import PROGRAM, _chromium, _run_all, _wait_for_cell
+from lab_harness import wait_for_kernel
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -50,7 +51,7 @@ def test_the_first_paced_run_on_a_fresh_slowed_page_is_shown_frame_by_frame():
                                                             "jointlang", "jointlang"))
         cdp = page.context.new_cdp_session(page)
         page.goto(lab.url("lab/tree/first.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         page.wait_for_function("window.jupyterapp.shell.currentWidget.sessionContext.session.kernel"
                                ".status === 'idle'", timeout=90_000)
         page.evaluate(SAMPLER)

@@ -8,7 +8,8 @@ from __future__ import annotations
 import pytest
 
 from lab_harness import chromium_page, jupyterlab, notebook_json
-from test_viewer_browser import _chromium, _run_cell, _wait_for_kernel
+from test_viewer_browser import _chromium, _run_cell
+from lab_harness import wait_for_kernel
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -30,7 +31,7 @@ def test_the_panel_wraps_and_keeps_its_controls_whole_in_a_small_window():
     with jupyterlab() as lab, chromium_page(_chromium(), width=800, height=600) as page:
         (lab.root / "small.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
         page.goto(lab.url("lab/tree/small.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         page.evaluate("() => window.jupyterapp.shell.activateById('filebrowser')")
         page.wait_for_selector("#filebrowser", state="visible", timeout=30_000)
         _run_cell(page, 0)

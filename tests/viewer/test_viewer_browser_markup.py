@@ -8,7 +8,8 @@ from __future__ import annotations
 import pytest
 
 from lab_harness import chromium_page, jupyterlab, notebook_json
-from test_viewer_browser import _chromium, _run_cell, _wait_for_kernel
+from test_viewer_browser import _chromium, _run_cell
+from lab_harness import wait_for_kernel
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -36,7 +37,7 @@ def test_names_from_an_arm_file_are_shown_as_text_by_view_dh_and_the_exported_pa
         (lab.root / "evil.toml").write_text(_arm_file())
         (lab.root / "markup.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
         page.goto(lab.url("lab/tree/markup.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         for i in range(len(CELLS)):
             _run_cell(page, i)
         page.wait_for_selector(".jointlang-view-panel .jointlang-readout", timeout=60_000)

@@ -15,7 +15,8 @@ import sys
 import pytest
 
 from lab_harness import REPO, chromium_page, jupyterlab, notebook_json
-from test_viewer_browser import _chromium, _run_all, _run_cell, _wait_for_cell, _wait_for_kernel
+from test_viewer_browser import _chromium, _run_all, _run_cell, _wait_for_cell
+from lab_harness import wait_for_kernel
 
 pytestmark = [pytest.mark.timeout(300), pytest.mark.slow, pytest.mark.browser]
 
@@ -64,7 +65,7 @@ def test_run_all_prints_the_headless_angles_and_only_a_drag_moves_the_arm(tmp_pa
     with jupyterlab() as lab, chromium_page(_chromium()) as page:
         (lab.root / "trust.ipynb").write_text(notebook_json(CELLS, "jointlang", "jointlang"))
         page.goto(lab.url("lab/tree/trust.ipynb"))
-        _wait_for_kernel(page)
+        wait_for_kernel(page)
         readouts: list[list[float]] = []  # the joint values of each readout the page showed
         page.expose_function("jointlangReadout", lambda values: readouts.append(values))
         _run_all(page)
