@@ -19,6 +19,12 @@ from matplotlib.figure import Figure
 from jointlang_kernel.robot.recording import Recording
 
 POSITION, VELOCITY, ACCELERATION = "red", "blue", "green"
+# the trace figure's colours, shared with the stored view of a notebook (viewer/publish.py)
+PATH_COLOR = "0.7"          # where the hand (or pen) travelled
+TRACE_COLOR = "tab:blue"    # a dot per traced tick
+INK_COLOR = "black"         # what the pen left on the sheet
+TRACE_LABEL = "trace (one dot per traced tick)"
+PAPER_FACE, PAPER_EDGE = "#f7f3e8", "0.4"
 
 
 def _figure(width: float, height: float) -> Figure:
@@ -71,18 +77,18 @@ def trace_figure(rec: Recording) -> Figure:
     hand, traced, unit = rec.hand, rec.traced, rec.length_unit
     fig = _figure(6, 6)
     if rec.paper is not None:
+        # the pen arm's trace is its ink (as in the 3D view): no blue dots where the pen was up
         ax = fig.add_subplot()
         paper = rec.paper
         w, h = paper.extent
-        ax.fill([0, w, w, 0], [0, 0, h, h], color="#f7f3e8", ec="0.4", lw=1, zorder=0, label="paper")
+        ax.fill([0, w, w, 0], [0, 0, h, h], color=PAPER_FACE, ec=PAPER_EDGE, lw=1, zorder=0, label="paper")
         uvz = paper.coordinates(hand)
-        ax.plot(uvz[:, 0], uvz[:, 1], color="0.75", lw=0.8, label="pen path")
-        ax.plot(uvz[traced, 0], uvz[traced, 1], ".", color="tab:blue", ms=3, label="trace")
+        ax.plot(uvz[:, 0], uvz[:, 1], color=PATH_COLOR, lw=0.8, label="pen path")
         ink = rec.ink
-        strokes = _runs(ink)
+        strokes = runs(ink)
         for k, (a, b) in enumerate(strokes):
             seg = uvz[a:b]
-            ax.plot(seg[:, 0], seg[:, 1], "-o" if b - a == 1 else "-", color="black", lw=2, ms=2,
+            ax.plot(seg[:, 0], seg[:, 1], "-o" if b - a == 1 else "-", color=INK_COLOR, lw=2, ms=2,
                     label="ink" if k == 0 else None)
         ax.set_xlabel(f"along the sheet, u ({unit})")
         ax.set_ylabel(f"across the sheet, v ({unit})")
@@ -93,8 +99,9 @@ def trace_figure(rec: Recording) -> Figure:
     planar = len(hand) == 0 or float(np.ptp(hand[:, 2])) <= 1e-9
     if planar:
         ax = fig.add_subplot()
-        ax.plot(hand[:, 0], hand[:, 1], color="0.7", lw=0.8, label="hand path")
-        ax.plot(hand[traced, 0], hand[traced, 1], ".", color="tab:blue", ms=5, label="trace (one dot per tick)")
+        ax.plot(hand[:, 0], hand[:, 1], color=PATH_COLOR, lw=0.8, label="hand path")
+        if traced.any():
+            ax.plot(hand[traced, 0], hand[traced, 1], ".", color=TRACE_COLOR, ms=5, label=TRACE_LABEL)
         if len(hand):
             ax.plot(hand[0, 0], hand[0, 1], "s", color="tab:green", label="start")
             ax.plot(hand[-1, 0], hand[-1, 1], "x", color="tab:red", ms=8, label="end")
@@ -104,9 +111,10 @@ def trace_figure(rec: Recording) -> Figure:
         ax.grid(True, alpha=0.3)
     else:
         ax = fig.add_subplot(projection="3d")
-        ax.plot(hand[:, 0], hand[:, 1], hand[:, 2], color="0.7", lw=0.8, label="hand path")
-        ax.plot(hand[traced, 0], hand[traced, 1], hand[traced, 2], ".", color="tab:blue", ms=5,
-                label="trace (one dot per tick)")
+        ax.plot(hand[:, 0], hand[:, 1], hand[:, 2], color=PATH_COLOR, lw=0.8, label="hand path")
+        if traced.any():
+            ax.plot(hand[traced, 0], hand[traced, 1], hand[traced, 2], ".", color=TRACE_COLOR, ms=5,
+                    label=TRACE_LABEL)
         ax.set_xlabel(f"x ({unit})")
         ax.set_ylabel(f"y ({unit})")
         ax.set_zlabel(f"z ({unit})")
@@ -124,7 +132,7 @@ def save(fig: Figure, path: str | Path) -> None:
     fig.savefig(path)
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
     """[start, stop) index ranges where ``mask`` is True."""
     m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]])
     edges = np.flatnonzero(np.diff(m.astype(np.int8)))

@@ -241,7 +241,7 @@ def test_the_picture_is_drawn_from_the_dh_frames_with_the_trace_and_the_same_byt
     import io
 
     pixels = np.asarray(Image.open(io.BytesIO(first)).convert("RGB"), dtype=int)
-    blue = (pixels[..., 2] > 180) & (pixels[..., 0] < 80)  # trace dots
+    blue = np.abs(pixels - [31, 119, 180]).max(axis=-1) < 30  # trace dots, Plot()'s tab:blue
     orange = (pixels[..., 0] > 200) & (pixels[..., 1] > 80) & (pixels[..., 1] < 140) & (pixels[..., 2] < 90)
     assert blue.sum() > 50 and orange.sum() > 100
 
