@@ -46,7 +46,6 @@ LINK_COLOR = "#e0662a"
 JOINT_COLOR = "#3a3f4b"
 HAND_COLOR = "#d7263d"
 MARGIN = 0.06  # of the framed span, around the arm's reach and the table's things
-REACH_SAMPLES = 4096
 
 
 # -- the picture ----------------------------------------------------------------------
@@ -73,33 +72,6 @@ def link_points(arm, q) -> np.ndarray:
         points.append(frames[i, :3, 3] + d * frames[i, :3, 2])
         points.append(frames[i + 1, :3, 3])
     return np.array(points)
-
-
-def _reach_poses(arm) -> np.ndarray:
-    """Poses that span the joint ranges: a grid through each range's ends (and 0 where it lies
-    inside, where a planar arm stretches out), then a seeded sample of the rest."""
-    per_joint = max(2, int(REACH_SAMPLES ** (1.0 / max(arm.n, 1))))
-    axes = []
-    for j in arm.joints:
-        values = np.linspace(j.range[0], j.range[1], per_joint)
-        if j.range[0] < 0.0 < j.range[1]:
-            values = np.append(values, 0.0)
-        axes.append(values)
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, arm.n)[:REACH_SAMPLES]
-    sample = np.random.default_rng(0).uniform(arm.lower(), arm.upper(), size=(REACH_SAMPLES, arm.n))
-    return np.vstack([grid, sample])
-
-
-def reach_box(arm) -> tuple[float, np.ndarray, np.ndarray]:
-    """(the farthest any joint or link end gets from the base's z axis, lowest z, highest z)."""
-    poses = _reach_poses(arm)
-    frames = arm.frames_batch(poses)
-    origins = frames[:, :, :3, 3]
-    revolute = np.array([j.revolute for j in arm.joints])
-    d = np.array([j.d for j in arm.joints]) + np.where(revolute, 0.0, poses)
-    bends = origins[:, :-1] + d[:, :, None] * frames[:, :-1, :3, 2]
-    points = np.concatenate([origins, bends], axis=1).reshape(-1, 3)
-    return float(np.hypot(points[:, 0], points[:, 1]).max()), float(points[:, 2].min()), float(points[:, 2].max())
 
 
 def _footprint(thing) -> np.ndarray:
@@ -139,7 +111,9 @@ def picture_limits(arm, q, recording, things=()) -> list[tuple[tuple[float, floa
     """The frame of each view, ((x0, x1), (y0, y1)) from above then ((x0, x1), (z0, z1)) from the
     side: the arm's reach (a disc round the base; from the side, its lowest and highest point),
     the pose, the run, the sheet and the table's things, with a margin."""
-    radius, z_low, z_high = reach_box(arm)
+    from .scene import arm_reach
+
+    radius, z_low, z_high = arm_reach(arm)
     points = [link_points(arm, q)]
     if recording is not None and len(recording):
         points.append(np.asarray(recording.hand))

@@ -41,6 +41,9 @@ SLEEVE_COLOR = 0x7A8290
 BASE_COLOR = 0x5C6370
 HAND_COLOR = 0xD7263D
 PAPER_COLOR = 0xFAFAF5
+HAND_OPACITY = 0.4  # the hand and the joint at it are see-through: what they hold or draw stays in sight
+CAMERA_FOV = 75.0   # degrees: meshcat's default camera
+REACH_SAMPLES = 4096
 
 
 def path_of(*parts: str) -> str:
@@ -151,6 +154,34 @@ def arm_size(arm) -> float:
     return size if size > 1e-9 else 1.0
 
 
+def _reach_poses(arm) -> np.ndarray:
+    """Poses that span the joint ranges: a grid through each range's ends (and 0 where it lies
+    inside, where a planar arm stretches out), then a seeded sample of the rest."""
+    per_joint = max(2, int(REACH_SAMPLES ** (1.0 / max(arm.n, 1))))
+    axes = []
+    for j in arm.joints:
+        values = np.linspace(j.range[0], j.range[1], per_joint)
+        if j.range[0] < 0.0 < j.range[1]:
+            values = np.append(values, 0.0)
+        axes.append(values)
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, arm.n)[:REACH_SAMPLES]
+    sample = np.random.default_rng(0).uniform(arm.lower(), arm.upper(), size=(REACH_SAMPLES, arm.n))
+    return np.vstack([grid, sample])
+
+
+def arm_reach(arm) -> tuple[float, float, float]:
+    """(the farthest any joint or link end gets from the base's z axis, its lowest z, its highest z):
+    the arm's work area, which the camera and the stored picture frame."""
+    poses = _reach_poses(arm)
+    frames = arm.frames_batch(poses)
+    origins = frames[:, :, :3, 3]
+    revolute = np.array([j.revolute for j in arm.joints])
+    d = np.array([j.d for j in arm.joints]) + np.where(revolute, 0.0, poses)
+    bends = origins[:, :-1] + d[:, :, None] * frames[:, :-1, :3, 2]
+    points = np.concatenate([origins, bends], axis=1).reshape(-1, 3)
+    return float(np.hypot(points[:, 0], points[:, 1]).max()), float(points[:, 2].min()), float(points[:, 2].max())
+
+
 @dataclass(frozen=True)
 class SceneOptions:
     """What to draw besides the arm itself."""
@@ -187,7 +218,7 @@ class ArmScene:
             out += self._link(i, joint)
         n = arm.n
         out.append(SetObject(path_of(f"frame{n}", "hand"), g.Mesh(
-            g.Sphere(0.75 * w), g.MeshLambertMaterial(color=HAND_COLOR))))
+            g.Sphere(0.75 * w), g.MeshLambertMaterial(color=HAND_COLOR, opacity=HAND_OPACITY, transparent=True))))
         for i in range(n + 1):
             out.append(SetObject(path_of(f"frame{i}", "axes"), g.triad(0.22 * self.size)))
             out.append(SetProperty(path_of(f"frame{i}", "axes"), "visible", bool(self.options.axes)))
@@ -196,13 +227,23 @@ class ArmScene:
         return out
 
     def _camera(self) -> list:
-        """Look at the arm from the front, above and a little to the side (meshcat's default is far away)."""
-        home = self.arm.frames(self.arm.home())[:, :3, 3] * self.scale
-        target = np.array([0.0, 0.0, float(np.clip(home[:, 2].mean(), -0.5, 0.8))])
+        """Look at the work area -- the sheet of a pen arm, else the arm's reach -- from the front,
+        above and a little to the side, near enough that it fills the view."""
+        if self.arm.paper is not None:
+            paper = self.arm.paper
+            w, h = paper.extent
+            o, u, v = (np.asarray(x, dtype=float) for x in (paper.origin, paper.u, paper.v))
+            work = np.array([o, o + w * u, o + w * u + h * v, o + h * v])
+        else:
+            radius, low, high = arm_reach(self.arm)
+            work = np.array([[-radius, -radius, low], [radius, radius, high]])
+        work = work * self.scale
+        target = (work.min(axis=0) + work.max(axis=0)) / 2
+        half = max(0.5 * float(np.linalg.norm(np.ptp(work, axis=0))), 0.05)
         # meshcat's camera sits under /Cameras/default/rotated, a frame turned so that
         # its y axis is the world's z: world (x, y, z) is rotated (x, z, -y).
         eye = np.array([0.25, -0.9, 1.0])
-        eye *= 1.4 / np.linalg.norm(eye)
+        eye *= 1.05 * half / np.tan(np.radians(CAMERA_FOV / 2)) / np.linalg.norm(eye)
         return [
             PackedTransform("/Cameras/default", translation(target)),
             SetProperty("/Cameras/default/rotated/<object>", "position", [float(eye[0]), float(eye[2]), float(-eye[1])]),
@@ -225,7 +266,9 @@ class ArmScene:
             m = g.Mesh(g.Box([1.7 * w, 1.7 * w, length]),
                        g.MeshLambertMaterial(color=SLEEVE_COLOR, opacity=0.45, transparent=True))
             return [SetObject(node, m), PackedTransform(node, rot_z_deg(joint.theta) @ translation([0, 0, (lo + hi) / 2]))]
-        m = g.Mesh(g.Cylinder(2.6 * w, radius=1.05 * w), g.MeshLambertMaterial(color=JOINT_COLOR))
+        material = (g.MeshLambertMaterial(color=JOINT_COLOR, opacity=HAND_OPACITY, transparent=True)
+                    if i == self.arm.n else g.MeshLambertMaterial(color=JOINT_COLOR))
+        m = g.Mesh(g.Cylinder(2.6 * w, radius=1.05 * w), material)
         return [SetObject(node, m), PackedTransform(node, rot_x(90))]
 
     def _link(self, i: int, joint) -> list:
@@ -244,7 +287,9 @@ class ArmScene:
             lo, hi = joint.range
             stroke = max(abs(joint.d + hi), abs(joint.d + lo), 1e-6 * self.size)
             node = path_of(f"frame{i}", f"ram{i}")
-            out.append(SetObject(node, g.Mesh(g.Box([w, w, stroke]), g.MeshLambertMaterial(color=color))))
+            material = (g.MeshLambertMaterial(color=color, opacity=HAND_OPACITY, transparent=True)
+                        if i == self.arm.n else g.MeshLambertMaterial(color=color))  # the pen: its tip's ink shows
+            out.append(SetObject(node, g.Mesh(g.Box([w, w, stroke]), material)))
             out.append(PackedTransform(node, segment_transform(q_pt, q_pt - stroke * z_prev)))
         elif abs(joint.d) > 1e-9:
             node = path_of(f"frame{i}", f"link{i}", "d")

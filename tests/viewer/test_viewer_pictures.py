@@ -158,3 +158,54 @@ def test_the_held_block_is_drawn_over_the_hand_marker_which_stays_a_ring():
         assert hand.get_facecolor().size == 0 or hand.get_facecolor()[0][3] == 0  # a ring: no fill
         x, y = hand.get_offsets()[0]
         assert block.get_path().contains_point((x, y), transform=None) or ax.get_title().startswith("from the side")
+
+
+# -- the 3D view's hand and camera ---------------------------------------------------------------
+def _scene(arm_name):
+    from jointlang_kernel.viewer.scene import ArmScene, SetObject
+
+    scene = ArmScene(Robot(arm_name).arm)
+    built = scene.commands()
+    objects = {c.path: c for c in built if isinstance(c, SetObject)}
+    others = {c.path: c for c in built if not isinstance(c, SetObject)}
+    return scene, {**others, **objects}
+
+
+@pytest.mark.parametrize("arm_name", ["scara_gripper", "pen_arm"])
+def test_the_hand_and_what_sits_at_it_are_see_through_so_the_held_block_and_the_ink_show(arm_name):
+    from jointlang_kernel.viewer.scene import path_of
+
+    scene, commands = _scene(arm_name)
+    n = scene.arm.n
+    at_hand = [path_of(f"frame{n}", "hand"), path_of(f"frame{n-1}", f"joint{n}")]
+    if not scene.arm.joints[-1].revolute:
+        at_hand.append(path_of(f"frame{n}", f"ram{n}"))
+    for path in at_hand:
+        material = commands[path].lower()["object"]["materials"][0]
+        assert material["transparent"] and material["opacity"] < 0.5, path
+    # the links away from the hand stay solid
+    first = commands[path_of("frame1", "link1", "a")].lower()["object"]["materials"][0]
+    assert first.get("opacity", 1.0) == 1.0
+
+
+def _camera(commands):
+    target = commands["/Cameras/default"].matrix[:3, 3]
+    x, y_up, minus_y = commands["/Cameras/default/rotated/<object>"].value
+    return target, np.array([x, -minus_y, y_up])
+
+
+def test_the_pen_arm_camera_looks_at_the_sheet_and_the_sheet_fills_the_view():
+    scene, commands = _scene("pen_arm")
+    target, eye = _camera(commands)
+    np.testing.assert_allclose(target / scene.scale, [0.0, 35.0, -10.0], atol=1e-9)   # the sheet's centre
+    half = np.hypot(60, 30) / 2 * scene.scale
+    seen = np.degrees(np.arctan(half / np.linalg.norm(eye)))
+    assert 30.0 < seen < 37.5          # inside meshcat's 75 degree view, and most of it
+
+
+def test_the_scara_camera_frames_its_reach_not_the_whole_table():
+    scene, commands = _scene("scara")
+    target, eye = _camera(commands)
+    np.testing.assert_allclose(target / scene.scale, [0.0, 0.0, 387 / 2], atol=1e-6)
+    half = np.linalg.norm([1200, 1200, 387]) / 2 * scene.scale
+    assert 30.0 < np.degrees(np.arctan(half / np.linalg.norm(eye))) < 37.5
