@@ -70,7 +70,11 @@
       label();
     });
     scrub.addEventListener("input", () => {
+      // a jump while playing plays on from there; the clock follows the animation, not the old play
+      const playing = animator.playing;
+      following = false;
       seek(Number(scrub.value));
+      if (playing) resume();
       show(Number(scrub.value));
       label();
     });

@@ -315,7 +315,7 @@ class StoredView:
 
 def panel_caption(panel) -> str:
     arm = panel.robot.arm
-    return f"3D view of the arm '{arm.name}' ({arm.n} joints); run the cell to bring back the live view"
+    return f"3D view of the arm '{arm.name}' ({arm.n} joints)"
 
 
 def publish_view_panel(box) -> None:
