@@ -36,6 +36,10 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--trace", metavar="OUT.png", help="write the hand trace of the run to this PNG")
     check = sub.add_parser("check", help="compile a program without running it")
     check.add_argument("program", metavar="PROGRAM.jc")
+    site = sub.add_parser("site", help="write the lecture pages and slides of notebooks, with an index, "
+                                       "into a folder that works offline")
+    site.add_argument("notebooks", nargs="+", metavar="NOTEBOOK|FOLDER")
+    site.add_argument("--out", required=True, metavar="FOLDER")
     return p
 
 
@@ -141,9 +145,23 @@ def _read(parser: argparse.ArgumentParser, name: str) -> str:
         parser.exit(2, f"jointlang: error: cannot read {name}: {reason}\n")
 
 
+def _site(args: argparse.Namespace) -> int:
+    from jointlang_kernel.viewer.site import build_site
+
+    try:
+        index = build_site(args.notebooks, args.out)
+    except JointLangError as err:
+        print(f"jointlang: {err.render()}", file=sys.stderr)
+        return 1
+    print(f"jointlang: wrote {index}", file=sys.stderr)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
+    if args.command == "site":
+        return _site(args)
     source = _read(parser, args.program)
     try:
         if args.command == "check":

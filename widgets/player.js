@@ -62,7 +62,10 @@
     play.addEventListener("click", () => {
       if (animator.playing) {
         following = false;
-        seek(Math.min(duration, animator.time || 0));
+        const t = Math.min(duration, animator.time || 0);
+        seek(t);
+        scrub.value = String(t);
+        show(t);
       } else {
         seek(Number(scrub.value) >= duration - 1e-9 ? 0 : Number(scrub.value));
         resume();

@@ -14,7 +14,6 @@ object paths), so exporting the same run twice writes the same bytes.
 from __future__ import annotations
 
 import base64
-import html
 import json
 from pathlib import Path
 
@@ -24,6 +23,7 @@ from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_qua
 
 from ..errors import JointLangError
 from ..resources import widgets_dir
+from .markup import text
 from .scene import ArmScene, SceneOptions, WorkspaceScene, frame_path, path_of, thing_transform
 from .trace import TraceLayer, dot_mask
 from .widget import bundle_licenses, meshcat_bundle
@@ -216,7 +216,8 @@ PLAYER_CSS = """
 
 
 def _json_for_script(data) -> str:
-    return json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    """JSON that no text inside it can end or turn the ``<script>`` holding it: every ``<`` escaped."""
+    return json.dumps(data, separators=(",", ":")).replace("<", "\\u003c")
 
 
 def replay_payload(arm, recording, *, axes: bool = False, workspace=None) -> dict:
@@ -239,7 +240,7 @@ def player_markup(data: dict, caption: str) -> str:
         "<button class='jointlang-play' type='button'>Play</button>"
         "<input class='jointlang-scrub' type='range' min='0' max='0' step='0.01' value='0' aria-label='time'>"
         "<span class='jointlang-time'>t = 0.00 s</span>"
-        f"<span class='jointlang-caption'>{html.escape(caption)}</span>"
+        f"<span class='jointlang-caption'>{text(caption)}</span>"
         "</div>"
         "<div class='jointlang-replay-box'><div class='jointlang-replay-pane'></div></div>"
         f"<script type='application/json' class='jointlang-replay-data'>{_json_for_script(data)}</script>"
@@ -276,7 +277,7 @@ def page(arm, recording, *, axes: bool = False, workspace=None) -> str:
 <head>
 <meta charset="utf-8">
 <meta name="generator" content="JointLang">
-<title>{html.escape(title)}</title>
+<title>{text(title)}</title>
 <style>
   html, body {{ margin: 0; height: 100%; background: #10142a; }}
   .jointlang-replay {{ height: 100%; margin: 0; border-radius: 0; }}

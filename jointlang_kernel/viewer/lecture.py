@@ -137,6 +137,13 @@ def _with_scripts(body: str, scripts: str) -> str:
     return body[:at] + scripts + body[at:]
 
 
+def _named_in_full(resources) -> None:
+    """``--output demo.html`` names the whole file: no second extension (nbconvert strips only
+    the last one, so ``.replay.html`` would be added to it)."""
+    if str(resources.get("unique_key", "")).lower().endswith((".html", ".htm")):
+        resources["output_extension"] = ""
+
+
 class ReplayHTMLExporter(HTMLExporter):
     """One self-contained HTML page of a notebook whose views replay their recorded runs."""
 
@@ -161,6 +168,7 @@ class ReplayHTMLExporter(HTMLExporter):
     def from_notebook_node(self, nb, resources=None, **kw):
         nb = lecture_notebook(nb)
         body, resources = super().from_notebook_node(nb, resources=resources, **kw)
+        _named_in_full(resources)
         return _with_scripts(body, _page_scripts(nb)), resources
 
 
@@ -193,4 +201,5 @@ class ReplaySlidesExporter(SlidesExporter):
     def from_notebook_node(self, nb, resources=None, **kw):
         nb = lecture_notebook(nb, slides=True)
         body, resources = super().from_notebook_node(nb, resources=resources, **kw)
+        _named_in_full(resources)
         return _with_scripts(body, _page_scripts(nb)), resources

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import copy
 import json
 import re
 from types import SimpleNamespace
@@ -281,16 +282,147 @@ def test_lecture_page_embeds_the_bundle_once_and_a_player_per_view(stored_notebo
     assert not re.search(r"<script[^>]+src=", text)
 
 
-def test_lecture_exporter_is_registered_under_its_nbconvert_name():
+@pytest.mark.parametrize("name, exporter", [("jointlang_html", "ReplayHTMLExporter"),
+                                            ("jointlang_slides", "ReplaySlidesExporter")])
+def test_lecture_exporters_are_registered_under_their_nbconvert_names(name, exporter):
     import tomllib
     from pathlib import Path
 
-    from jointlang_kernel.viewer.lecture import ReplayHTMLExporter
+    from jointlang_kernel.viewer import lecture
 
     project = tomllib.loads((Path(__file__).resolve().parents[2] / "pyproject.toml").read_text())
-    target = project["project"]["entry-points"]["nbconvert.exporters"]["jointlang_html"]
-    module, name = target.split(":")
-    assert (module, name) == (ReplayHTMLExporter.__module__, ReplayHTMLExporter.__name__)
+    target = project["project"]["entry-points"]["nbconvert.exporters"][name]
+    module, cls = target.split(":")
+    assert (module, cls) == (lecture.__name__, exporter) and hasattr(lecture, cls)
+
+
+def _fetches(text: str) -> list[str]:
+    """Every src/href/@import/url() of the page that names a place on the network."""
+    return re.findall(r"""(?:\bsrc|\bhref)\s*=\s*["']?(?:https?:)?//[^"' >]+|@import\s+url\([^)]*\)|"""
+                      r"""url\(\s*["']?(?:https?:)?//[^)]*\)""", text)
+
+
+def test_lecture_page_is_named_beside_the_plain_page_not_over_it(stored_notebook, tmp_path):
+    import shutil
+    import subprocess
+    import sys
+
+    from jointlang_kernel.viewer.lecture import ReplayHTMLExporter
+
+    path, _ = stored_notebook
+    notebook = tmp_path / "03_simple_trajectory.ipynb"
+    shutil.copy(path, notebook)
+    exporter = f"{ReplayHTMLExporter.__module__}.{ReplayHTMLExporter.__name__}"
+    for to in (exporter, "html"):
+        subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", to, notebook.name],
+                       cwd=tmp_path, check=True, capture_output=True)
+    replay = (tmp_path / "03_simple_trajectory.replay.html").read_text(encoding="utf-8")
+    plain = (tmp_path / "03_simple_trajectory.html").read_text(encoding="utf-8")
+    assert "jointlang-replay-data" in replay and "jointlang-replay-data" not in plain
+
+
+MATH_CELL = r"The cubic $\Theta(t) = c_0 + c_1 t + c_2 t^2 + c_3 t^3$ solves $$A c = b.$$"
+
+
+def _with_math(nb):
+    import nbformat
+
+    nb = copy.deepcopy(nb)
+    nb.cells.insert(0, nbformat.v4.new_markdown_cell(MATH_CELL))
+    return nb
+
+
+def test_lecture_page_typesets_math_with_katex_inlined_once_and_drops_the_live_panel_line(stored_notebook):
+    from jointlang_kernel.viewer.lecture import ReplayHTMLExporter, math_scripts
+
+    _, nb = stored_notebook
+    body, _ = ReplayHTMLExporter().from_notebook_node(_with_math(nb))
+    assert body.count(math_scripts()) == 1 and body.count('class="katex-license"') == 1
+    assert "renderMathInElement" in body and "data:font/woff2;base64," in body
+    assert "run the cell" not in body and "3D view of the arm" not in body   # the live panel's output is left out
+    assert len(re.findall(r"<div class=.jointlang-replay.>", body)) == 2
+    assert _fetches(body) == [] and "sourceMappingURL" not in body
+    plain, _ = ReplayHTMLExporter().from_notebook_node(nb)
+    assert "renderMathInElement" not in plain   # no math, no KaTeX
+
+
+def test_slides_inline_reveal_and_replay_every_view_with_a_slide_per_heading(stored_notebook):
+    import nbformat
+
+    from jointlang_kernel.viewer.lecture import ReplaySlidesExporter, math_scripts, reveal_resources
+
+    _, nb = stored_notebook
+    nb = _with_math(nb)
+    nb.cells.insert(2, nbformat.v4.new_markdown_cell("## The second run"))
+    body, _ = ReplaySlidesExporter().from_notebook_node(nb)
+    assert ReplaySlidesExporter().file_extension == ".slides.html"
+    assert body.count(reveal_resources()["reveal_js"][-3000:]) == 1 and "Reveal.initialize" in body
+    assert body.count(math_scripts()) == 1
+    assert len(re.findall(r"<div class=.jointlang-replay.>", body)) == 2
+    assert body.count("<section") == 2 * 2   # two slides (the first cell, the heading), each one subslide
+    assert _fetches(body) == [] and "require.min.js" not in body and "unpkg.com" not in body and "MathJax" not in body
+
+
+def _site_notebooks(stored_notebook, folder):
+    import shutil
+
+    import nbformat
+
+    path, nb = stored_notebook
+    folder.mkdir()
+    shutil.copy(path, folder / "03_runs.ipynb")
+    intro = nbformat.v4.new_notebook()
+    intro.cells = [nbformat.v4.new_markdown_cell("# 1. <b>Joints</b> & frames\n\n" + MATH_CELL)]
+    nbformat.write(intro, folder / "01_intro.ipynb")
+    return folder
+
+
+def test_the_course_site_indexes_every_notebook_page_and_its_slides(stored_notebook, tmp_path):
+    import html.parser
+    import subprocess
+    import sys
+
+    folder = _site_notebooks(stored_notebook, tmp_path / "course")
+    out = tmp_path / "site"
+    done = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "site", str(folder), "--out", str(out)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    index = (out / "index.html").read_text(encoding="utf-8")
+
+    class Links(html.parser.HTMLParser):
+        links: list[tuple[str, str]] = []
+        href = None
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "a":
+                self.href = dict(attrs)["href"]
+
+        def handle_data(self, data):
+            if self.href:
+                self.links.append((self.href, data))
+                self.href = None
+
+    parser = Links()
+    parser.feed(index)
+    assert parser.links == [("01_intro.replay.html", "1. <b>Joints</b> & frames"), ("01_intro.slides.html", "slides"),
+                            ("03_runs.replay.html", "03_runs"), ("03_runs.slides.html", "slides")]
+    for href, _ in parser.links:
+        page = (out / href).read_text(encoding="utf-8")
+        assert _fetches(page) == []
+    assert "<b>Joints" not in index and "&lt;b&gt;Joints&lt;/b&gt; &amp; frames" in index
+    assert len(re.findall(r"<div class=.jointlang-replay.>", (out / "03_runs.replay.html").read_text(encoding="utf-8"))) == 2
+
+
+def test_a_site_of_something_that_is_no_notebook_is_a_clear_error(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "notes.txt").write_text("not a notebook")
+    done = subprocess.run([sys.executable, "-m", "jointlang_kernel.cli", "site", str(tmp_path / "notes.txt"),
+                           "--out", str(tmp_path / "site")], capture_output=True, text=True)
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert "notes.txt' is neither a notebook (.ipynb) nor a folder of notebooks" in done.stderr
+    assert not (tmp_path / "site").exists()
 
 
 # -- the table: objects, obstacles, the camera and the held object's motion ------------------------
