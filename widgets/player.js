@@ -47,6 +47,7 @@
         action.paused = true;
       }
       animator.seek(t);
+      animator.display_progress(t); // meshcat's seek leaves the animator's clock where it was
     };
     const resume = () => {
       for (const action of animator.actions) action.paused = false;
