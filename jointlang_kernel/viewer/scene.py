@@ -204,8 +204,11 @@ class ArmScene:
         """Every command that builds the scene in a fresh viewer (before any pose)."""
         arm, w = self.arm, self.thickness
         out: list = [Delete(ROOT)]
-        out.append(PackedTransform(ROOT, np.diag([self.scale] * 3 + [1.0])))
-        out += self._camera()
+        camera, centre = self._camera()
+        root = np.diag([self.scale] * 3 + [1.0])
+        root[:3, 3] = -centre  # meshcat's orbit controls look at the world's origin: the work area's centre
+        out.append(PackedTransform(ROOT, root))
+        out += camera
         home_frames = arm.frames(arm.home())
         out.append(PackedTransform(frame_path(0), home_frames[0]))
         # the pedestal under the base frame
@@ -226,30 +229,33 @@ class ArmScene:
             out += self._paper(arm.paper)
         return out
 
-    def _camera(self) -> list:
-        """Look at the work area -- the sheet of a pen arm, else the arm's reach -- from the front,
-        above and a little to the side, near enough that it fills the view."""
+    def _camera(self) -> tuple[list, np.ndarray]:
+        """(the camera's commands, the work area's centre in scaled units): look at the work area --
+        the sheet of a pen arm, else the arm's reach -- from the front, above and a little to the
+        side, near enough that it fills the view."""
+        eye = np.array([0.25, -0.9, 1.0])
         if self.arm.paper is not None:
+            # the sheet and the base: looked at steeply, so the arm above the sheet hides little of it
             paper = self.arm.paper
             w, h = paper.extent
             o, u, v = (np.asarray(x, dtype=float) for x in (paper.origin, paper.u, paper.v))
-            work = np.array([o, o + w * u, o + w * u + h * v, o + h * v])
+            work = np.array([o, o + w * u, o + w * u + h * v, o + h * v, np.zeros(3)])
+            eye = np.array([0.2, -0.55, 1.0])
         else:
             radius, low, high = arm_reach(self.arm)
             work = np.array([[-radius, -radius, low], [radius, radius, high]])
         work = work * self.scale
-        target = (work.min(axis=0) + work.max(axis=0)) / 2
+        centre = (work.min(axis=0) + work.max(axis=0)) / 2
         half = max(0.5 * float(np.linalg.norm(np.ptp(work, axis=0))), 0.05)
         # meshcat's camera sits under /Cameras/default/rotated, a frame turned so that
         # its y axis is the world's z: world (x, y, z) is rotated (x, z, -y).
-        eye = np.array([0.25, -0.9, 1.0])
         eye *= 1.05 * half / np.tan(np.radians(CAMERA_FOV / 2)) / np.linalg.norm(eye)
         return [
-            PackedTransform("/Cameras/default", translation(target)),
+            PackedTransform("/Cameras/default", np.eye(4)),
             SetProperty("/Cameras/default/rotated/<object>", "position", [float(eye[0]), float(eye[2]), float(-eye[1])]),
             SetProperty("/Axes", "visible", False),
-            PackedTransform("/Grid", translation([0, 0, self._floor()])),
-        ]
+            PackedTransform("/Grid", translation([0, 0, self._floor() - centre[2]])),
+        ], centre
 
     def _floor(self) -> float:
         lowest = -0.12 * self.size - 1.3 * self.thickness

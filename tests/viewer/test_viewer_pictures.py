@@ -189,23 +189,30 @@ def test_the_hand_and_what_sits_at_it_are_see_through_so_the_held_block_and_the_
 
 
 def _camera(commands):
-    target = commands["/Cameras/default"].matrix[:3, 3]
+    """(the arm point meshcat's orbit controls look at -- the world's origin -- in arm units, the eye
+    relative to it in world units)."""
+    from jointlang_kernel.viewer.scene import ROOT
+
+    root = commands[ROOT].matrix
+    looked_at = np.linalg.solve(root, [0.0, 0.0, 0.0, 1.0])[:3]
+    assert np.allclose(commands["/Cameras/default"].matrix, np.eye(4))
     x, y_up, minus_y = commands["/Cameras/default/rotated/<object>"].value
-    return target, np.array([x, -minus_y, y_up])
+    return looked_at, np.array([x, -minus_y, y_up])
 
 
 def test_the_pen_arm_camera_looks_at_the_sheet_and_the_sheet_fills_the_view():
     scene, commands = _scene("pen_arm")
     target, eye = _camera(commands)
-    np.testing.assert_allclose(target / scene.scale, [0.0, 35.0, -10.0], atol=1e-9)   # the sheet's centre
-    half = np.hypot(60, 30) / 2 * scene.scale
+    np.testing.assert_allclose(target, [0.0, 25.0, -5.0], atol=1e-9)   # the sheet (y 20..50, z -10) and the base
+    half = np.linalg.norm([60, 50, 10]) / 2 * scene.scale
     seen = np.degrees(np.arctan(half / np.linalg.norm(eye)))
     assert 30.0 < seen < 37.5          # inside meshcat's 75 degree view, and most of it
+    assert eye[2] / np.linalg.norm(eye) > np.sin(np.radians(55))   # looked at steeply: the arm hides little
 
 
 def test_the_scara_camera_frames_its_reach_not_the_whole_table():
     scene, commands = _scene("scara")
     target, eye = _camera(commands)
-    np.testing.assert_allclose(target / scene.scale, [0.0, 0.0, 387 / 2], atol=1e-6)
+    np.testing.assert_allclose(target, [0.0, 0.0, 387 / 2], atol=1e-6)
     half = np.linalg.norm([1200, 1200, 387]) / 2 * scene.scale
     assert 30.0 < np.degrees(np.arctan(half / np.linalg.norm(eye))) < 37.5
