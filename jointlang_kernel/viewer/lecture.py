@@ -76,9 +76,9 @@ def math_scripts() -> str:
 def reveal_resources() -> dict:
     """reveal.js, its style and the white theme (its web-font import dropped: system fonts), inlined."""
     theme = re.sub(r"@import url\([^)]*\);", "", _asset("reveal/theme/white.css"))
-    licence = _asset("reveal/LICENSE")
+    licence = _asset("reveal/LICENSE").replace("*/", "* /")
     return {
-        "reveal_js": f"/*! reveal.js -- {licence.splitlines()[0]} (MIT) */\n" + _script_text(_asset("reveal/reveal.js")),
+        "reveal_js": f"/*! reveal.js\n{licence}\n*/\n" + _script_text(_asset("reveal/reveal.js")),
         "reveal_css": _asset("reveal/reveal.css"),
         "theme_css": theme,
     }

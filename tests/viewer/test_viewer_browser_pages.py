@@ -8,8 +8,6 @@ test_viewer_export.py."""
 
 from __future__ import annotations
 
-import shutil
-
 import nbformat
 import numpy as np
 import pytest
@@ -29,7 +27,8 @@ MATH = r"The cubic $\Theta(t) = c_0 + c_1 t + c_2 t^2 + c_3 t^3$ is fixed by $$A
 
 def _evil_arm(tmp_path) -> str:
     text = (REPO / "arms" / "two_link_planar.toml").read_text(encoding="utf-8")
-    text = text.replace('name = "two_link_planar"', f'name = "{EVIL}"', 1).replace('name = "shoulder"', f'name = "{EVIL}"', 1)
+    text = text.replace('name = "two_link_planar"', f'name = "{EVIL}"', 1)
+    text = text.replace('name = "shoulder"', f'name = "{EVIL}"', 1)
     path = tmp_path / "evil.toml"
     path.write_text(text, encoding="utf-8")
     return str(path)
@@ -143,7 +142,8 @@ def test_play_then_a_click_mid_bar_puts_the_arm_and_the_clock_at_the_same_time(o
     clicked = float(tab.eval_on_selector(".jointlang-scrub", "s => s.value"))
     assert 0.35 * duration < clicked < 0.65 * duration
     # it plays on from the click: the clock passes the clicked time, far from the run's end
-    tab.wait_for_function(f"parseFloat(document.querySelector('.jointlang-time').textContent.slice(4)) > {clicked + 0.3}")
+    tab.wait_for_function("parseFloat(document.querySelector('.jointlang-time').textContent.slice(4))"
+                          f" > {clicked + 0.3}")
     assert tab.inner_text(".jointlang-play") == "Pause"
     tab.click(".jointlang-play")
     t = _clock(tab)
