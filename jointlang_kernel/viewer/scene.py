@@ -41,7 +41,7 @@ SLEEVE_COLOR = 0x7A8290
 BASE_COLOR = 0x5C6370
 HAND_COLOR = 0xD7263D
 PAPER_COLOR = 0xFAFAF5
-HAND_OPACITY = 0.4  # the hand and the joint at it are see-through: what they hold or draw stays in sight
+HAND_OPACITY = 0.3  # the hand and the joint at it are see-through: what they hold or draw stays in sight
 CAMERA_FOV = 75.0   # degrees: meshcat's default camera
 REACH_SAMPLES = 4096
 

@@ -222,3 +222,49 @@ def test_the_course_site_works_from_file_with_the_network_cut(offline, tmp_path)
     assert tab.locator(".jointlang-replay").get_attribute("data-jointlang-ready") == "1"
     assert tab.url.endswith("/site/02_run.slides.html")
     assert asked == [] and tab.jointlang_errors == []
+
+
+PICK = ('int box = PlaceBox(45, 0, 4, 4, 4, 0, "yellow"); SetJointAngle(3, 21); Grip(1);'
+        "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
+
+
+def _end_shot(tab, page, hidden=()) -> np.ndarray:
+    """The replay's pane at the run's end, the scene nodes ``hidden`` (paths under the arm's root) not drawn."""
+    from lab_harness import png_pixels
+
+    _open(tab, page)
+    tab.evaluate("""(hidden) => { const s = document.querySelector('.jointlang-scrub'); s.value = s.max;
+        s.dispatchEvent(new Event('input'));
+        const viewer = document.querySelector('.jointlang-replay').jointlangViewer;
+        for (const path of hidden)
+          viewer.scene_tree.find(['meshcat', 'jointlang', ...path.split('/')]).set_property('visible', false);
+        viewer.set_dirty(); }""", list(hidden))
+    tab.wait_for_function("document.querySelector('.jointlang-time').textContent !== 't = 0.00 s'")
+    tab.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    return np.asarray(png_pixels(tab.locator(".jointlang-replay-box").screenshot()), dtype=int)[..., :3]
+
+
+def _seen(tab, page, thing: str, hidden=()) -> int:
+    """How many pixels of the pane ``thing`` (a scene path) takes up at the run's end: those that
+    change when it is not drawn, with the nodes ``hidden`` not drawn either way."""
+    shown = _end_shot(tab, page, hidden)
+    gone = _end_shot(tab, page, [*hidden, thing])
+    return int((np.abs(shown - gone).max(axis=-1) > 12).sum())
+
+
+def test_the_held_block_shows_through_the_hand_in_3d(offline, tmp_path):
+    """At the run's end most of the block in the gripper is seen with the hand drawn as without it
+    (with the hand opaque, 12 of its 123 pixels were)."""
+    from jointlang_kernel.session import Session
+
+    tab, asked = offline
+    session = Session("scara_gripper", workdir=tmp_path, warn=lambda text: None)
+    session.execute(PICK)
+    assert session.robot.workspace.held == 1
+    n = session.robot.arm.n
+    page = export_html(session, "end.html")
+    at_hand = [f"frame{n}/hand", f"frame{n-1}/joint{n}"]
+    with_hand, without = _seen(tab, page, "workspace/thing1"), _seen(tab, page, "workspace/thing1", at_hand)
+    assert without > 30, without
+    assert with_hand > 0.6 * without, (with_hand, without)
+    assert asked == [] and tab.jointlang_errors == []
