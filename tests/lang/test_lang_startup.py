@@ -46,7 +46,7 @@ def test_a_robot_run_without_plots_stays_lean(tmp_path):
 def test_asking_for_a_plot_does_import_matplotlib(tmp_path):
     """The probe itself can see matplotlib arrive, so the lean runs above are not a blind spot."""
     source = "PushJointPoly(1, [0.5], 1.0);\nStartTimer();\nWait(1.5);\n"
-    result = _run(tmp_path, source, "--plot", str(tmp_path / "joints.png"))
+    result = _run(tmp_path, source, "--plot", "joints.png")   # inside the working folder, by the write rule
     assert result["status"] == 0, result
     assert "matplotlib" in result["heavy"]
     assert (tmp_path / "joints.png").stat().st_size > 0
