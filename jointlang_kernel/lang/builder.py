@@ -235,6 +235,8 @@ class Builder(Transformer):
         if tok[:2] in ("0x", "0X"):          # C's hexadecimal int, 0x1F is 31
             return N.Num(self._tok(tok), int(tok, 16)), tok.start_pos, tok.end_pos
         value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
+        if type(value) is int and self._positions.source[tok.end_pos:tok.end_pos + 1] == ".":
+            value = float(value)     # '5.*c', '9/5./2': C reads the number 5., MATLAB 5 .* c; both a double
         if type(value) is int and tok[0] == "0" and len(tok) > 1:
             self._leading_zero(tok, value)
         return N.Num(self._tok(tok), value), tok.start_pos, tok.end_pos
