@@ -390,6 +390,15 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         walrus = _at(ast.NamedExpr(_name(t.py, t.span, True), new), e.span)
         if e.prefix:
             return walrus
+        if e.ty is not I:
+            # a double's old value is kept, not rebuilt as (x + 1) - 1, which rounds: (old, x := old + 1)[0]
+            self.tmp += 1
+            old = f"_rt_t{self.tmp}"
+            keep = _at(ast.NamedExpr(_name(old, t.span, True), _name(t.py, t.span)), e.span)
+            new = _at(ast.BinOp(_name(old, t.span), ast.Add() if e.op == "++" else ast.Sub(), one), e.span)
+            walrus = _at(ast.NamedExpr(_name(t.py, t.span, True), new), e.span)
+            pair = _at(ast.Tuple([keep, walrus], ast.Load()), e.span)
+            return _at(ast.Subscript(pair, _const(0, e.span), ast.Load()), e.span)
         back = ast.Sub() if e.op == "++" else ast.Add()
         return _at(ast.BinOp(walrus, back, _const(1, e.span)), e.span)
 
