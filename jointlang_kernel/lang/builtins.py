@@ -131,15 +131,21 @@ def _fmod(x: float, y: float) -> float:
 
 
 def _round(x: float) -> float:
-    """C's round: halves away from zero (Python's round() rounds halves to even)."""
+    """C's round: halves away from zero (Python's round() rounds halves to even), exactly: x - floor(x)
+    is exact, where floor(x + 0.5) rounds 0.49999999999999994 up; a zero keeps x's sign (-0.4 gives -0)."""
     if not math.isfinite(x):
         return x  # as in C: NaN and the infinities round to themselves
-    return float(math.floor(x + 0.5)) if x >= 0 else -float(math.floor(-x + 0.5))
+    a = abs(x)
+    r = math.floor(a)
+    if a - r >= 0.5:
+        r += 1
+    return math.copysign(r, x)
 
 
 def _whole(f):
-    """floor/ceil as C has them: a double, and NaN or an infinity stays what it is."""
-    return lambda x: float(f(x)) if math.isfinite(x) else x
+    """floor/ceil (and trunc) as C has them: a double with x's sign (ceil(-0.5) is -0), and NaN or an
+    infinity stays what it is."""
+    return lambda x: math.copysign(f(x), x) if math.isfinite(x) else x
 
 
 def _angle(name: str, f):
