@@ -19,7 +19,7 @@ from lark import Token, Transformer
 from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.keywords import KEYWORDS
-from jointlang_kernel.lang.source import Positions, unescape
+from jointlang_kernel.lang.source import EscapeError, Positions, unescape
 from jointlang_kernel.lang.types import TYPE_NAMES
 
 
@@ -258,7 +258,14 @@ class Builder(Transformer):
 
     def string(self, children):
         tok = children[0]
-        return N.Str(self._tok(tok), unescape(tok[1:-1])), tok.start_pos, tok.end_pos
+        try:
+            value = unescape(tok[1:-1])
+        except EscapeError as err:
+            if self.first_problem is None:
+                start = tok.start_pos + 1 + err.offset
+                self.first_problem = JointLangSyntaxError(str(err), self._range(start, start + 2), hint=err.hint)
+            value = ""
+        return N.Str(self._tok(tok), value), tok.start_pos, tok.end_pos
 
     def name(self, children):
         tok = children[0]

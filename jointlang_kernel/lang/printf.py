@@ -153,8 +153,7 @@ def format_one(conv: Conversion, v) -> str:
     if c in "fFeEgG":
         return _floating(conv, float(v))
     if c == "s":
-        text = v if conv.precision is None else v[:conv.precision]
-        return _pad(conv, "", text, zeros=False)
+        return _string(conv, v)
     v = int(v)
     if c == "c":
         if not 0 <= v <= 127:   # above ASCII C prints one byte of a multi-byte character: no text
@@ -162,6 +161,27 @@ def format_one(conv: Conversion, v) -> str:
                                         hint='print other characters inside a string with %s, e.g. printf("%s", "é")')
         return _pad(conv, "", chr(v), zeros=False)
     return _integer(conv, v)
+
+
+def _string(conv: Conversion, v: str) -> str:
+    """%s as C prints a char array: width and precision count bytes of the UTF-8 text ("°C" is 3)."""
+    if v.isascii():
+        text = v if conv.precision is None else v[:conv.precision]
+        return _pad(conv, "", text, zeros=False)
+    data = v.encode("utf-8")
+    if conv.precision is not None and conv.precision < len(data):
+        data = data[:conv.precision]
+        try:
+            data.decode("utf-8")
+        except UnicodeDecodeError:
+            raise JointLangRuntimeError(
+                f"'{conv.text}' would cut the string {v!r} inside a character (C counts bytes, and "
+                "a character outside ASCII takes 2 to 4)", hint="choose a precision that ends on a whole character") from None
+    room = conv.width - len(data)
+    text = data.decode("utf-8")
+    if room <= 0:
+        return text
+    return text + " " * room if "-" in conv.flags else " " * room + text
 
 
 def _integer(conv: Conversion, v: int) -> str:

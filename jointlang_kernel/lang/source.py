@@ -171,20 +171,58 @@ def _starts_element(source: str, i: int) -> bool:
     return False
 
 
-_ESCAPES = re.compile(r'\\(x[0-9A-Fa-f]{1,2}|[0-7]{1,3}|.)', re.S)
+_ESCAPES = re.compile(r'\\(x[0-9A-Fa-f]*|u[0-9A-Fa-f]{4}|U[0-9A-Fa-f]{8}|[0-7]{1,3}|.)', re.S)
 _SIMPLE_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", '"': '"', "'": "'", "a": "\a",
-                   "b": "\b", "f": "\f", "v": "\v", "0": "\0", "?": "?"}
+                   "b": "\b", "f": "\f", "v": "\v", "?": "?", "e": "\x1b", "E": "\x1b"}
+
+
+class EscapeError(ValueError):
+    """A string literal C refuses (or whose bytes are not text): the message, the offset in the body."""
+
+    def __init__(self, message: str, offset: int, hint: str) -> None:
+        super().__init__(message)
+        self.offset, self.hint = offset, hint
 
 
 def unescape(body: str) -> str:
-    """The value of a string literal's body: C's escapes (\\n, \\x41, \\101 ...) resolved."""
-    def repl(m: re.Match) -> str:
+    """The value of a string literal's body, as C's char array holds it: the escapes (\\n, \\x41,
+    \\101, \\u00b0, GNU's \\e) resolved to bytes, the text UTF-8, cut at the first NUL (C's strings end
+    there).  Escaped bytes that are not UTF-8 text (\\xff alone) are an EscapeError."""
+    if "\\" not in body:
+        return body
+    out = bytearray()
+    pos = 0
+    for m in _ESCAPES.finditer(body):
+        out += body[pos:m.start()].encode("utf-8")
+        pos = m.end()
         e = m.group(1)
-        if e in _SIMPLE_ESCAPES:
-            return _SIMPLE_ESCAPES[e]
         if e[0] == "x":
-            return chr(int(e[1:], 16))
-        if e[0] in "01234567":
-            return chr(int(e, 8))
-        return e
-    return _ESCAPES.sub(repl, body)
+            if len(e) == 1:
+                raise EscapeError("\\x used with no following hex digits", m.start(),
+                                  "write the byte's hex digits after \\x, e.g. \\x41 for 'A'")
+            value = int(e[1:], 16)
+            if value > 0xFF:
+                raise EscapeError(f"hex escape sequence '\\{e}' out of range (C reads every hex digit after \\x)",
+                                  m.start(), "a byte is at most \\xff; write the characters after it as escapes too: \\x"
+                                             + e[1:3] + "".join(f"\\x{ord(ch):02x}" for ch in e[3:]))
+            out.append(value)
+        elif e[0] in "uU":
+            out += chr(int(e[1:], 16)).encode("utf-8")
+        elif e[0] in "01234567":
+            value = int(e, 8)
+            if value > 0xFF:
+                raise EscapeError(f"octal escape sequence '\\{e}' out of range", m.start(), "a byte is at most \\377")
+            out.append(value)
+        else:
+            out += _SIMPLE_ESCAPES.get(e, e).encode("utf-8")
+    out += body[pos:].encode("utf-8")
+    nul = out.find(0)
+    if nul >= 0:
+        out = out[:nul]
+    try:
+        return out.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise EscapeError(f"the escaped bytes of this string are not UTF-8 text (byte {err.start + 1} is "
+                          f"0x{out[err.start]:02x})", 0,
+                          "JointLang strings are UTF-8 text: write the character itself, or its "
+                          "UTF-8 bytes in full (\\xc2\\xb0 is °), or \\u00b0") from None

@@ -215,3 +215,23 @@ def test_the_vector_growth_benchmark_agrees_with_its_python_twin():
     with redirect_stdout(buf):
         exec(compile((bench / "vector_growth.py").read_text(), "vector_growth.py", "exec"), {"__name__": "__main__"})
     assert out == buf.getvalue() == "50000.000000\n"
+
+
+# ---- strings: C's char arrays of UTF-8 bytes -------------------------------------------------
+
+@pytest.mark.parametrize("literal, col, words", [
+    (r'"a\x"', 10, ["\\x used with no following hex digits"]),
+    (r'"\x41BC"', 9, ["out of range", "\\x41\\x42\\x43"]),
+    (r'"\400"', 9, ["octal escape", "out of range"]),
+    (r'"\xff"', 9, ["not UTF-8 text", "0xff"]),
+])
+def test_an_escape_c_refuses_or_bytes_that_are_not_text_are_located_errors(literal, col, words):
+    err = error_of(f"printf({literal});")
+    assert err.span.line == 1 and err.span.col == col, err.render()
+    for w in words:
+        assert w in err.render()
+
+
+def test_a_precision_that_cuts_a_character_is_an_error():
+    err = error_of('printf("%.1s", "°C");')
+    assert "inside a character" in err.render()
