@@ -181,7 +181,19 @@ def _eye(n: int) -> np.ndarray:
 def _det(a: np.ndarray) -> float:
     if a.shape[0] != a.shape[1]:
         raise JointLangRuntimeError(f"det needs a square matrix; this one is {size(a)}")
-    return float(np.linalg.det(a)) if a.size else 1.0
+    if not a.size:
+        return 1.0
+    from scipy.linalg import lapack  # imported on first use: scipy.linalg costs a quarter second
+    lu, pivots, _ = lapack.dgetrf(a)
+    # Octave's det: the product of U's diagonal kept as mantissa and exponent (frexp after each
+    # factor), so det([1 2; 3 4]) is -2 and det(2*eye(3)) is 8 exactly, as there
+    c, exponent = 1.0, 0
+    for i in range(a.shape[0]):
+        d = float(lu[i, i])
+        c *= -d if pivots[i] != i else d
+        c, e = math.frexp(c)
+        exponent += e
+    return math.ldexp(c, exponent)
 
 
 def _norm(a: np.ndarray) -> float:
