@@ -288,8 +288,10 @@ _TABLE = [
     _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", _whole(math.ceil)),
     _fn("round", "double x", D, "x rounded to the nearest whole number, halves away from zero (a double).", _round),
     _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod),
-    _fn("min", "double a, double b", D, "The smaller of a and b.", lambda a, b: a if a <= b else b),
-    _fn("max", "double a, double b", D, "The larger of a and b.", lambda a, b: a if a >= b else b),
+    _fn("min", "double a, double b", D, "The smaller of a and b; a NaN is passed over (min(2, NaN) is 2), as in "
+        "MATLAB and C's fmin.", lambda a, b: b if a != a or b < a else a),
+    _fn("max", "double a, double b", D, "The larger of a and b; a NaN is passed over (max(1, NaN) is 1), as in "
+        "MATLAB and C's fmax.", lambda a, b: b if a != a or b > a else a),
     _fn("deg2rad", "double degrees", D, "Converts an angle from degrees to radians.", lambda x: x * _RAD),
     _fn("rad2deg", "double radians", D, "Converts an angle from radians to degrees.", lambda x: x * _DEG),
     _fn("zeros", "int rows, int cols", M, "A rows-by-cols matrix of zeros.", _zeros),
@@ -332,4 +334,15 @@ SPECIAL_FORMS = frozenset({"printf", "disp", "assert"})
 
 CONSTANTS: dict[str, Constant] = {c.name: c for c in [
     Constant("pi", D, math.pi, "The constant pi = 3.14159..., the ratio of a circle's circumference to its diameter."),
+    Constant("M_PI", D, math.pi, "C's name (from math.h) for pi = 3.14159..."),
+    Constant("Inf", D, math.inf, "MATLAB's positive infinity (-Inf the negative one); C's INFINITY."),
+    Constant("INFINITY", D, math.inf, "C's positive infinity (from math.h); MATLAB's Inf."),
+    Constant("NaN", D, math.nan, "MATLAB's not-a-number: every comparison with it is false, isnan(x) finds it; C's NAN."),
+    Constant("NAN", D, math.nan, "C's not-a-number (from math.h); MATLAB's NaN."),
+    Constant("eps", D, float(np.finfo(np.float64).eps), "MATLAB's eps: the distance from 1.0 to the next double, "
+             "2.2204e-16 (C's DBL_EPSILON)."),
+    Constant("true", I, 1, "The int 1, as MATLAB's true and C's stdbool true."),
+    Constant("false", I, 0, "The int 0, as MATLAB's false and C's stdbool false."),
+    Constant("INT_MAX", I, 2**31 - 1, "C's largest int, 2147483647 (from limits.h)."),
+    Constant("INT_MIN", I, -2**31, "C's smallest int, -2147483648 (from limits.h)."),
 ]}
