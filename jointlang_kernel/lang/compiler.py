@@ -360,8 +360,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         left, right = self._value(e.left), self._value(e.right)
         if e.left.ty is M:
             return _call(helper("solve"), [left, right], e.span)
-        inverse = _call(helper("spow"), [left, _const(-1, e.span)], e.span)
-        return self._arith("*", inverse, D, right, e.right.ty, e.span, e.op_span)
+        return _call(helper("ldiv"), [left, right], e.span)    # s \ x is x / s, one rounding
 
     def visit_AsNumber(self, e: N.AsNumber) -> ast.expr:
         args = [self._value(e.operand), _const(e.needed_by, e.span)]

@@ -117,6 +117,15 @@ def spow(a, b) -> float:
         raise JointLangRuntimeError(f"{a}^{b} is too large for a double") from None
 
 
+def ldiv(a, b) -> float:
+    """MATLAB's scalar ``a \\ b``: b / a, one division (5 \\ 3 is 0.6, not 5^-1 * 3)."""
+    if a == 0:
+        raise JointLangRuntimeError("division by zero ('\\' with 0 on the left)")
+    if b.__class__ is np.ndarray:
+        return np.divide(b, a, dtype=np.float64)
+    return b / float(a)
+
+
 # ---- matrix arithmetic -------------------------------------------------------------------
 
 def scalar(a: np.ndarray, needed_by: str, hint: str | None = None) -> float:
