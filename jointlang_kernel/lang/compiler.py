@@ -293,8 +293,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def _value(self, e: N.Expr, *, copy: bool = False) -> ast.expr:
         """e as a Python value; copy=True copies a matrix variable (values are never shared)."""
-        if copy and type(e) is N.Name and e.ty is M:
-            node = _name(e.py, e.span)
+        if copy and e.ty is M and _may_alias(e):
+            node = _name(e.py, e.span) if type(e) is N.Name else self.visit(e)
             return _at(ast.Call(_at(ast.Attribute(node, "copy", ast.Load()), e.span), [], []), e.span)
         return self.visit(e)
 
@@ -459,6 +459,19 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if b.returns is D:
             return _call(helper("float"), [call], e.span)
         return call
+
+
+def _may_alias(e: N.Expr) -> bool:
+    """Can e's value be a variable's own matrix (A, +A, B = A), which a store must copy?  Every
+    other matrix expression builds a new one."""
+    while True:
+        cls = type(e)
+        if cls is N.Name or cls is N.Assign:
+            return True
+        if cls is N.Unary and e.op == "+":
+            e = e.operand
+            continue
+        return False
 
 
 def _is_minus_one(e: N.Expr) -> bool:
