@@ -102,6 +102,9 @@ _MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false; compare elements, e.g.
                      "and cols(A), or two matrices with norm(A - B) < 1e-9")
 
 
+_INT_MAX = 2**31 - 1
+
+
 def _numeric(t: Type) -> bool:
     return t in (I, D)
 
@@ -509,7 +512,12 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return t
 
     def visit_Num(self, e: N.Num) -> Type:
-        return I if isinstance(e.value, int) else D
+        if isinstance(e.value, int):
+            if e.value > _INT_MAX:
+                raise self.error(f"{e.value} does not fit in an int: C's int holds -2147483648 to 2147483647",
+                                 e.span, hint=f"write {e.value}.0 for a double")
+            return I
+        return D
 
     def visit_Str(self, e: N.Str) -> Type:
         return S
@@ -535,6 +543,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return M
 
     def visit_Unary(self, e: N.Unary) -> Type:
+        if e.op == "-" and type(e.operand) is N.Num and e.operand.value == _INT_MAX + 1:
+            e.operand.ty = I            # -2147483648, C's INT_MIN
+            return I
         t = self._expr(e.operand)
         if e.op == "!":
             e.operand = self._number(e.operand, "'!'")

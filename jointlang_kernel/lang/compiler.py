@@ -68,6 +68,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.builtins = builtins
         self.steps: list[list[ast.stmt] | None] = []    # for-loop steps, for 'continue'
         self.tmp = 0
+        self.bounds: dict[str, tuple[int, int]] = {}     # int variables' known range (Python name -> lo, hi)
+        self._fixed: set[str] = set()                    # the function's int variables it never assigns
 
     # ---- module ----------------------------------------------------------------------------
     def module(self) -> ast.Module:
@@ -101,8 +103,10 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         body: list[ast.stmt] = []
         if f.globals_assigned:
             body.append(_at(ast.Global(sorted(f.globals_assigned)), f.span))
-        for s in f.body.body:
-            body.extend(self.visit(s))
+        assigned = _assigned_names(f.body)
+        self._fixed = {p.py for p in f.params if p.type is I and p.py not in assigned}
+        body.extend(self._statements(f.body.body))
+        self._fixed = set()
         if not body:
             body.append(_at(ast.Pass(), f.body.span))
         self._current_return = V
@@ -133,10 +137,47 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return self._expr_stmt(s.expr)
 
     def visit_Block(self, s: N.Block) -> list[ast.stmt]:
-        out = []
-        for x in s.body:
+        return self._statements(s.body)
+
+    def _statements(self, body: list[N.Node]) -> list[ast.stmt]:
+        """A block's statements; after ``if (n < 2) return ...;`` on a parameter the function never
+        assigns, the rest of the block knows n >= 2 (so fib(n - 1) needs no int range check)."""
+        out: list[ast.stmt] = []
+        saved = dict(self.bounds)
+        for x in body:
             out.extend(self.visit(x))
+            if type(x) is N.If and x.orelse is None and _always_returns(x.then):
+                self._learn_from_guard(x.cond)
+        self.bounds = saved
         return out
+
+    def _learn_from_guard(self, c: N.Expr) -> None:
+        if not (type(c) is N.Binary and c.op in ("<", "<=", ">", ">=") and type(c.left) is N.Name
+                and c.left.py in self._fixed and type(c.right) is N.Num and type(c.right.value) is int):
+            return
+        k = c.right.value
+        lo, hi = self.bounds.get(c.left.py, (_INT_MIN, _INT_MAX))
+        if c.op == "<":
+            lo = max(lo, k)
+        elif c.op == "<=":
+            lo = max(lo, k + 1)
+        elif c.op == ">":
+            hi = min(hi, k)
+        else:
+            hi = min(hi, k - 1)
+        self.bounds[c.left.py] = (lo, hi)
+
+    def _known_in_range(self, e: N.Expr) -> bool:
+        """_in_int_range, or ``n + c`` / ``n - c`` with n's known range keeping it inside C's int."""
+        if _in_int_range(e):
+            return True
+        if not (type(e) is N.Binary and e.op in ("+", "-") and type(e.left) is N.Name and type(e.right) is N.Num):
+            return False
+        known = self.bounds.get(e.left.py)
+        if known is None or type(e.right.value) is not int:
+            return False
+        c = e.right.value if e.op == "+" else -e.right.value
+        return _INT_MIN <= known[0] + c and known[1] + c <= _INT_MAX
 
     def visit_If(self, s: N.If) -> list[ast.stmt]:
         orelse = self._body(s.orelse) if s.orelse is not None else []
@@ -156,7 +197,10 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return [*(step or []), _at(ast.Continue(), s.span)]
 
     def visit_Return(self, s: N.Return) -> list[ast.stmt]:
-        value = self._convert(s.value, self._current_return) if s.value is not None else None
+        value = None
+        if s.value is not None:     # an int result is checked where the caller uses it
+            unchecked = s.value.ty is I and self._current_return is I
+            value = self._value(s.value) if unchecked else self._convert(s.value, self._current_return)
         return [_at(ast.Return(value), s.span)]
 
     def visit_Empty(self, s: N.Empty) -> list[ast.stmt]:
@@ -212,9 +256,23 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         elif c.op == ">=":
             stop = _at(ast.BinOp(stop, ast.Sub(), _const(1, bound.span)), bound.span)
         rng = _call(helper("range"), [self._value(d.init), stop, _const(delta, st.span)], s.span)
+        start = d.init.value if type(d.init) is N.Num else None
+        end = bound.value if type(bound) is N.Num else None
+        if delta > 0:     # i from its start up to the bound (at most INT_MAX - 1 for i < n)
+            lo = start if start is not None else _INT_MIN
+            hi = (end if end is not None else _INT_MAX) - (1 if c.op == "<" else 0)
+        else:
+            hi = start if start is not None else _INT_MAX
+            lo = (end if end is not None else _INT_MIN) + (1 if c.op == ">" else 0)
+        saved = self.bounds.get(d.py)
+        self.bounds[d.py] = (lo, hi)
         self.steps.append(None)
         body = self._body(s.body)
         self.steps.pop()
+        if saved is None:
+            self.bounds.pop(d.py, None)
+        else:
+            self.bounds[d.py] = saved
         return [_at(ast.For(_name(d.py, d.span, True), rng, body, []), s.span)]
 
     def _expr_stmt(self, e: N.Expr) -> list[ast.stmt]:
@@ -239,16 +297,16 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             else:
                 self.tmp += 1
                 tmp = f"_rt_t{self.tmp}"
-                pre.append(_at(ast.Assign([_name(tmp, a.span, True)], self._value(a)), a.span))
+                pre.append(_at(ast.Assign([_name(tmp, a.span, True)], self._int_value(a)), a.span))
                 idx.append(_name(tmp, a.span))
         arr = t.target
         setter = helper("set1") if len(idx) == 1 else helper("set2")
         getter = helper("get1") if len(idx) == 1 else helper("get2")
         if e.op == "=":
-            value = self._value(e.value)
+            value = self._int_value(e.value)
         else:
             current = _call(getter, [self._value(arr), *idx], t.span)
-            value = self._arith(e.op[0], current, D, self._value(e.value), e.value.ty, e.span)
+            value = self._arith(e.op[0], current, D, self._int_value(e.value), e.value.ty, e.span)
         call = _call(setter, [self._value(arr), *idx, value], e.span)
         return pre + [_at(ast.Assign([_name(arr.py, arr.span, True)], call), e.span)]
 
@@ -257,14 +315,24 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         t = e.target
         if e.op == "=":
             return self._convert(e.value, t.ty)
-        value = self._arith(e.op[0], self._value(t), t.ty, self._value(e.value), e.value.ty, e.span)
+        int_ring = t.ty is I and e.value.ty is I and e.op[0] in "+-*"
+        right = self._value(e.value) if int_ring else self._int_value(e.value)
+        value = self._arith(e.op[0], self._value(t), t.ty, right, e.value.ty, e.span)
+        if t.ty is I and e.op_ty is I and e.op[0] in "+-":
+            return self._int_checked(value, e.span)
         return self._convert_py(value, e.op_ty, t.ty, e.span)
 
     # ---- expressions -----------------------------------------------------------------------
-    def _convert(self, e: N.Expr, target: Type) -> ast.expr:
-        """e as a value of type target: int<->double conversions, and matrices copied."""
+    def _convert(self, e: N.Expr, target: Type, at: Span | None = None) -> ast.expr:
+        """e as a value of type target: int<->double conversions, and matrices copied; an int
+        checked to be in C's range (a failed check is shown at ``at``, if given)."""
         if target is D and isinstance(e, N.Num):
             return _const(float(e.value), e.span)
+        if e.ty is I and target is not V:
+            value = self._value(e)
+            if not self._known_in_range(e):
+                value = self._int_checked(value, at or e.span)
+            return self._convert_py(value, I, target, e.span)
         return self._convert_py(self._value(e, copy=True), e.ty, target, e.span)
 
     def _convert_py(self, value: ast.expr, have: Type, want: Type, span: Span) -> ast.expr:
@@ -273,6 +341,20 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if want is D and have is I:
             return _call(helper("float"), [value], span)
         return value
+
+    def _int_value(self, e: N.Expr) -> ast.expr:
+        """e's value, checked to be inside C's int where the compiler cannot prove it is."""
+        value = self._value(e)
+        if e.ty is not I or self._known_in_range(e):
+            return value
+        return self._int_checked(value, e.span)
+
+    def _int_checked(self, value: ast.expr, span: Span) -> ast.expr:
+        """``(v if MIN <= (v := value) <= MAX else _rt_int_overflow(v))``: two comparisons inline."""
+        store = _at(ast.NamedExpr(_name("_rt_v", span, True), value), span)
+        test = _at(ast.Compare(_const(_INT_MIN, span), [ast.LtE(), ast.LtE()], [store, _const(_INT_MAX, span)]), span)
+        fail = _call(helper("int_overflow"), [_name("_rt_v", span)], span)
+        return _at(ast.IfExp(test, _name("_rt_v", span), fail), span)
 
     def _cond(self, e: N.Expr) -> ast.expr:
         """e as a Python truth value (comparisons and logic stay bools here)."""
@@ -283,10 +365,10 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return _at(ast.BoolOp(op, [self._cond(e.left), self._cond(e.right)]), e.span)
         if isinstance(e, N.Unary) and e.op == "!":
             return _at(ast.UnaryOp(ast.Not(), self._cond(e.operand)), e.span)
-        return self._value(e)
+        return self._int_value(e)
 
     def _compare(self, e: N.Binary) -> ast.expr:
-        return _at(ast.Compare(self._value(e.left), [_CMP[e.op]()], [self._value(e.right)]), e.span)
+        return _at(ast.Compare(self._int_value(e.left), [_CMP[e.op]()], [self._int_value(e.right)]), e.span)
 
     def _as_int(self, cond: ast.expr, span: Span) -> ast.expr:
         return _at(ast.IfExp(cond, _const(1, span), _const(0, span)), span)
@@ -338,8 +420,11 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return _call(helper("solve"), [self._value(inverse_of), self._value(e.right)], e.span)
         if e.op == "^" and e.ty is M and _is_minus_one(e.right):
             return _call(helper("inverse"), [self._value(e.left)], e.span)
-        return self._arith(e.op, self._value(e.left), e.left.ty, self._value(e.right), e.right.ty, e.span,
-                           e.op_span)
+        if e.op in ("+", "-", "*") and e.left.ty is I and e.right.ty is I:   # exact modulo 2^32
+            left, right = self._value(e.left), self._value(e.right)
+        else:
+            left, right = self._int_value(e.left), self._int_value(e.right)
+        return self._arith(e.op, left, e.left.ty, right, e.right.ty, e.span, e.op_span)
 
     def visit_Cast(self, e: N.Cast) -> ast.expr:
         return self._convert(e.operand, e.type)
@@ -347,7 +432,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def _elementwise(self, e: N.Binary) -> ast.expr:
         """``.*`` ``./`` ``.^``: a helper when a matrix is involved, else the scalar operator
         (``./`` of two ints is MATLAB's division, a double)."""
-        left, right = self._value(e.left), self._value(e.right)
+        left, right = self._int_value(e.left), self._int_value(e.right)
         if e.ty is M:
             return _call(helper(_ELEMENTWISE[e.op]), [left, right], e.span)
         if e.op == "./":
@@ -357,7 +442,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def _left_division(self, e: N.Binary) -> ast.expr:
         """MATLAB's ``A \\ b``, computed as ``A^-1 * b`` is: a linear solve for a matrix A."""
-        left, right = self._value(e.left), self._value(e.right)
+        left, right = self._int_value(e.left), self._int_value(e.right)
         if e.left.ty is M:
             return _call(helper("solve"), [left, right], e.span)
         return _call(helper("ldiv"), [left, right], e.span)    # s \ x is x / s, one rounding
@@ -374,7 +459,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     def visit_Index(self, e: N.Index) -> ast.expr:
         getter = helper("get1") if len(e.args) == 1 else helper("get2")
-        return _call(getter, [self._value(e.target), *[self._value(a) for a in e.args]], e.span)
+        return _call(getter, [self._value(e.target), *[self._int_value(a) for a in e.args]], e.span)
 
     def visit_Assign(self, e: N.Assign) -> ast.expr:
         """A name assignment used as a value (the checker allows no element assignment here)."""
@@ -386,6 +471,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         t = e.target
         one = _const(1, e.span)
         new = _at(ast.BinOp(_name(t.py, t.span), ast.Add() if e.op == "++" else ast.Sub(), one), e.span)
+        if e.ty is I:
+            new = self._int_checked(new, e.span)
         walrus = _at(ast.NamedExpr(_name(t.py, t.span, True), new), e.span)
         if e.prefix:
             return walrus
@@ -421,29 +508,30 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         rows = [r for r in e.rows]
         scalar = all(x.ty in (I, D) for r in rows for x in r)
         if scalar and rows:
-            lists = [_at(ast.List([self._value(x) for x in r], ast.Load()), e.span) for r in rows]
+            lists = [_at(ast.List([self._int_value(x) for x in r], ast.Load()), e.span) for r in rows]
             if len(lists) == 1:
                 return _call(helper("row"), [lists[0]], e.span)
             return _call(helper("matrix"), [_at(ast.List(lists, ast.Load()), e.span)], e.span)
-        lists = [_at(ast.List([self._value(x) for x in r], ast.Load()), e.span) for r in rows]
+        lists = [_at(ast.List([self._int_value(x) for x in r], ast.Load()), e.span) for r in rows]
         return _call(helper("concat"), [_at(ast.List(lists, ast.Load()), e.span)], e.span)
 
     def visit_Call(self, e: N.Call) -> ast.expr:
         if e.kind == "printf":
-            args = [self._value(a) for a in e.args]
+            args = [self._int_value(a) for a in e.args]
             text = _call(helper("sprintf"), args, e.span)
             return _call(helper("write"), [text], e.span)
         if e.kind == "disp":
             a = e.args[0]
-            return _call(helper("disp"), [self._value(a), _const(a.ty.value, a.span)], e.span)
+            return _call(helper("disp"), [self._int_value(a), _const(a.ty.value, a.span)], e.span)
         if e.kind == "assert":
-            args = [self._value(e.args[0])]
+            args = [self._int_value(e.args[0])]
             if len(e.args) > 1:
                 args.append(self._value(e.args[1]))
             return _call(helper("assert"), args, e.span)
         if e.kind == "function":
             sig = self.functions[e.name]
-            args = [self._convert(a, pt) for a, (pt, _) in zip(e.args, sig.params)]
+            # an argument's check is placed at the call: the check is where a too-deep recursion is found
+            args = [self._convert(a, pt, e.span) for a, (pt, _) in zip(e.args, sig.params)]
             return _at(ast.Call(_name(sig.py, e.name_span), args, []), e.span)
         b = self.builtins[e.name]
         args = [self._convert(a, p.type) for a, p in zip(e.args, b.params)]
@@ -459,6 +547,43 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if b.returns is D:
             return _call(helper("float"), [call], e.span)
         return call
+
+
+_INT_MIN, _INT_MAX = -2**31, 2**31 - 1
+_PROVEN_BINARY = frozenset({"<", "<=", ">", ">=", "==", "!=", "&&", "||", "*", "/", "%"})
+
+
+def _in_int_range(e: N.Expr) -> bool:
+    """Is an int expression's value known to be inside C's 32-bit int?  Variables are (every store
+    is checked), so are comparisons and the helpers that check their own result (*, /, %, casts,
+    built-ins).  Sums and differences and a user function's result (its return is not checked) are
+    not: they are checked where they are used.  Wrapping arithmetic is exact modulo 2^32, so a sum
+    whose final value fits prints what gcc prints however its parts overflowed."""
+    while True:
+        cls = type(e)
+        if cls is N.Num:
+            return _INT_MIN <= e.value <= _INT_MAX
+        if cls is N.Name or cls is N.Cast or cls is N.Assign or cls is N.IncDec:
+            return True
+        if cls is N.Binary:
+            return e.op in _PROVEN_BINARY
+        if cls is N.Unary:
+            if e.op == "!":
+                return True
+            if e.op == "+":
+                e = e.operand
+                continue
+            return type(e.operand) is N.Num and _INT_MIN <= -e.operand.value <= _INT_MAX
+        if cls is N.Call:
+            return e.kind != "function"
+        return False
+
+
+def _always_returns(s: N.Node) -> bool:
+    """Is s a return, or a block that ends with one?"""
+    while type(s) is N.Block and s.body:
+        s = s.body[-1]
+    return type(s) is N.Return
 
 
 def _may_alias(e: N.Expr) -> bool:

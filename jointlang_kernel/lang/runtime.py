@@ -68,13 +68,24 @@ def as_matrix(x) -> np.ndarray:
 
 # ---- C integer semantics -----------------------------------------------------------------
 
+INT_MIN, INT_MAX = -2**31, 2**31 - 1       # C's 32-bit int
+_INT_HINT = "C's int holds -2147483648 to 2147483647; use a double for larger numbers"
+
+
+def int_overflow(v: int) -> int:
+    """An int result outside C's 32 bits: C's signed overflow is undefined, so JointLang stops."""
+    raise JointLangRuntimeError(f"int overflow: the result {v} does not fit in C's 32-bit int", hint=_INT_HINT)
+
+
 def idiv(a: int, b: int) -> int:
-    """C's int / int: truncates toward zero."""
+    """C's int / int: truncates toward zero; INT_MIN / -1 overflows."""
     if b == 0:
         raise JointLangRuntimeError("integer division by zero")
     q = a // b
     if q < 0 and q * b != a:
         q += 1
+    if q > INT_MAX:
+        int_overflow(q)
     return q
 
 
@@ -85,24 +96,25 @@ def imod(a: int, b: int) -> int:
     return a - idiv(a, b) * b
 
 
-MAX_INT_BITS = 100_000  # about 30,000 digits; repeated squaring would otherwise fill the memory
-
-
 def imul(a: int, b: int) -> int:
-    """int * int, refused before it is computed when the result would pass MAX_INT_BITS."""
-    if a.bit_length() + b.bit_length() > MAX_INT_BITS + 1:
-        raise JointLangRuntimeError(f"an int became too large (more than {MAX_INT_BITS} bits, about 30000 digits)",
-                                    hint="use a double for very large numbers")
-    return a * b
+    """int * int, an error when C's 32-bit product would overflow (13! does)."""
+    p = a * b
+    if INT_MIN <= p <= INT_MAX:
+        return p
+    int_overflow(p)
 
 
 def to_int(x) -> int:
-    """Assigning a double to an int truncates toward zero, as C does."""
+    """Assigning a double to an int truncates toward zero, as C does; outside C's int it is an error
+    (C leaves that undefined)."""
     try:
-        return int(x)
+        v = int(x)
     except (OverflowError, ValueError):
         raise JointLangRuntimeError(f"cannot store {x} in an int",
                                     hint="an int can only hold a finite whole number") from None
+    if INT_MIN <= v <= INT_MAX:
+        return v
+    raise JointLangRuntimeError(f"cannot store {x} in an int: it is outside C's 32-bit int", hint=_INT_HINT)
 
 
 def spow(a, b) -> float:

@@ -37,13 +37,13 @@ def error_of(source: str, **kwargs) -> JointLangError:
 # ---- printf: no C output exists, so a clear error -------------------------------------------
 
 @pytest.mark.parametrize("source, words", [
-    ('printf("%u\\n", 3000000000);', ["'%u'", "-2147483648 to 2147483647", "3000000000", "%lu"]),
-    ('printf("%x\\n", -2147483649);', ["'%x'", "-2147483649"]),
-    ('printf("%o\\n", 2147483648);', ["'%o'", "2147483648"]),
-    ('printf("%hhd\\n", 2147483648);', ["'%hhd'", "char"]),
-    ('int big = 1; for (int i = 0; i < 64; i++) big = big * 2; printf("%lx\\n", big);', ["'%lx'", "64-bit"]),
+    ('printf("%u\\n", 3000000000);', ["3000000000 does not fit in an int", "3000000000.0"]),
+    ('printf("%x\\n", -2147483649);', ["2147483649 does not fit in an int"]),
+    ('printf("%o\\n", 2147483648);', ["2147483648 does not fit in an int"]),
+    ('printf("%hhd\\n", 2147483648);', ["2147483648 does not fit in an int"]),
+    ('int big = 1; for (int i = 0; i < 64; i++) big = big * 2; printf("%lx\\n", big);', ["int overflow", "2147483648"]),
 ])
-def test_unsigned_and_narrowed_conversions_outside_cs_int_range_are_errors(source, words):
+def test_a_value_outside_cs_int_never_reaches_printf(source, words):
     err = error_of(source)
     text = err.render()
     assert err.span is not None and all(w in text for w in words), text
@@ -65,9 +65,32 @@ def test_c_of_a_code_beyond_ascii_is_an_error():
     assert "'%c' prints an ASCII character code between 0 and 127, not 233" in err.message, err.render()
 
 
-def test_a_plain_d_still_prints_any_int_exactly():
-    out, _ = run('int big = 1; for (int i = 0; i < 40; i++) big = big * 2; printf("%d\\n", big);')
-    assert out == f"{2**40}\n"
+# ---- int is C's 32-bit int: a result C leaves undefined is an error at its line ------------------
+
+@pytest.mark.parametrize("source, line, col, words", [
+    ("int f = 1;\nfor (int i = 1; i <= 13; i++)\n    f = f * i;", 3, 9, ["int overflow", "6227020800"]),
+    ("int b = 3000000000;", 1, 9, ["3000000000 does not fit in an int", "3000000000.0"]),
+    ("int m = INT_MIN;\nint k = -m;", 2, 9, ["int overflow", "2147483648"]),
+    ("int m = INT_MIN;\nprintf(\"%d\\n\", m / -1);", 2, 16, ["int overflow", "2147483648"]),
+    ("int i = 1e10;", 1, 9, ["cannot store 10000000000.0 in an int", "32-bit"]),
+    ("int seed = 42;\nseed = seed * 1103515245 + 12345;", 2, 8, ["int overflow"]),
+    ("int x = INT_MAX;\nx++;", 2, 1, ["int overflow", "2147483648"]),
+    ("int x = INT_MAX;\nx += 1;", 2, 1, ["int overflow"]),
+    ("int x = 2000000000;\nif (x + x > 0) printf(\"big\");", 2, 5, ["int overflow", "4000000000"]),
+    ("int x = 2000000000;\ndouble d = x + x;", 2, 12, ["int overflow"]),
+    ("int twice(int a) { return a + a; }\nprintf(\"%d\", twice(2000000000));", 2, 14, ["int overflow"]),
+    ("int fact(int n) { if (n <= 1) return 1; return n * fact(n - 1); }\nint f = fact(13);", 1, 48, ["int overflow"]),
+])
+def test_an_int_result_outside_cs_32_bits_is_an_error_at_its_line(source, line, col, words):
+    err = error_of(source)
+    assert (err.span.line, err.span.col) == (line, col), err.render()
+    for w in words:
+        assert w in err.render(), err.render()
+
+
+def test_an_int_range_check_adds_no_helper_call_to_a_counting_loop():
+    out, _ = run("int n = 0; int i = 0; while (i < 100000) { n += i % 7; i++; } printf(\"%d\\n\", n);")
+    assert out == f"{sum(i % 7 for i in range(100000))}\n"
 
 
 # ---- degree trigonometry ------------------------------------------------------------------------
