@@ -438,9 +438,37 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                              s.value.span)
 
     # ---- expressions -----------------------------------------------------------------------
+    def _int_division_as_double(self, e: N.Expr) -> None:
+        """Warn at each int / int inside an int expression whose value becomes a double: C truncates
+        (1/2 is 0), where a MATLAB habit expects 0.5.  The rule stays C's; the warning says so."""
+        todo = [e]
+        while todo:
+            x = todo.pop()
+            if x.ty is not I:
+                continue
+            cls = type(x)
+            if cls is N.Binary and x.op in ("+", "-", "*", "/", "%"):
+                if x.op == "/":
+                    text = self._text(x.span)
+                    self.warning(f"'{text}' divides two ints, which truncates as in C ({_truncated(x)}), and the "
+                                 "result is used as a double here", x.op_span or x.span,
+                                 hint="write a double on one side for the division MATLAB does, e.g. 1.0/2, 1./k "
+                                      "or (double) a / b")
+                todo.extend((x.left, x.right))
+            elif cls is N.Unary and x.op in "+-":
+                todo.append(x.operand)
+
+    def _text(self, span: Span) -> str:
+        """The source text of a one-line span (else a shortened form)."""
+        if span.end_line not in (None, span.line):
+            return "..."
+        return self.source.split("\n")[span.line - 1][span.col - 1:(span.end_col or span.col + 1) - 1]
+
     def _assignable(self, target: Type, value: N.Expr, what: str) -> N.Expr:
         """value as stored in a place of type target (a matrix in a number: MATLAB's 1x1 rule)."""
         t = value.ty
+        if t is I and target in (D, M):
+            self._int_division_as_double(value)
         if t is target or (_numeric(t) and _numeric(target)):
             return value
         if _numeric(target) and t is M:
@@ -540,6 +568,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 t = self._expr(x)
                 if t is S:
                     raise self.error("a matrix holds numbers; a string cannot be an element", x.span)
+                if t is I:
+                    self._int_division_as_double(x)
         return M
 
     def visit_Unary(self, e: N.Unary) -> Type:
@@ -617,6 +647,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         else:
             fake = N.Binary(e.span, e.op[0], e.target, e.value, e.span)
             e.op_ty = self._binary_types(fake, t, vt)
+            if vt is I and t is not I:
+                self._int_division_as_double(e.value)
             if not (e.op_ty is t or (_numeric(e.op_ty) and _numeric(t))):
                 raise self.error(f"'{e.op}' would make {what} {article(e.op_ty)}, but it is {article(t)}", e.span)
         if isinstance(e.target, N.Index) and e is not self._statement:
@@ -648,7 +680,12 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             elif e.op in ("/", "^"):
                 e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
             lt, rt = e.left.ty, e.right.ty
-        return self._binary_types(e, lt, rt)
+        t = self._binary_types(e, lt, rt)
+        if t is not I and e.op not in _COMPARISONS and e.op not in ("&&", "||"):
+            for side in (e.left, e.right):
+                if side.ty is I:
+                    self._int_division_as_double(side)
+        return t
 
     def _binary_types(self, e: N.Binary, lt: Type, rt: Type) -> Type:
         op = e.op
@@ -775,6 +812,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self._expr(a)
             if _numeric(pt):
                 a = e.args[k - 1] = self._number(a, f"argument {k} of '{name}' ({pn})")
+                if pt is D and a.ty is I:
+                    self._int_division_as_double(a)
             at = a.ty
             if not (at is pt or (_numeric(at) and _numeric(pt))):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
@@ -810,6 +849,15 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 if problem:
                     raise self.error(problem, a.span)
         return V
+
+
+def _truncated(e: N.Binary) -> str:
+    """'1/2 is 0' for two literals, else 'the fraction is dropped'."""
+    if type(e.left) is N.Num and type(e.right) is N.Num and e.right.value != 0:
+        a, b = e.left.value, e.right.value
+        q = abs(a) // abs(b) * (1 if (a < 0) == (b < 0) else -1)
+        return f"{a}/{b} is {q}"
+    return "the fraction is dropped"
 
 
 def _close_match(name: str, names: list[str]) -> list[str]:

@@ -3,6 +3,7 @@
 A case is one file, ``cases/<peer>/<name>.case``::
 
     // xfail: <the fix it waits for>        (optional)
+    // warning: <part of a warning's first line>   (optional, one line per warning JointLang must give)
     --- jointlang
     <the JointLang program>
     --- c                                   (or: --- octave)
@@ -39,6 +40,7 @@ class Case:
     jointlang: str
     reference: str
     xfail: str | None  # why the case is expected to fail until a fix lands
+    warnings: tuple[str, ...] = ()   # the warnings the JointLang half must give (where it says it differs)
 
 
 def load_cases(peer: str) -> list[Case]:
@@ -51,18 +53,30 @@ def load_cases(peer: str) -> list[Case]:
             raise ValueError(f"{path}: needs a '--- jointlang' and a '--- {peer}' section")
         m = re.search(r"^// xfail: (.+)$", head, re.M)
         cases.append(Case(peer, path.stem, sections["jointlang"].lstrip("\n"), sections[peer].lstrip("\n"),
-                          m.group(1).strip() if m else None))
+                          m.group(1).strip() if m else None,
+                          tuple(w.strip() for w in re.findall(r"^// warning: (.+)$", head, re.M))))
     return cases
 
 
 def run_jointlang(case: Case) -> str:
-    """What the JointLang half prints; an error is part of the output (it is then a difference)."""
+    """What the JointLang half prints; an error is part of the output (it is then a difference), and
+    so is a warning the case does not declare, or a declared one that did not come."""
     out: list[str] = []
-    interp = Interpreter(write=out.append, warn=out.append)
+    warned: list[str] = []
+    interp = Interpreter(write=out.append, warn=warned.append)
     try:
         interp.execute(case.jointlang, f"{case.name}.jc")
     except JointLangError as err:
         out.append("\nJOINTLANG ERROR: " + err.render() + "\n")
+    expected = list(case.warnings)
+    for w in warned:
+        first = w.lstrip("\n").split("\n", 1)[0]
+        match = next((e for e in expected if e in first), None)
+        if match is None:
+            out.append("\nJOINTLANG WARNING: " + w + "\n")
+        else:
+            expected.remove(match)
+    out.extend(f"\nMISSING WARNING: {e}\n" for e in expected)
     return "".join(out)
 
 

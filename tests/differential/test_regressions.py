@@ -258,3 +258,18 @@ def test_an_escape_c_refuses_or_bytes_that_are_not_text_are_located_errors(liter
 def test_a_precision_that_cuts_a_character_is_an_error():
     err = error_of('printf("%.1s", "°C");')
     assert "inside a character" in err.render()
+
+
+# ---- int / int in MATLAB-style code: C's rule, with a warning at the '/' -------------------------
+
+def test_int_division_in_a_matrix_literal_keeps_cs_rule_and_warns_at_each_slash():
+    out, warnings = run("matrix H = [1 1/2; 1/2 1/3];\ndisp(H);")
+    assert out == "   1   0\n   0   0\n"
+    heads = [w.lstrip("\n").split("\n", 1)[0] for w in warnings]
+    assert [h.split(": ")[0] for h in heads] == ["warning"] * 3
+    assert ["prog.jc:1:16", "prog.jc:1:21", "prog.jc:1:25"] == [h.split(": ")[1] for h in heads], heads
+
+
+def test_int_division_kept_an_int_does_not_warn():
+    _, warnings = run("int n = 7; int q = n / 2; int r = (n / 2) * 3; printf(\"%d %d\\n\", q, r);")
+    assert warnings == []
