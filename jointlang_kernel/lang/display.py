@@ -24,9 +24,12 @@ def _scalar(x: float) -> str:
         return "Inf" if x > 0 else "-Inf"
     if x.is_integer() and abs(x) < 1e10:
         return str(int(x))
-    if abs(x) >= 1e5 or abs(x) < 1e-4:
+    # Octave's format short: 5 significant digits, e-notation outside 0.01 <= |x| < 10^4 (about)
+    digits = math.floor(math.log10(abs(x))) + 1
+    if digits >= 5 or digits <= -2:
         return f"{x:.4e}"
-    return f"{x:.4f}"
+    decimals = 5 - digits if digits > 0 else 4 if digits == 0 else 6
+    return f"{x:.{decimals}f}"
 
 
 def _big_int(x: int) -> str:
