@@ -59,6 +59,9 @@ class Builtin:
     required: int | None = None
     variadic: bool = False
     prints: bool = False
+    on_matrix: Callable[..., np.ndarray] | None = None   # the form taken when an argument is a matrix
+    matrix_required: int = 1                             # how many arguments that form needs at least
+    returns_with_all: Type | None = None   # the result type when every optional argument is given (size(A, 1))
 
     @property
     def min_args(self) -> int:
@@ -242,58 +245,251 @@ def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: floa
     return f"\u2713 {what}: {size(actual)}, within {tol:g}\n"
 
 
-def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False, prints=False) -> Builtin:
+def _fn(name: str, params: str, returns: Type, doc: str, func, required=None, variadic=False, prints=False,
+        on_matrix=None, matrix_required=1, returns_with_all=None) -> Builtin:
     ps = []
     for item in params.split(","):
         item = item.strip()
         if item:
             *t, n = item.split()
             ps.append(Param(n, {"int": I, "double": D, "string": S, "matrix": M}[t[0]] if t else None))
-    return Builtin(name, tuple(ps), returns, doc, func, required, variadic, prints)
+    if on_matrix is True:        # element by element, with the scalar form's checks
+        on_matrix = _each(func)
+    if on_matrix is not None and "matrix" not in doc:
+        doc += " On a matrix, element by element (a matrix of the same size)."
+    return Builtin(name, tuple(ps), returns, doc, func, required, variadic, prints, on_matrix, matrix_required,
+                   returns_with_all)
+
+
+def _each(f):
+    """f applied to every element, the arguments broadcast as MATLAB does (a scalar with a matrix, or
+    two matrices of one size); the scalar form's checks and rounding, element by element."""
+    def apply(*args):
+        arrays = [a if a.__class__ is np.ndarray else None for a in args]
+        shape = next(a.shape for a in arrays if a is not None)
+        for a in arrays:
+            if a is not None and a.shape != shape:
+                raise JointLangRuntimeError(f"matrix sizes do not match: {size(a)} and {shape[0]}x{shape[1]}",
+                                            hint="element by element needs matrices of one size, or a number")
+        columns = [a.ravel().tolist() if a is not None else [float(x)] * (shape[0] * shape[1])
+                   for a, x in zip(arrays, args)]
+        return np.array([f(*xs) for xs in zip(*columns)], dtype=np.float64).reshape(shape)
+    return apply
+
+
+def _along(a: np.ndarray) -> int:
+    """The axis MATLAB reduces: along a row vector, else down the columns."""
+    return 1 if a.shape[0] == 1 else 0
+
+
+def _reduce(cumulative, empty: float):
+    """sum/prod as Octave computes them: one element after another (a running total), column-wise."""
+    def reduce(a: np.ndarray) -> np.ndarray:
+        if a.size == 0:
+            return np.full((1, 1), empty)
+        axis = _along(a)
+        return np.take(cumulative(a, axis=axis), [-1], axis=axis)
+    return reduce
+
+
+def _mean(a: np.ndarray) -> np.ndarray:
+    if a.size == 0:
+        return np.full((1, 1), math.nan)
+    axis = _along(a)
+    return _reduce(np.cumsum, 0.0)(a) / a.shape[axis]
+
+
+def _cumulative(f):
+    return lambda a: f(a, axis=_along(a)) if a.size else a.copy()
+
+
+def _diff(a: np.ndarray) -> np.ndarray:
+    return np.diff(a, axis=_along(a)) if a.size else a.copy()
+
+
+def _extreme(pick, name: str):
+    """max/min of a matrix: of a vector its largest (smallest) element, of a matrix each column's;
+    NaN passed over (as MATLAB); of two arguments element by element."""
+    def reduce(a, b=None):
+        if b is not None:
+            return _each(_NAN_AWARE[name])(a, b)
+        if a.size == 0:
+            return np.zeros((0, 0))
+        axis = _along(a)
+        with np.errstate(invalid="ignore"):
+            out = pick(a, axis=axis, keepdims=True)
+        return out
+    return reduce
+
+
+def _size(a: np.ndarray, dim: int | None = None):
+    if dim is None:
+        return np.array([[float(a.shape[0]), float(a.shape[1])]])
+    if dim < 1:
+        raise JointLangRuntimeError(f"size(A, {dim}): the dimension starts at 1")
+    return int(a.shape[dim - 1]) if dim <= 2 else 1
+
+
+def _find(a: np.ndarray) -> np.ndarray:
+    k = np.flatnonzero(a.T.ravel() != 0).astype(np.float64) + 1     # column-major, 1-based
+    return k.reshape(1, -1) if a.shape[0] == 1 and a.ndim == 2 and a.shape[1] != 1 else k.reshape(-1, 1)
+
+
+def _any_all(test):
+    def reduce(a: np.ndarray) -> np.ndarray:
+        if a.size == 0:
+            return np.full((1, 1), float(test is np.all))
+        return test(a != 0, axis=_along(a), keepdims=True).astype(np.float64)
+    return reduce
+
+
+def _vector3(a: np.ndarray, name: str) -> np.ndarray:
+    if a.size != 3 or 1 not in a.shape:
+        raise JointLangRuntimeError(f"{name} needs vectors of 3 elements, not a {size(a)} matrix")
+    return a.ravel()
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    x, y = _vector3(a, "cross"), _vector3(b, "cross")
+    c = np.array([x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]])
+    return c.reshape(a.shape)
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> float:
+    if a.size != b.size or 1 not in a.shape or 1 not in b.shape:
+        raise JointLangRuntimeError(f"dot needs two vectors of one length, not {size(a)} and {size(b)}")
+    return float(sum(x * y for x, y in zip(a.ravel().tolist(), b.ravel().tolist())))
+
+
+def _linspace(a: float, b: float, n: int) -> np.ndarray:
+    """Octave's linspace: a + k*delta, the last element b itself."""
+    if n < 1:
+        return np.zeros((1, 0))
+    check_elements(1, n)
+    if n == 1:
+        return np.array([[b]])
+    delta = (b - a) / (n - 1)
+    out = a + np.arange(n) * delta
+    out[-1] = b
+    return out.reshape(1, -1)
+
+
+def _mod(x: float, y: float) -> float:
+    """MATLAB's mod: the sign of y; mod(x, 0) is x."""
+    if y == 0:
+        return x
+    r = math.fmod(x, y)
+    if r != 0 and (r < 0) != (y < 0):
+        r += y
+    return r
+
+
+def _rem(x: float, y: float) -> float:
+    """MATLAB's rem: the sign of x (C's fmod); rem(x, 0) is x."""
+    return x if y == 0 else math.fmod(x, y)
+
+
+def _fmin(a: float, b: float) -> float:
+    return b if a != a or b < a else a
+
+
+def _fmax(a: float, b: float) -> float:
+    return b if a != a or b > a else a
+
+
+_NAN_AWARE = {"max": _fmax, "min": _fmin}
 
 
 _RAD, _DEG = math.pi / 180.0, 180.0 / math.pi
 _in_unit = lambda x: -1.0 <= x <= 1.0  # noqa: E731
 
 _TABLE = [
-    _fn("sin", "double x", D, "Sine of x, with x in radians (sind takes degrees).", _angle("sin", math.sin)),
-    _fn("cos", "double x", D, "Cosine of x, with x in radians (cosd takes degrees).", _angle("cos", math.cos)),
-    _fn("tan", "double x", D, "Tangent of x, with x in radians (tand takes degrees).", _angle("tan", math.tan)),
+    _fn("sin", "double x", D, "Sine of x, with x in radians (sind takes degrees).", _angle("sin", math.sin), on_matrix=True),
+    _fn("cos", "double x", D, "Cosine of x, with x in radians (cosd takes degrees).", _angle("cos", math.cos), on_matrix=True),
+    _fn("tan", "double x", D, "Tangent of x, with x in radians (tand takes degrees).", _angle("tan", math.tan), on_matrix=True),
     _fn("asin", "double x", D, "Arc sine of x in radians, for x between -1 and 1.",
-        _domain("asin", math.asin, _in_unit, "the arc sine needs a value between -1 and 1")),
+        _domain("asin", math.asin, _in_unit, "the arc sine needs a value between -1 and 1"), on_matrix=True),
     _fn("acos", "double x", D, "Arc cosine of x in radians, for x between -1 and 1.",
-        _domain("acos", math.acos, _in_unit, "the arc cosine needs a value between -1 and 1")),
-    _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan),
+        _domain("acos", math.acos, _in_unit, "the arc cosine needs a value between -1 and 1"), on_matrix=True),
+    _fn("atan", "double x", D, "Arc tangent of x in radians, between -pi/2 and pi/2.", math.atan, on_matrix=True),
     _fn("atan2", "double y, double x", D,
-        "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2),
-    _fn("sind", "double x", D, "Sine of x, with x in degrees; exact at multiples of 90 (sind(180) == 0).", sind),
-    _fn("cosd", "double x", D, "Cosine of x, with x in degrees; exact at multiples of 90 (cosd(90) == 0).", cosd),
-    _fn("tand", "double x", D, "Tangent of x, with x in degrees; 0 at multiples of 180, Inf at 90 + k*180.", tand),
+        "Angle in radians of the point (x, y) from the x axis, between -pi and pi; note y comes first.", math.atan2, on_matrix=True),
+    _fn("sind", "double x", D, "Sine of x, with x in degrees; exact at multiples of 90 (sind(180) == 0).", sind, on_matrix=True),
+    _fn("cosd", "double x", D, "Cosine of x, with x in degrees; exact at multiples of 90 (cosd(90) == 0).", cosd, on_matrix=True),
+    _fn("tand", "double x", D, "Tangent of x, with x in degrees; 0 at multiples of 180, Inf at 90 + k*180.", tand, on_matrix=True),
     _fn("asind", "double x", D, "Arc sine of x in degrees, for x between -1 and 1.",
-        _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1")),
+        _domain("asind", lambda x: math.asin(x) * _DEG, _in_unit, "the arc sine needs a value between -1 and 1"), on_matrix=True),
     _fn("acosd", "double x", D, "Arc cosine of x in degrees, for x between -1 and 1.",
-        _domain("acosd", lambda x: math.acos(x) * _DEG, _in_unit, "the arc cosine needs a value between -1 and 1")),
-    _fn("atand", "double x", D, "Arc tangent of x in degrees, between -90 and 90.", lambda x: math.atan(x) * _DEG),
+        _domain("acosd", lambda x: math.acos(x) * _DEG, _in_unit, "the arc cosine needs a value between -1 and 1"), on_matrix=True),
+    _fn("atand", "double x", D, "Arc tangent of x in degrees, between -90 and 90.", lambda x: math.atan(x) * _DEG, on_matrix=True),
     _fn("atan2d", "double y, double x", D,
         "Angle in degrees of the point (x, y) from the x axis, between -180 and 180; note y comes first.",
-        lambda y, x: math.atan2(y, x) * _DEG),
+        lambda y, x: math.atan2(y, x) * _DEG, on_matrix=True),
     _fn("sqrt", "double x", D, "Square root of x, for x of 0 or more.",
-        _domain("sqrt", math.sqrt, lambda x: x >= 0, "the square root needs a number of 0 or more")),
-    _fn("abs", "double x", D, "Absolute value of x.", lambda x: abs(x)),
-    _fn("exp", "double x", D, "e raised to the power x.", _exp),
-    _fn("log", "double x", D, "Natural logarithm of x, for x greater than 0.", _log),
-    _fn("log10", "double x", D, "Base-10 logarithm of x, for x greater than 0.", _log10),
-    _fn("pow", "double x, double y", D, "x raised to the power y (the same as x^y).", _pow),
-    _fn("floor", "double x", D, "The largest whole number not greater than x (a double).", _whole(math.floor)),
-    _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", _whole(math.ceil)),
-    _fn("round", "double x", D, "x rounded to the nearest whole number, halves away from zero (a double).", _round),
-    _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod),
+        _domain("sqrt", math.sqrt, lambda x: x >= 0, "the square root needs a number of 0 or more"), on_matrix=True),
+    _fn("abs", "double x", D, "Absolute value of x.", lambda x: abs(x), on_matrix=True),
+    _fn("exp", "double x", D, "e raised to the power x.", _exp, on_matrix=True),
+    _fn("log", "double x", D, "Natural logarithm of x, for x greater than 0.", _log, on_matrix=True),
+    _fn("log10", "double x", D, "Base-10 logarithm of x, for x greater than 0.", _log10, on_matrix=True),
+    _fn("pow", "double x, double y", D, "x raised to the power y (the same as x^y).", _pow, on_matrix=True),
+    _fn("floor", "double x", D, "The largest whole number not greater than x (a double).", _whole(math.floor), on_matrix=True),
+    _fn("ceil", "double x", D, "The smallest whole number not less than x (a double).", _whole(math.ceil), on_matrix=True),
+    _fn("round", "double x", D, "x rounded to the nearest whole number, halves away from zero (a double).", _round, on_matrix=True),
+    _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod, on_matrix=True),
     _fn("min", "double a, double b", D, "The smaller of a and b; a NaN is passed over (min(2, NaN) is 2), as in "
-        "MATLAB and C's fmin.", lambda a, b: b if a != a or b < a else a),
+        "MATLAB and C's fmin. min(v) of a vector is its smallest element, of a matrix each column's.", _fmin,
+        on_matrix=_extreme(np.nanmin, "min")),
     _fn("max", "double a, double b", D, "The larger of a and b; a NaN is passed over (max(1, NaN) is 1), as in "
-        "MATLAB and C's fmax.", lambda a, b: b if a != a or b > a else a),
-    _fn("deg2rad", "double degrees", D, "Converts an angle from degrees to radians.", lambda x: x * _RAD),
-    _fn("rad2deg", "double radians", D, "Converts an angle from radians to degrees.", lambda x: x * _DEG),
+        "MATLAB and C's fmax. max(v) of a vector is its largest element, of a matrix each column's.", _fmax,
+        on_matrix=_extreme(np.nanmax, "max")),
+    _fn("deg2rad", "double degrees", D, "Converts an angle from degrees to radians.", lambda x: x * _RAD, on_matrix=True),
+    _fn("rad2deg", "double radians", D, "Converts an angle from radians to degrees.", lambda x: x * _DEG, on_matrix=True),
+    _fn("fabs", "double x", D, "C's name for abs: the absolute value of x.", lambda x: abs(x), on_matrix=True),
+    _fn("trunc", "double x", D, "x with its fraction dropped, toward zero (a double, -0 for -0.5), as C's trunc.",
+        _whole(math.trunc), on_matrix=True),
+    _fn("fix", "double x", D, "MATLAB's name for trunc: x rounded toward zero.", _whole(math.trunc), on_matrix=True),
+    _fn("hypot", "double x, double y", D, "sqrt(x^2 + y^2) without overflow or underflow on the way, as C's hypot.",
+        math.hypot, on_matrix=True),
+    _fn("fmin", "double a, double b", D, "C's fmin: the smaller of a and b, a NaN passed over.", _fmin, on_matrix=True),
+    _fn("fmax", "double a, double b", D, "C's fmax: the larger of a and b, a NaN passed over.", _fmax, on_matrix=True),
+    _fn("log2", "double x", D, "Base-2 logarithm of x, for x greater than 0.",
+        _domain("log2", math.log2, lambda x: x > 0, "the logarithm needs a positive number"), on_matrix=True),
+    _fn("cbrt", "double x", D, "The cube root of x (negative for a negative x), as C's cbrt.", math.cbrt,
+        on_matrix=True),
+    _fn("sinh", "double x", D, "Hyperbolic sine of x.", math.sinh, on_matrix=True),
+    _fn("cosh", "double x", D, "Hyperbolic cosine of x.", math.cosh, on_matrix=True),
+    _fn("tanh", "double x", D, "Hyperbolic tangent of x.", math.tanh, on_matrix=True),
+    _fn("mod", "double x, double y", D, "MATLAB's mod: x - floor(x/y)*y, with the sign of y; mod(x, 0) is x.",
+        _mod, on_matrix=True),
+    _fn("rem", "double x, double y", D, "MATLAB's rem: the remainder of x / y with the sign of x (C's fmod); "
+        "rem(x, 0) is x.", _rem, on_matrix=True),
+    _fn("isnan", "double x", I, "1 if x is NaN, else 0.", lambda x: int(x != x), on_matrix=True),
+    _fn("isinf", "double x", I, "1 if x is Inf or -Inf, else 0.", lambda x: int(math.isinf(x)), on_matrix=True),
+    _fn("sum", "matrix A", M, "The sum of a vector's elements; of a matrix, each column's sum (a row). "
+        "Added one after another, as Octave does.", _reduce(np.cumsum, 0.0)),
+    _fn("prod", "matrix A", M, "The product of a vector's elements; of a matrix, each column's (a row).",
+        _reduce(np.cumprod, 1.0)),
+    _fn("mean", "matrix A", M, "The mean of a vector's elements; of a matrix, each column's (a row).", _mean),
+    _fn("cumsum", "matrix A", M, "The running sums of a vector; of a matrix, down each column.",
+        _cumulative(np.cumsum)),
+    _fn("diff", "matrix A", M, "The differences of neighbours, [v(2)-v(1) v(3)-v(2) ...]; of a matrix, "
+        "down each column (one row fewer).", _diff),
+    _fn("size", "matrix A, int dim", M, "size(A) is [rows cols]; size(A, 1) the number of rows, size(A, 2) "
+        "of columns (an int).", _size, required=1, returns_with_all=I),
+    _fn("numel", "matrix A", I, "The number of elements of A (rows times columns).", lambda a: int(a.size)),
+    _fn("length", "matrix A", I, "The larger of A's two sizes (0 for an empty matrix).",
+        lambda a: int(max(a.shape)) if a.size else 0),
+    _fn("isempty", "matrix A", I, "1 if A has no elements, else 0.", lambda a: int(a.size == 0)),
+    _fn("find", "matrix A", M, "The (1-based, column-major) indices of A's non-zero elements: a row for a "
+        "row vector, else a column; v[find(v > 0)] is v[v > 0].", _find),
+    _fn("any", "matrix A", M, "1 if any element of a vector is non-zero, else 0; of a matrix, per column.",
+        _any_all(np.any)),
+    _fn("all", "matrix A", M, "1 if every element of a vector is non-zero, else 0; of a matrix, per column.",
+        _any_all(np.all)),
+    _fn("cross", "matrix a, matrix b", M, "The cross product of two 3-element vectors.", _cross),
+    _fn("dot", "matrix a, matrix b", D, "The dot product of two vectors of one length.", _dot),
+    _fn("linspace", "double a, double b, int n", M, "A row of n numbers from a to b, evenly spaced (Octave's).",
+        _linspace),
     _fn("zeros", "int rows, int cols", M, "A rows-by-cols matrix of zeros.", _zeros),
     _fn("ones", "int rows, int cols", M, "A rows-by-cols matrix of ones.", _ones),
     _fn("eye", "int n", M, "The n-by-n identity matrix.", _eye),
@@ -328,6 +524,7 @@ _TABLE = [
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
+MATRIX_FORM = "jbm_"    # the Python name prefix of a built-in's matrix form in compiled code
 
 # checked and compiled by hand (printf is variadic, disp takes any type, assert's message is optional)
 SPECIAL_FORMS = frozenset({"printf", "disp", "assert"})

@@ -98,8 +98,9 @@ class Unit:
 
 
 _COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
-_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false; compare elements, e.g. A[1,1] > 0, sizes with rows(A) "
-                     "and cols(A), or two matrices with norm(A - B) < 1e-9")
+_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false, and a comparison of matrices is element by element; "
+                     "test all(all(A == B)) or any(v > 0), compare elements, e.g. A[1,1] > 0, or two matrices "
+                     "with norm(A - B) < 1e-9")
 
 
 _INT_MAX = 2**31 - 1
@@ -129,6 +130,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
 
     def warning(self, message: str, span: Span, hint: str | None = None) -> None:
+        if any(w.span == span and w.message == message for w in self.warnings):
+            return      # an argument checked for two forms of a built-in (sin(x) and sin(A))
         self.warnings.append(JointLangWarning(message, span, hint=hint, source=self.source, filename=self.filename))
 
     # ---- entry -----------------------------------------------------------------------------
@@ -673,8 +676,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
     def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)
         rt = self._expr(e.right)
+        if e.op in _COMPARISONS and M in (lt, rt) and S not in (lt, rt) and V not in (lt, rt):
+            return M        # MATLAB's element-wise comparison: a matrix of 0 and 1 (a mask, v[v > 0])
         if S not in (lt, rt):
-            if e.op in _COMPARISONS or e.op in ("&&", "||"):   # a 1x1 matrix compares as its number
+            if e.op in ("&&", "||"):   # a 1x1 matrix is true or false as its number
                 e.left = self._number(e.left, f"the left side of '{e.op}'", _MATRIX_TEST_HINT)
                 e.right = self._number(e.right, f"the right side of '{e.op}'", _MATRIX_TEST_HINT)
             elif e.op in ("/", "^"):
@@ -796,9 +801,13 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         elif name in self.builtins:
             b = self.builtins[name]
             e.kind = "builtin"
+            if b.on_matrix is not None and self._matrix_form(e, b):
+                return M
             params = [(p.type, p.name) for p in b.params]
             lo, hi = b.min_args, len(params)
             returns, signature = b.returns, b.signature
+            if b.returns_with_all is not None and len(e.args) == hi:
+                returns = b.returns_with_all
         else:
             close = _close_match(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS))
             hint = f"did you mean '{close[0]}'?" if close else "define the function in your program, or check its spelling"
@@ -819,6 +828,23 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
                                  a.span, hint=f"'{name}' is {signature}")
         return returns
+
+    def _matrix_form(self, e: N.Call, b) -> bool:
+        """A built-in with a matrix form (sin(t), max(v), mod(A, 2)) called with a matrix argument:
+        that form, whose result is a matrix.  False (nothing visited) when no argument is a matrix."""
+        if M not in [self._expr(a) for a in e.args]:
+            for a in e.args:        # visited again by the scalar form's checks
+                a.ty = None
+            return False
+        if not b.matrix_required <= len(e.args) <= len(b.params):
+            want = f"{b.matrix_required} to {len(b.params)}" if b.matrix_required < len(b.params) else f"{len(b.params)}"
+            raise self.error(f"'{e.name}' takes {want} arguments, but {len(e.args)} were given", e.span,
+                             hint=f"'{e.name}' is {b.signature}, and takes matrices too")
+        for k, a in enumerate(e.args, 1):
+            if not _numeric(a.ty) and a.ty is not M:
+                raise self.error(f"argument {k} of '{e.name}' must be a number or a matrix, not {article(a.ty)}", a.span)
+        e.kind = "builtin_matrix"
+        return True
 
     def _printf(self, e: N.Call) -> Type:
         e.kind = "printf"

@@ -16,7 +16,7 @@ from typing import Mapping
 
 from jointlang_kernel.errors import Span
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.builtins import CONSTANTS, STANDARD_BUILTINS, Builtin
+from jointlang_kernel.lang.builtins import CONSTANTS, MATRIX_FORM, STANDARD_BUILTINS, Builtin
 from jointlang_kernel.lang.checker import Unit
 from jointlang_kernel.lang.helpers import TOP, helper
 from jointlang_kernel.lang.types import Type
@@ -407,6 +407,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return _at(ast.UnaryOp(ast.USub(), operand), e.span)
 
     def visit_Binary(self, e: N.Binary) -> ast.expr:
+        if e.op in _CMP and e.ty is M:
+            args = [self._int_value(e.left), self._int_value(e.right), _const(e.op, e.span)]
+            return _call(helper("ecompare"), args, e.span)
         if e.op in _CMP:
             return self._as_int(self._compare(e), e.span)
         if e.op in ("&&", "||"):
@@ -533,6 +536,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             # an argument's check is placed at the call: the check is where a too-deep recursion is found
             args = [self._convert(a, pt, e.span) for a, (pt, _) in zip(e.args, sig.params)]
             return _at(ast.Call(_name(sig.py, e.name_span), args, []), e.span)
+        if e.kind == "builtin_matrix":
+            args = [self._int_value(a) for a in e.args]
+            return _at(ast.Call(_name(MATRIX_FORM + e.name, e.name_span), args, []), e.span)
         b = self.builtins[e.name]
         args = [self._convert(a, p.type) for a, p in zip(e.args, b.params)]
         call = _at(ast.Call(_name("jb_" + e.name, e.name_span), args, []), e.span)

@@ -46,3 +46,17 @@ def epow(a, b) -> np.ndarray:
     if ((x < 0) & (y != np.floor(y))).any():
         raise JointLangRuntimeError("a negative number raised to a fractional power has no real result (in '.^')")
     return np.power(x, y)
+
+
+_COMPARE = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal, "==": np.equal,
+            "!=": np.not_equal}
+
+
+def ecompare(a, b, op: str) -> np.ndarray:
+    """MATLAB's comparison of a matrix, element by element: 1 where it holds, else 0."""
+    if a.__class__ is np.ndarray and b.__class__ is np.ndarray and a.shape != b.shape \
+            and a.shape != (1, 1) and b.shape != (1, 1):
+        raise JointLangRuntimeError(f"matrix sizes do not match for '{op}': {a.shape[0]}x{a.shape[1]} and "
+                                    f"{b.shape[0]}x{b.shape[1]}",
+                                    hint="element by element needs two matrices of one size, or a matrix and a number")
+    return _COMPARE[op](a, b).astype(np.float64)

@@ -14,7 +14,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span
 from jointlang_kernel.lang.runtime import JointLangWarning
 from jointlang_kernel.lang import runtime as rt
-from jointlang_kernel.lang.builtins import SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
+from jointlang_kernel.lang.builtins import MATRIX_FORM, SPECIAL_FORMS, STANDARD_BUILTINS, Builtin, Param
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.checker import Checker, Environment, Unit
 from jointlang_kernel.lang.compiler import compile_unit
@@ -90,6 +90,7 @@ class Interpreter:
         g: dict[str, object] = {"__builtins__": {}}
         g.update(helper_globals({"write": self._emit, "disp": self._disp}))
         g.update({"jb_" + name: b.func for name, b in self.builtins.items() if name not in SPECIAL_FORMS})
+        g.update({MATRIX_FORM + name: b.on_matrix for name, b in self.builtins.items() if b.on_matrix is not None})
         self._globals = g
 
     def _emit(self, text: str) -> None:

@@ -94,15 +94,15 @@ def test_statically_certain_matrix_misuse_is_rejected_before_running(run, src, m
 @pytest.mark.parametrize("src, message, col", [
     ("matrix A = [1 2]; matrix B = A / A;", "the divisor of '/' needs one number, but this is a 1x2 matrix", 34),
     ("matrix A = [1 2]; double b = 2 / A;", "the divisor of '/' needs one number, but this is a 1x2 matrix", 34),
-    ("matrix A = [1 2]; int t = A < A;", "the left side of '<' needs one number, but this is a 1x2 matrix", 27),
-    ("matrix A = [1 2]; if (A == A) {}", "the left side of '==' needs one number, but this is a 1x2 matrix", 23),
+    ("matrix A = [1 2]; int t = A < A;", "'t' (an int) needs one number, but this is a 1x2 matrix", 27),
+    ("matrix A = [1 2]; if (A == A) {}", "the condition of 'if' needs one number, but this is a 1x2 matrix", 23),
     ("matrix A = [1 2]; if (A) {}", "the condition of 'if' needs one number, but this is a 1x2 matrix", 23),
     ("matrix A = [1 2]; int t = A && 1;", "the left side of '&&' needs one number, but this is a 1x2 matrix", 27),
     ("matrix A = [1 2]; double b = 2 ^ A;", "the exponent of '^' needs one number, but this is a 1x2 matrix", 34),
     ("matrix A = [1 2]; double x = A;", "'x' (a double) needs one number, but this is a 1x2 matrix", 30),
     ("matrix A = [1 2]; A[1] = [3 4];", "the matrix element (a double) needs one number, but this is a 1x2 matrix", 26),
-    ("matrix v = [1; 2]; double n = sqrt(v' * v) + sqrt(v * v');",
-     "argument 1 of 'sqrt' (x) needs one number, but this is a 2x2 matrix", 51),
+    ("matrix v = [1; 2]; matrix z = zeros(v' * v, 1) + zeros(v * v', 1);",
+     "argument 1 of 'zeros' (rows) needs one number, but this is a 2x2 matrix", 56),
     ("matrix A = [1 2]; double e = A[A];", "an index needs one number, but this is a 1x2 matrix", 32),
 ])
 def test_a_matrix_that_is_not_1x1_where_a_number_is_needed_fails_naming_its_size(run, src, message, col):
