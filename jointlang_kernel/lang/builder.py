@@ -24,7 +24,8 @@ from jointlang_kernel.lang.types import TYPE_NAMES
 
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, "<=": 4, ">": 4, ">=": 4,
-               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6, ".*": 6, "./": 6}
+               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6, ".*": 6, "./": 6,
+               ":": 4.5}      # MATLAB's range a:b binds looser than + and tighter than <
 
 
 def _prefix(cls, op: str, *flags):
@@ -199,14 +200,46 @@ class Builder(Transformer):
         return N.Cast(self._range(lp.start_pos, e), TYPE_NAMES[tok], self._tok(tok), operand), lp.start_pos, e
 
     def binop_chain(self, children):
-        """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative."""
-        operands, ops = children[0::2], [(str(tok), self._tok(tok)) for tok in children[1::2]]
+        """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative;
+        C's ``c ? a : b`` (the lowest, split first) and MATLAB's ranges ``a:b``, ``a:s:b``."""
+        return self._chain(children[0::2], list(children[1::2]))
+
+    def _chain(self, operands, toks):
+        if "?" in toks:
+            q = toks.index("?")
+            depth = 0
+            for j in range(q + 1, len(toks)):
+                if toks[j] == "?":
+                    depth += 1
+                elif toks[j] == ":":
+                    if depth == 0:
+                        break
+                    depth -= 1
+            else:
+                self._problem("'?' needs its ':' (C's cond ? a : b)", toks[q], "write cond ? a : b")
+                return self._chain(operands[:q + 1], toks[:q])      # the tree is not used
+            cond, s, _ = self._chain(operands[:q + 1], toks[:q])
+            then = self._chain(operands[q + 1:j + 1], toks[q + 1:j])[0]
+            orelse, _, e = self._chain(operands[j + 1:], toks[j + 1:])
+            return N.Ternary(self._range(s, e), cond, then, orelse), s, e
+        if len(toks) == 0:
+            return operands[0]
+        ops = [(str(tok), self._tok(tok)) for tok in toks]
         out, pending = [operands[0]], []
+        ranges = set()          # the ranges made here (a parenthesised (a:b) is not a:b's start)
 
         def combine():
             op, opspan = pending.pop()
             right, _, e = out.pop()
             left, s, _ = out.pop()
+            if op == ":":
+                if type(left) is N.Range and id(left) in ranges and left.step is None:
+                    node = N.Range(self._range(s, e), left.start, left.stop, right)
+                else:
+                    node = N.Range(self._range(s, e), left, None, right)
+                ranges.add(id(node))
+                out.append((node, s, e))
+                return
             out.append((N.Binary(self._range(s, e), op, left, right, opspan), s, e))
 
         for (op, opspan), operand in zip(ops, operands[1:]):
@@ -291,7 +324,12 @@ class Builder(Transformer):
     def args(self, children):
         return [c[0] for c in children[::2]]
 
-    row = args
+    def row(self, children):
+        return [c[0] for c in children[::2]]
+
+    def colon(self, children):
+        tok = children[0]
+        return N.Colon(self._tok(tok)), tok.start_pos, tok.end_pos
 
 
 class _Final:

@@ -123,6 +123,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
         self.declared_here: set[str] = set()
         self._statement: N.Expr | None = None       # the expression of the statement being checked
+        self._indexing = 0                           # how deep inside A[...] (where 'end' is A's last index)
         self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
     # ---- errors ----------------------------------------------------------------------------
@@ -558,6 +559,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if v is not None:
             e.py, e.scope = v.py, v.scope
             return v.type
+        if e.name == "end" and self._indexing:
+            e.scope = "end"         # MATLAB's last index of the matrix being indexed
+            return I
         if e.name in CONSTANTS:
             e.scope = "const"
             return CONSTANTS[e.name].type
@@ -630,8 +634,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if isinstance(target, N.Index) and isinstance(target.target, N.Name):
             v = self._var(target.target)
             self._note_assigned(v)
-            self.visit_Index(target)
-            return D
+            target.ty = self.visit_Index(target)
+            return target.ty            # D for one element, M for a part (A[1:2, :] = ...)
         raise self.error("only a variable or a matrix element A[i,j] can be assigned to", target.span)
 
     def visit_Assign(self, e: N.Assign) -> Type:
@@ -641,6 +645,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             e.value = self._number(e.value, f"'{e.op}'")
             vt = D
         what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
+        if isinstance(e.target, N.Index) and t is M:
+            if e.op != "=":
+                raise self.error(f"'{e.op}' on a part of a matrix is not in JointLang", e.span,
+                                 hint="write it out: A[1:2, :] = A[1:2, :] + x;")
+            if not (_numeric(vt) or vt is M):
+                raise self.error(f"a part of a matrix takes numbers, not {article(vt)}", e.value.span)
+            if e is not self._statement:
+                raise self.error("an element assignment cannot be used inside an expression", e.span,
+                                 hint="write it as a statement of its own: A[i,j] = x;")
+            return t
         if e.op == "=":
             if isinstance(e.target, N.Index) and not _numeric(vt):
                 if vt is not M:
@@ -665,13 +679,47 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
         if len(e.args) not in (1, 2):
             raise self.error(f"a matrix takes one index v[k] or two A[i,j], not {len(e.args)}", e.span)
-        for k, a in enumerate(e.args):
-            self._expr(a)
-            a = e.args[k] = self._number(a, "an index")
-            at = a.ty
-            if not _numeric(at):
-                raise self.error(f"an index must be a number, not {article(at)}", a.span)
-        return D
+        one = True
+        self._indexing += 1
+        try:
+            for a in e.args:
+                at = self._expr(a)
+                if at is M:
+                    one = False     # a range, a vector of indices, ':' or a mask: a part of the matrix
+                elif not _numeric(at):
+                    raise self.error(f"an index must be a number, not {article(at)}", a.span)
+        finally:
+            self._indexing -= 1
+        return D if one else M
+
+    def visit_Range(self, e: N.Range) -> Type:
+        for name in ("start", "step", "stop"):
+            part = getattr(e, name)
+            if part is None:
+                continue
+            self._expr(part)
+            part = self._number(part, "a range's " + name)
+            setattr(e, name, part)
+            if not _numeric(part.ty):
+                raise self.error(f"a range a:b needs numbers, not {article(part.ty)}", part.span)
+        return M
+
+    def visit_Colon(self, e: N.Colon) -> Type:
+        if not self._indexing:
+            raise self.error("':' alone stands for a whole row or column, so only inside an index: A[:, j]", e.span)
+        return M
+
+    def visit_End(self, e: N.End) -> Type:
+        return I
+
+    def visit_Ternary(self, e: N.Ternary) -> Type:
+        e.cond = self._cond(e.cond, "?:")
+        a, b = self._expr(e.then), self._expr(e.orelse)
+        if a is b:
+            return a
+        if _numeric(a) and _numeric(b):
+            return D
+        raise self.error(f"the two results of '?:' must have one type, not {article(a)} and {article(b)}", e.span)
 
     def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)

@@ -70,6 +70,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.tmp = 0
         self.bounds: dict[str, tuple[int, int]] = {}     # int variables' known range (Python name -> lo, hi)
         self._fixed: set[str] = set()                    # the function's int variables it never assigns
+        self._indexed: list[tuple[ast.expr, int, int]] = []   # (the matrix, which index, of how many): 'end' 
 
     # ---- module ----------------------------------------------------------------------------
     def module(self) -> ast.Module:
@@ -288,6 +289,21 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         t = e.target
         if isinstance(t, N.Name):
             return [_at(ast.Assign([_name(t.py, t.span, True)], self._assigned_value(e)), e.span)]
+        if t.ty is M or _mentions_end(t.args):      # a part of the matrix, or an index with 'end'
+            arr = t.target
+            args = self._index_args(t, self._value(arr))
+            value = self._int_value(e.value)
+            if t.ty is M:
+                call = _call(helper("index_set"), [self._value(arr), _at(ast.Tuple(args, ast.Load()), e.span),
+                                                   value], e.span)
+                return [_at(ast.Assign([_name(arr.py, arr.span, True)], call), e.span)]
+            if e.op != "=":
+                getter = helper("get1") if len(args) == 1 else helper("get2")
+                current = _call(getter, [self._value(arr), *args], t.span)
+                value = self._arith(e.op[0], current, D, value, e.value.ty, e.span)
+            setter = helper("set1") if len(args) == 1 else helper("set2")
+            call = _call(setter, [self._value(arr), *args, value], e.span)
+            return [_at(ast.Assign([_name(arr.py, arr.span, True)], call), e.span)]
         # element assignment: A = _rt_set(A, i, [j,] value)
         pre: list[ast.stmt] = []
         idx = []
@@ -387,6 +403,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return _const(e.value, e.span)
 
     def visit_Name(self, e: N.Name) -> ast.expr:
+        if e.scope == "end":
+            matrix, k, n = self._indexed[-1]
+            return _call(helper("end"), [matrix, _const(k, e.span), _const(n, e.span)], e.span)
         if e.scope == "const":
             return _const(CONSTANTS[e.name].value, e.span)
         return _name(e.py, e.span)
@@ -461,8 +480,51 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return _call(helper("mtranspose"), [operand], e.span) if e.ty is M else operand
 
     def visit_Index(self, e: N.Index) -> ast.expr:
-        getter = helper("get1") if len(e.args) == 1 else helper("get2")
-        return _call(getter, [self._value(e.target), *[self._int_value(a) for a in e.args]], e.span)
+        target = self._value(e.target)
+        ref = target
+        if _mentions_end(e.args) and type(e.target) is not N.Name:
+            self.tmp += 1
+            tmp = f"_rt_t{self.tmp}"
+            target = _at(ast.NamedExpr(_name(tmp, e.span, True), target), e.span)
+            ref = _name(tmp, e.span)
+        args = self._index_args(e, ref)
+        if e.ty is D:
+            getter = helper("get1") if len(e.args) == 1 else helper("get2")
+            return _call(getter, [target, *args], e.span)
+        return _call(helper("index"), [target, _at(ast.Tuple(args, ast.Load()), e.span)], e.span)
+
+    def _index_args(self, e: N.Index, matrix: ast.expr) -> list[ast.expr]:
+        """The indices of A[...]: 'end' in them is A's last index, ':' is None, a mask is marked."""
+        out = []
+        n = len(e.args)
+        for k, a in enumerate(e.args):
+            self._indexed.append((matrix, k, n))
+            if type(a) is N.Colon:
+                value = _const(None, a.span)
+            elif a.ty is M and _is_mask(a):
+                value = _call(helper("mask"), [self._value(a)], a.span)
+            else:
+                value = self._int_value(a)
+            self._indexed.pop()
+            out.append(value)
+        return out
+
+    def visit_Range(self, e: N.Range) -> ast.expr:
+        step = self._int_value(e.step) if e.step is not None else _const(1, e.span)
+        return _call(helper("span"), [self._int_value(e.start), step, self._int_value(e.stop)], e.span)
+
+    def visit_Colon(self, e: N.Colon) -> ast.expr:      # only inside an index, where _index_args takes it
+        return _const(None, e.span)
+
+    def visit_End(self, e: N.End) -> ast.expr:          # the checker marks 'end' on its Name instead
+        return _const(None, e.span)
+
+    def visit_Ternary(self, e: N.Ternary) -> ast.expr:
+        if e.ty is D:
+            then, orelse = self._convert(e.then, D), self._convert(e.orelse, D)
+        else:
+            then, orelse = self._value(e.then, copy=True), self._value(e.orelse, copy=True)
+        return _at(ast.IfExp(self._cond(e.cond), then, orelse), e.span)
 
     def visit_Assign(self, e: N.Assign) -> ast.expr:
         """A name assignment used as a value (the checker allows no element assignment here)."""
@@ -583,6 +645,32 @@ def _in_int_range(e: N.Expr) -> bool:
         if cls is N.Call:
             return e.kind != "function"
         return False
+
+
+def _mentions_end(args: list[N.Expr]) -> bool:
+    """Does an index use MATLAB's 'end' (outside any inner index, which has its own)?"""
+    todo = list(args)
+    while todo:
+        x = todo.pop()
+        cls = type(x)
+        if cls is N.Name:
+            if x.scope == "end":
+                return True
+        elif cls is N.Index:
+            todo.append(x.target)
+        elif cls is not list and x is not None:
+            for f in _CHILD_FIELDS.get(cls, ()):
+                v = getattr(x, f)
+                if type(v) is list:
+                    todo.extend(v)
+                elif v is not None:
+                    todo.append(v)
+    return False
+
+
+def _is_mask(e: N.Expr) -> bool:
+    """A matrix of 0 and 1 meant as MATLAB's logical index: a comparison, isnan or isinf."""
+    return (type(e) is N.Binary and e.op in _CMP) or (type(e) is N.Call and e.name in ("isnan", "isinf"))
 
 
 def _always_returns(s: N.Node) -> bool:

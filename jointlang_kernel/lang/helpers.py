@@ -24,6 +24,7 @@ SHARED = {
     "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose,
     "spow": rt.spow, "ldiv": rt.ldiv, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul, "int_overflow": rt.int_overflow, "to_int": rt.to_int, "float": float,
     "range": range, "row": rt.row, "matrix": rt.matrix, "concat": rt.concat, "as_matrix": rt.as_matrix, "scalar": rt.scalar,
+    "end": rt.end, "span": rt.span, "index": rt.index, "index_set": rt.index_set, "mask": rt.mask,
     "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2, "empty": lambda: np.zeros((0, 0)),
     "emul": ew.emul, "ecompare": ew.ecompare, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "assert": _assert,
 }

@@ -96,6 +96,35 @@ class Index(Expr):
     ty: Type | None = None
 
 
+class Range(Expr):
+    """MATLAB's a:b and a:step:b, a row vector."""
+    start: Expr
+    step: Expr | None
+    stop: Expr
+    ty: Type | None = None
+
+
+class Colon(Expr):
+    """A ':' alone as an index, A[:, j]: the whole row or column."""
+    ty: Type | None = None
+
+
+class End(Expr):
+    """MATLAB's ``end`` inside an index: the last index of that dimension of the matrix indexed."""
+    index: Expr                    # the Index node it belongs to
+    position: int                  # which index (0-based) of how many
+    count: int
+    ty: Type | None = None
+
+
+class Ternary(Expr):
+    """C's cond ? a : b."""
+    cond: Expr
+    then: Expr
+    orelse: Expr
+    ty: Type | None = None
+
+
 class Call(Expr):
     name: str
     name_span: Span

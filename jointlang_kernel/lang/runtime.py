@@ -439,3 +439,130 @@ def set2(a: np.ndarray, i, j, value) -> np.ndarray:
     a[i - 1, j - 1] = value
     return a
 
+
+
+# ---- MATLAB's ranges, 'end', ':', masks and parts of a matrix -----------------------------
+
+class Mask:
+    """A 0/1 matrix meant as MATLAB's logical index (v[v > 0]): its non-zero places are taken."""
+
+    __slots__ = ("places",)
+
+    def __init__(self, a: np.ndarray) -> None:
+        self.places = a != 0
+
+
+def mask(a: np.ndarray) -> Mask:
+    return Mask(a)
+
+
+def end(a: np.ndarray, k: int, n: int) -> int:
+    """MATLAB's 'end' as index k of n: the number of elements (one index), rows or columns."""
+    return int(a.size if n == 1 else a.shape[k])
+
+
+def span(start, step, stop) -> np.ndarray:
+    """a:step:b as Octave makes it: start + k*step for k = 0, 1, ... while within stop (a tolerance of
+    a few eps for steps like 0.1), as a row; empty when it runs the other way."""
+    if step == 0 or (stop - start) * step < 0 or not all(map(math.isfinite, (start, step, stop))):
+        if step == 0 or (stop - start) * step < 0:
+            return np.zeros((1, 0))
+        raise JointLangRuntimeError("a range needs finite numbers")
+    n = int(math.floor((stop - start) / step * (1 + 4 * _EPS))) + 1
+    check_elements(1, n)
+    out = start + np.arange(n) * float(step)
+    if n and (out[-1] - stop) * step > 0:
+        out[-1] = stop
+    return out.reshape(1, -1)
+
+
+def _places(i, extent: int, what: str) -> np.ndarray:
+    """One index of A[...] as 0-based positions: ':' all, a mask its places, else whole numbers >= 1."""
+    if i is None:
+        return np.arange(extent)
+    if i.__class__ is Mask:
+        places = i.places.T.ravel()
+        if places.size > extent and places[extent:].any():
+            raise JointLangRuntimeError(f"the mask has a 1 at place {int(np.flatnonzero(places)[-1]) + 1}, "
+                                        f"beyond the {extent} {what}")
+        return np.flatnonzero(places)
+    values = np.asarray(i, dtype=np.float64).T.ravel() if i.__class__ is np.ndarray else np.array([float(i)])
+    if values.size and not (np.all(values == np.floor(values)) and values.min() >= 1):
+        bad = next(v for v in values.tolist() if v != math.floor(v) or v < 1)
+        raise JointLangRuntimeError(f"index {_show(bad)} is not a whole number of 1 or more",
+                                    hint="indices start at 1; a 0/1 matrix indexes as a mask only when it is a "
+                                         "comparison written in the index (v[v > 0])")
+    return values.astype(np.intp) - 1
+
+
+def _show(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else repr(x)
+
+
+def index(a: np.ndarray, args: tuple) -> np.ndarray:
+    """A part of a matrix: v[2:4], A[2:end, :], v[v > 0], A[:, [1 3]] (MATLAB's shapes)."""
+    r, c = a.shape
+    if len(args) == 1:
+        places = _places(args[0], a.size, "elements")
+        if places.size and places.max() >= a.size:
+            raise JointLangRuntimeError(f"index {int(places.max()) + 1} is out of range for a {size(a)} matrix "
+                                        f"(valid: 1 to {a.size})")
+        flat = a.T.ravel()[places]
+        i = args[0]
+        if i is None or i.__class__ is Mask and r != 1 and c != 1:
+            return flat.reshape(-1, 1)           # A[:] and a mask of a matrix: a column
+        if r == 1 or (c == 1 and i.__class__ is not Mask and (i.__class__ is not np.ndarray or 1 in i.shape)):
+            return flat.reshape(1, -1) if r == 1 else flat.reshape(-1, 1)   # a vector keeps its direction
+        if i.__class__ is Mask:
+            return flat.reshape(-1, 1)
+        return flat.reshape(i.shape) if i.__class__ is np.ndarray else flat.reshape(1, 1)
+    rows = _places(args[0], r, "rows")
+    cols = _places(args[1], c, "columns")
+    for places, extent, what in ((rows, r, "row"), (cols, c, "column")):
+        if places.size and places.max() >= extent:
+            raise JointLangRuntimeError(f"{what} {int(places.max()) + 1} is out of range for a {size(a)} matrix")
+    return a[np.ix_(rows, cols)]
+
+
+def index_set(a: np.ndarray, args: tuple, value) -> np.ndarray:
+    """A[part] = value: value one number (every place gets it) or as many numbers as places; the
+    matrix grows as in MATLAB when an index passes its end; returns the matrix to keep."""
+    r, c = a.shape
+    if len(args) == 1:
+        places = _places(args[0], a.size, "elements")
+        need = int(places.max()) + 1 if places.size else 0
+        if need > a.size:
+            if r > 1 and c > 1:
+                raise JointLangRuntimeError(f"index {need} is out of range for a {size(a)} matrix",
+                                            hint="only a row or column vector grows through a single index")
+            a = _grow(a, need, 1) if c == 1 and r > 1 else _grow(a, 1, need)
+            r, c = a.shape
+        flat = a.T.copy().ravel()
+        flat[places] = _values_for(value, places.size)
+        return flat.reshape(c, r).T.copy()
+    rows = _places(args[0], r, "rows")
+    cols = _places(args[1], c, "columns")
+    need_r = max(r, int(rows.max()) + 1 if rows.size else 0)
+    need_c = max(c, int(cols.max()) + 1 if cols.size else 0)
+    if (need_r, need_c) != (r, c):
+        a = _grow(a, need_r, need_c)
+    if value.__class__ is np.ndarray and value.shape != (1, 1):
+        if value.shape != (rows.size, cols.size) and value.size != rows.size * cols.size:
+            raise JointLangRuntimeError(f"cannot put a {size(value)} matrix into a {rows.size}x{cols.size} part",
+                                        hint="the part and the value need the same size, or the value one number")
+        value = value.reshape(cols.size, rows.size).T if value.shape != (rows.size, cols.size) else value
+    elif value.__class__ is np.ndarray:
+        value = float(value[0, 0])
+    a[np.ix_(rows, cols)] = value
+    return a
+
+
+def _values_for(value, count: int):
+    if value.__class__ is not np.ndarray:
+        return float(value)
+    if value.size == 1:
+        return float(value.ravel()[0])
+    if value.size != count:
+        raise JointLangRuntimeError(f"cannot put {value.size} numbers ({size(value)}) into {count} places",
+                                    hint="the part and the value need the same number of elements, or the value one number")
+    return value.T.ravel()

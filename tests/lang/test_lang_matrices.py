@@ -103,7 +103,7 @@ def test_statically_certain_matrix_misuse_is_rejected_before_running(run, src, m
     ("matrix A = [1 2]; A[1] = [3 4];", "the matrix element (a double) needs one number, but this is a 1x2 matrix", 26),
     ("matrix v = [1; 2]; matrix z = zeros(v' * v, 1) + zeros(v * v', 1);",
      "argument 1 of 'zeros' (rows) needs one number, but this is a 2x2 matrix", 56),
-    ("matrix A = [1 2]; double e = A[A];", "an index needs one number, but this is a 1x2 matrix", 32),
+    ("matrix A = [1 2]; double e = A[A];", "'e' (a double) needs one number, but this is a 1x2 matrix", 30),
 ])
 def test_a_matrix_that_is_not_1x1_where_a_number_is_needed_fails_naming_its_size(run, src, message, col):
     err = run.error(src)
