@@ -14,7 +14,7 @@ class Limits:
     concatenation, growth by element assignment); max_depth bounds nested JointLang calls."""
 
     max_elements: int = 10_000_000
-    max_depth: int = 800
+    max_depth: int = 10_000
 
 
 CURRENT: contextvars.ContextVar[Limits] = contextvars.ContextVar("jointlang_limits", default=Limits())
