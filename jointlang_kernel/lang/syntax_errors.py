@@ -150,6 +150,13 @@ def _for_comma(prep: Prepared, start: int) -> int | None:
     return None
 
 
+_PARENTHESISED = {
+    "for": "write for (int i = 1; i <= 3; i++) { ... } for MATLAB's for i = 1:3 ... end",
+    "if": "write if (x > 0) { ... } else { ... }",
+    "while": "write while (x > 0) { ... }",
+}
+
+
 def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, filename: str,
             terminals: Mapping[str, str]) -> JointLangSyntaxError:
     """The JointLangSyntaxError for lark's ``exc`` on ``source``; ``terminals`` maps each terminal
@@ -181,6 +188,7 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
             "&": "the logical 'and' is '&&' (JointLang has no pointers or bitwise operators)",
             "|": "the logical 'or' is '||'",
             "'": "strings use double quotes: \"text\"",
+            "~": "MATLAB's '~=' is '!=' in JointLang and its '~x' is '!x' (JointLang has no bitwise operators)",
         }.get(ch)
         if ch == "?":
             return err("JointLang has no conditional operator '? :'", exc.pos_in_stream,
@@ -246,6 +254,16 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
 
     # the first word of the statement the error is in: 'switch (x) {', 'do {' ...
     first = IDENT.match(prep.text[stmt_start:start].lstrip())
+    if first and first.group() in _PARENTHESISED:
+        word = first.group()
+        off = stmt_start + (len(prep.text[stmt_start:start]) - len(prep.text[stmt_start:start].lstrip()))
+        after = prep.text[off + len(word):].lstrip()
+        if not after.startswith("("):
+            return err(f"'{word}' needs its condition in parentheses (MATLAB's '{word} x ... end' is not JointLang)",
+                       off, off + len(word), hint=_PARENTHESISED[word])
+    if str(tok) in ("<", ">") and tok.type != "STRING" and start > 0 and prep.text[start - 1] == str(tok):
+        return err(f"JointLang has no bit shift '{tok}{tok}'", start - 1, start + 1,
+                   hint="multiply by 2^k (or divide and truncate) instead; JointLang has no bitwise operators")
     if first and first.group() in MATLAB_WORDS:
         off = stmt_start + (len(prep.text[stmt_start:start]) - len(prep.text[stmt_start:start].lstrip()))
         word = first.group()

@@ -17,6 +17,17 @@ def first_error(source: str) -> JointLangError:
 
 
 @pytest.mark.parametrize("source, headline, caret, hint_part", [
+    ("int i;\nfor i = 1:3\n    printf(\"x\");\nend\n",
+     "prog.jc:2:1: error: 'for' needs its condition in parentheses (MATLAB's 'for x ... end' is not JointLang)",
+     "^^^", "for (int i = 1; i <= 3; i++)"),
+    ("double x = 1;\nif x > 0\n    x = 2;\nend\n",
+     "prog.jc:2:1: error: 'if' needs its condition in parentheses (MATLAB's 'if x ... end' is not JointLang)",
+     "^^", "if (x > 0) {"),
+    ("int a = 1;\nint b = a << 2;\n", "prog.jc:2:11: error: JointLang has no bit shift '<<'", "^^", "2^k"),
+    ("int a = 1;\nif (a ~= 2) a = 3;\n", "prog.jc:2:7: error: unexpected character '~'", "^", "'!='"),
+    ("int a = 1;\nint b = ~a;\n", "prog.jc:2:9: error: unexpected character '~'", "^", "'!x'"),
+    ("matrix A = eye(2);\ndouble x = A(1,2);\n", "prog.jc:2:12: error: 'A' is a variable (a matrix), not a function",
+     "^", "A[1,2]"),
     ("int x = 1;\nif (x > 1) {\n    x = 2;\n} elseif (x > 0) {\n    x = 3;\n}\n",
      "prog.jc:4:3: error: 'elseif' is MATLAB's, not JointLang's", "^^^^^^", "else if"),
     ("int x = 1;\nif (x > 1) {\n    x = 2;\nend\n",
