@@ -99,18 +99,45 @@ class Builder(Transformer):
     def funcdef(self, children):
         tok, name = children[0], children[1]
         self._not_keyword(name)
-        params = children[3] if len(children) == 6 else []
+        params = (children[3] if len(children) == 6 else []) or []
+        for k, p in enumerate(params, 1):
+            if p.name is None and self.first_problem is None:
+                self.first_problem = JointLangSyntaxError(
+                    f"parameter {k} of '{name}' needs a name (only a prototype may leave it out)", p.span,
+                    hint=f"write e.g. '{p.type} x'")
         body, _, end = children[-1]
         return (N.FuncDef(self._range(tok.start_pos, end), TYPE_NAMES[tok], str(name), self._tok(name), params, body),
                 tok.start_pos, end)
 
     def params(self, children):
-        return children[::2]
+        """The parameters; C's ``f(void)`` (one nameless void) is none."""
+        out = children[::2]
+        if len(out) == 1 and out[0].type is TYPE_NAMES["void"] and out[0].name is None and not out[0].const:
+            return []
+        return out
 
     def param(self, children):
-        tok, name = children
+        const = children[0] if children[0].type == "CONST" else None
+        rest = children[1:] if const is not None else children
+        tok, name = rest[0], (rest[1] if len(rest) > 1 else None)
+        first = const if const is not None else tok
+        if name is not None:
+            self._not_keyword(name)
+        last = name if name is not None else tok
+        return N.Param(self._range(first.start_pos, last.end_pos), TYPE_NAMES[tok], None if name is None else str(name),
+                       const=const is not None)
+
+    def prototype(self, children):
+        tok, name = children[0], children[1]
         self._not_keyword(name)
-        return N.Param(self._range(tok.start_pos, name.end_pos), TYPE_NAMES[tok], str(name))
+        params = children[3] if len(children) == 6 else []
+        semi = children[-1]
+        return (N.Prototype(self._range(tok.start_pos, semi.end_pos), TYPE_NAMES[tok], str(name), self._tok(name),
+                            params), tok.start_pos, semi.end_pos)
+
+    def do_stmt(self, children):
+        tok, (body, _, _), semi = children[0], children[1], children[-1]
+        return N.DoWhile(self._range(tok.start_pos, semi.end_pos), body, children[4][0]), tok.start_pos, semi.end_pos
 
     def type_(self, children):
         return children[0]
@@ -120,10 +147,14 @@ class Builder(Transformer):
         return decl[0], decl[1], semi.end_pos
 
     def decl(self, children):
+        const = children[0] if type(children[0]) is not tuple and children[0].type == "CONST" else None
+        if const is not None:
+            children = children[1:]
         tok = children[0]
         end = children[-1][2]
-        return (N.VarDecl(self._range(tok.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
-                          [c[0] for c in children[1::2]]), tok.start_pos, end)
+        first = const if const is not None else tok
+        return (N.VarDecl(self._range(first.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
+                          [c[0] for c in children[1::2]], const is not None), first.start_pos, end)
 
     def declarator(self, children):
         name = children[0]
@@ -284,10 +315,6 @@ class Builder(Transformer):
         else:
             self._problem(f"'{tok}' has a leading zero, which makes it an (invalid) octal number in C", tok,
                           f"write {value} without the leading zero")
-
-    def void_params(self, children):
-        """C's ``f(void)``: no parameters."""
-        return []
 
     def string(self, children):
         tok = children[0]

@@ -124,6 +124,7 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.declared_here: set[str] = set()
         self._statement: N.Expr | None = None       # the expression of the statement being checked
         self._indexing = 0                           # how deep inside A[...] (where 'end' is A's last index)
+        self._consts: set[str] = set()               # Python names of the const variables checked so far
         self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
     # ---- errors ----------------------------------------------------------------------------
@@ -242,6 +243,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 self._expr(d.init)
                 d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             g = GlobalVar(d.name, decl.type, "jg_" + d.name, d.span.line)
+            if decl.const:
+                self._consts.add(g.py)
+            else:
+                self._consts.discard(g.py)
             self.env.globals[d.name] = g
             self.declared_here.add(d.name)
             d.py, d.scope = g.py, "global"
@@ -267,6 +272,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 k += 1
                 py = f"jv_{d.name}_{k}"
             self.ctx.used.add(py)
+            if decl.const:
+                self._consts.add(py)
             scope[d.name] = Var(decl.type, py, "local", d.span.line)
             d.py, d.scope = py, "local"
 
@@ -279,6 +286,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self._check_new_name(p.name, p.span, "parameter")
             p.py = "jv_" + p.name
             self.ctx.used.add(p.py)
+            if p.const:
+                self._consts.add(p.py)
             params[p.name] = Var(p.type, p.py, "local", p.span.line)
         self.ctx.scopes.append(params)
         self._block(f.body)
@@ -349,6 +358,26 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         s.cond = self._cond(s.cond, "while")
         self._empty_body(s.body, "while")
         self._loop_body(s.body)
+
+    def visit_DoWhile(self, s: N.DoWhile) -> None:
+        self._loop_body(s.body)
+        s.cond = self._cond(s.cond, "do ... while")
+
+    def visit_Prototype(self, s: N.Prototype) -> None:
+        """A C prototype: JointLang needs none (functions may come in any order), but one that is
+        written must agree with the definition, as gcc requires."""
+        sig = self.env.functions.get(s.name)
+        if sig is None:
+            raise self.error(f"'{s.name}' is declared here but never defined", s.name_span,
+                             hint="define the function with its body; JointLang needs no prototypes "
+                                  "(functions may be defined in any order)")
+        mine = [p.type for p in s.params]
+        theirs = [t for t, _ in sig.params]
+        if s.returns is not sig.returns or mine != theirs:
+            shown = ", ".join(str(t) for t in mine) or "void"
+            raise self.error(f"conflicting types for '{s.name}': declared {s.returns} {s.name}({shown}), "
+                             f"defined {sig.signature}", s.name_span,
+                             hint="make the prototype agree with the definition, or remove it")
 
     def visit_For(self, s: N.For) -> None:
         self.ctx.scopes.append({})
@@ -629,10 +658,17 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         """An assignable place: a variable or an element of a matrix variable."""
         if isinstance(target, N.Name):
             v = self._var(target, as_type)
+            if v.py in self._consts:
+                raise self.error(f"assignment of read-only variable '{target.name}' (it is const)", target.span,
+                                 hint=f"remove 'const' from the declaration of '{target.name}' at line {v.line} "
+                                      "to change it")
             self._note_assigned(v)
             return v.type
         if isinstance(target, N.Index) and isinstance(target.target, N.Name):
             v = self._var(target.target)
+            if v.py in self._consts:
+                raise self.error(f"assignment to an element of read-only '{target.target.name}' (it is const)",
+                                 target.span, hint=f"remove 'const' from the declaration of '{target.target.name}'")
             self._note_assigned(v)
             target.ty = self.visit_Index(target)
             return target.ty            # D for one element, M for a part (A[1:2, :] = ...)

@@ -190,6 +190,21 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.steps.pop()
         return [_at(ast.While(self._cond(s.cond), body, []), s.span)]
 
+    def visit_DoWhile(self, s: N.DoWhile) -> list[ast.stmt]:
+        """``first = True; while first or cond: first = False; body``: 'continue' goes to the test."""
+        self.tmp += 1
+        first = f"_rt_t{self.tmp}"
+        self.steps.append(None)
+        body = self._body(s.body)
+        self.steps.pop()
+        test = _at(ast.BoolOp(ast.Or(), [_name(first, s.span), self._cond(s.cond)]), s.span)
+        clear = _at(ast.Assign([_name(first, s.span, True)], _const(False, s.span)), s.span)
+        return [_at(ast.Assign([_name(first, s.span, True)], _const(True, s.span)), s.span),
+                _at(ast.While(test, [clear, *body], []), s.span)]
+
+    def visit_Prototype(self, s: N.Prototype) -> list[ast.stmt]:
+        return []
+
     def visit_Break(self, s: N.Break) -> list[ast.stmt]:
         return [_at(ast.Break(), s.span)]
 

@@ -1,8 +1,9 @@
 """Reserved words of JointLang (the kernel's completer and lexer use them too)."""
 
 TYPE_KEYWORDS = frozenset({"int", "double", "string", "matrix", "void"})
-CONTROL_KEYWORDS = frozenset({"if", "else", "while", "for", "break", "continue", "return"})
-KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS
+CONTROL_KEYWORDS = frozenset({"if", "else", "while", "do", "for", "break", "continue", "return"})
+QUALIFIER_KEYWORDS = frozenset({"const"})
+KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS | QUALIFIER_KEYWORDS
 
 # C words a student may reach for; they are not part of JointLang, and messages say what to use.
 C_ONLY_WORDS = {
@@ -13,7 +14,6 @@ C_ONLY_WORDS = {
     "short": "use 'int'",
     "unsigned": "use 'int'",
     "switch": "use 'if' / 'else if' / 'else'",
-    "do": "use a 'while' loop",
 }
 
 # MATLAB words a student may reach for (not reserved: 'end' can still name a variable); a

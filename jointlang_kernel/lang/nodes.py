@@ -165,6 +165,7 @@ class VarDecl(Stmt):
     type: Type
     type_span: Span
     items: list[Declarator]
+    const: bool = False            # C's const: the variables cannot be assigned after their declaration
 
 
 class ExprStmt(Stmt):
@@ -184,6 +185,20 @@ class If(Stmt):
 class While(Stmt):
     cond: Expr
     body: Stmt
+
+
+class DoWhile(Stmt):
+    """C's do { ... } while (cond);: the body once, then again while cond holds."""
+    body: Stmt
+    cond: Expr
+
+
+class Prototype(Stmt):
+    """C's declaration of a function, ``double f(double);``: checked against its definition."""
+    returns: Type
+    name: str
+    name_span: Span
+    params: list[Param]
 
 
 class For(Stmt):
@@ -211,8 +226,9 @@ class Empty(Stmt):
 
 class Param(Node):
     type: Type
-    name: str
+    name: str | None               # None only in a prototype
     py: str | None = None
+    const: bool = False
 
 
 class FuncDef(Node):

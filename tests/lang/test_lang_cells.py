@@ -95,8 +95,8 @@ def test_completeness_indents_inside_open_blocks():
 
 
 def test_keywords_are_the_reserved_words():
-    assert {"int", "double", "string", "matrix", "void", "if", "else", "while", "for", "break", "continue",
-            "return"} == set(KEYWORDS)
+    assert {"int", "double", "string", "matrix", "void", "if", "else", "while", "do", "for", "break", "continue",
+            "return", "const"} == set(KEYWORDS)
 
 
 class Notebook:

@@ -17,6 +17,14 @@ def first_error(source: str) -> JointLangError:
 
 
 @pytest.mark.parametrize("source, headline, caret, hint_part", [
+    ("const int N = 3;\nN = 4;\n", "prog.jc:2:1: error: assignment of read-only variable 'N' (it is const)", "^",
+     "remove 'const'"),
+    ("double f(int);\ndouble f(double x) { return x; }\n",
+     "prog.jc:1:8: error: conflicting types for 'f': declared double f(int), defined double f(double x)", "^",
+     "agree with the definition"),
+    ("double g(double);\n", "prog.jc:1:8: error: 'g' is declared here but never defined", "^", "no prototypes"),
+    ("double f(double) { return 1; }\n", "prog.jc:1:10: error: parameter 1 of 'f' needs a name (only a prototype "
+     "may leave it out)", "^^^^^^", "double x"),
     ("int i;\nfor i = 1:3\n    printf(\"x\");\nend\n",
      "prog.jc:2:1: error: 'for' needs its condition in parentheses (MATLAB's 'for x ... end' is not JointLang)",
      "^^^", "for (int i = 1; i <= 3; i++)"),
