@@ -936,6 +936,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error("printf needs a format string", e.span, hint='printf("x = %f\\n", x);')
         for a in e.args:
             self._expr(a)
+        if M in [a.ty for a in e.args[1:]]:
+            return self._printf_cycling(e)
         e.args[1:] = [self._number(a, f"argument {k} of printf") for k, a in enumerate(e.args[1:], 2)]
         types = [a.ty for a in e.args]
         if types[0] is not S:
@@ -958,6 +960,24 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 problem = type_problem(conv, t, k)
                 if problem:
                     raise self.error(problem, a.span)
+        return V
+
+
+    def _printf_cycling(self, e: N.Call) -> Type:
+        """printf with a matrix argument, as Octave's: the elements (column by column) and the other
+        values in one list, the format used again and again until the list is used up."""
+        e.kind = "printf_matrix"
+        if e.args[0].ty is not S:
+            raise self.error(f"the first argument of printf must be a format string, not {article(e.args[0].ty)}",
+                             e.args[0].span, hint='printf("%f\\n", x);')
+        if isinstance(e.args[0], N.Str):
+            try:
+                parse_format(e.args[0].value)
+            except FormatError as exc:
+                raise self.error(str(exc), e.args[0].span) from None
+        for a in e.args[1:]:
+            if a.ty is V:
+                raise self.error("printf cannot print nothing (void)", a.span)
         return V
 
 

@@ -596,6 +596,9 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return _call(helper("concat"), [_at(ast.List(lists, ast.Load()), e.span)], e.span)
 
     def visit_Call(self, e: N.Call) -> ast.expr:
+        if e.kind == "printf_matrix":
+            text = _call(helper("sprintf_cycle"), [self._int_value(a) for a in e.args], e.span)
+            return _call(helper("write"), [text], e.span)
         if e.kind == "printf":
             args = [self._int_value(a) for a in e.args]
             text = _call(helper("sprintf"), args, e.span)

@@ -8,7 +8,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang import elementwise as ew
 from jointlang_kernel.lang import runtime as rt
-from jointlang_kernel.lang.printf import sprintf
+from jointlang_kernel.lang.printf import sprintf, sprintf_cycle
 
 _PREFIX = "_rt_"
 TOP = _PREFIX + "top"          # the function holding a unit's top-level statements
@@ -26,7 +26,7 @@ SHARED = {
     "range": range, "row": rt.row, "matrix": rt.matrix, "concat": rt.concat, "as_matrix": rt.as_matrix, "scalar": rt.scalar,
     "end": rt.end, "span": rt.span, "index": rt.index, "index_set": rt.index_set, "mask": rt.mask,
     "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2, "empty": lambda: np.zeros((0, 0)),
-    "emul": ew.emul, "ecompare": ew.ecompare, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "assert": _assert,
+    "emul": ew.emul, "ecompare": ew.ecompare, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "sprintf_cycle": sprintf_cycle, "assert": _assert,
 }
 PER_INTERPRETER = ("write", "disp")     # bound by each Interpreter to its own output
 

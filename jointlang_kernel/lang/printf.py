@@ -5,6 +5,8 @@ from __future__ import annotations
 import functools
 import math
 import re
+
+import numpy as np
 from dataclasses import dataclass
 
 from jointlang_kernel.errors import JointLangRuntimeError
@@ -139,6 +141,46 @@ def sprintf(fmt: str, *args) -> str:
         out.append(format_one(p, v))
         k += 1
     return "".join(out)
+
+
+def sprintf_cycle(fmt: str, *args) -> str:
+    """Octave's printf with matrices: every matrix's elements (column by column) and the other
+    values in one list; the format is used again until the list is used up, and the output stops at
+    the first conversion left without a value ("%d %d\\n" of [1 2 3] is "1 2\\n3 ")."""
+    try:
+        f = parse_format(fmt)
+    except FormatError as e:
+        raise JointLangRuntimeError(str(e)) from None
+    values: list = []
+    for a in args:
+        values.extend(a.T.ravel().tolist() if a.__class__ is np.ndarray else [a])
+    if not f.conversions:
+        return "".join(f.pieces)
+    out: list[str] = []
+    k = 0
+    if not values:      # no values at all: the format once, its conversions empty
+        return "".join(p if isinstance(p, str) else "" for p in f.pieces)
+    while True:
+        for p in f.pieces:
+            if isinstance(p, str):
+                out.append(p)
+                continue
+            if k == len(values):
+                return "".join(out)
+            v = values[k]
+            k += 1
+            if isinstance(v, float) and p.conv in "diuxXoc":
+                if not v.is_integer():
+                    raise JointLangRuntimeError(
+                        f"'{p.text}' prints an int, but value {k} to print is {v!r}",
+                        hint="use '%g' or '%f' for numbers with a fraction (Octave would switch to one silently)")
+                v = int(v)
+            problem = type_problem(p, _type_of(v), k)
+            if problem:
+                raise JointLangRuntimeError(problem.replace(f"argument {k + 1}", f"value {k}"))
+            out.append(format_one(p, v))
+        if k == len(values):
+            return "".join(out)
 
 
 def count_message(wanted: int, given: int) -> str:

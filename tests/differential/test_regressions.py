@@ -273,3 +273,8 @@ def test_int_division_in_a_matrix_literal_keeps_cs_rule_and_warns_at_each_slash(
 def test_int_division_kept_an_int_does_not_warn():
     _, warnings = run("int n = 7; int q = n / 2; int r = (n / 2) * 3; printf(\"%d %d\\n\", q, r);")
     assert warnings == []
+
+
+def test_printf_of_a_matrix_with_a_fraction_for_d_is_an_error_not_octaves_silent_switch():
+    err = error_of('printf("%d\\n", [1 2.5]);')
+    assert "value 2 to print is 2.5" in err.render() and "'%g'" in err.render()
