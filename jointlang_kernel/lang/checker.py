@@ -766,6 +766,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             if e.op in ("&&", "||"):   # a 1x1 matrix is true or false as its number
                 e.left = self._number(e.left, f"the left side of '{e.op}'", _MATRIX_TEST_HINT)
                 e.right = self._number(e.right, f"the right side of '{e.op}'", _MATRIX_TEST_HINT)
+            elif e.op == "/" and lt is M and rt is M:
+                return M        # MATLAB's A / B, the solution X of X*B = A
             elif e.op in ("/", "^"):
                 e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
             lt, rt = e.left.ty, e.right.ty

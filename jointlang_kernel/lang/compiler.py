@@ -455,6 +455,8 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         inverse_of = _inverse_operand(e.left)
         if e.op == "*" and inverse_of is not None and e.right.ty is M:
             return _call(helper("solve"), [self._value(inverse_of), self._value(e.right)], e.span)
+        if e.op == "/" and e.left.ty is M and e.right.ty is M:
+            return _call(helper("right_divide"), [self._value(e.left), self._value(e.right)], e.span)
         if e.op == "^" and e.ty is M and _is_minus_one(e.right):
             return _call(helper("inverse"), [self._value(e.left)], e.span)
         if e.op in ("+", "-", "*") and e.left.ty is I and e.right.ty is I:   # exact modulo 2^32
@@ -481,7 +483,7 @@ class Compiler(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         """MATLAB's ``A \\ b``, computed as ``A^-1 * b`` is: a linear solve for a matrix A."""
         left, right = self._int_value(e.left), self._int_value(e.right)
         if e.left.ty is M:
-            return _call(helper("solve"), [left, right], e.span)
+            return _call(helper("left_divide"), [left, right], e.span)
         return _call(helper("ldiv"), [left, right], e.span)    # s \ x is x / s, one rounding
 
     def visit_AsNumber(self, e: N.AsNumber) -> ast.expr:

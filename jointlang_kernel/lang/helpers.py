@@ -21,7 +21,7 @@ def _assert(cond, message: str = "assertion failed") -> None:
 
 SHARED = {
     "madd": rt.madd, "msub": rt.msub, "mmul": rt.mmul, "mdiv": rt.mdiv, "mpow": rt.mpow, "mneg": rt.mneg,
-    "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose,
+    "solve": rt.solve, "left_divide": rt.left_divide, "right_divide": rt.right_divide, "inverse": rt.inverse, "mtranspose": rt.mtranspose,
     "spow": rt.spow, "ldiv": rt.ldiv, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul, "int_overflow": rt.int_overflow, "to_int": rt.to_int, "float": float,
     "range": range, "row": rt.row, "matrix": rt.matrix, "concat": rt.concat, "as_matrix": rt.as_matrix, "scalar": rt.scalar,
     "end": rt.end, "span": rt.span, "index": rt.index, "index_set": rt.index_set, "mask": rt.mask,

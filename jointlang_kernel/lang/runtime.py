@@ -566,3 +566,26 @@ def _values_for(value, count: int):
         raise JointLangRuntimeError(f"cannot put {value.size} numbers ({size(value)}) into {count} places",
                                     hint="the part and the value need the same number of elements, or the value one number")
     return value.T.ravel()
+
+
+# ---- MATLAB's A \ B and A / B --------------------------------------------------------------
+
+def left_divide(a: np.ndarray, b) -> np.ndarray:
+    """A \\ B: for a square A the solve of A^-1 * B; for any other A the least-squares solution
+    (minimum norm), as Octave computes it (LAPACK's gelsd)."""
+    if a.shape[0] == a.shape[1] or b.__class__ is not np.ndarray:
+        return solve(a, b)
+    if a.shape[0] != b.shape[0]:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '\\': {size(a)} and {size(b)}",
+                                    hint="A \\ b needs as many rows in A as in b")
+    return np.linalg.lstsq(a, b, rcond=None)[0]
+
+
+def right_divide(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A / B, MATLAB's solution X of X*B = A: (B' \\ A')'."""
+    if b.shape == (1, 1):
+        return mdiv(a, float(b[0, 0]))
+    if a.shape[1] != b.shape[1]:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '/': {size(a)} and {size(b)}",
+                                    hint="A / B needs as many columns in A as in B")
+    return left_divide(b.T.copy(), a.T.copy()).T.copy()
