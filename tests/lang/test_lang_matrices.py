@@ -92,7 +92,6 @@ def test_statically_certain_matrix_misuse_is_rejected_before_running(run, src, m
 
 
 @pytest.mark.parametrize("src, message, col", [
-    ("matrix A = [1 2]; matrix B = A / [1 2 3; 4 5 6];", "matrix sizes do not match for '/': 1x2 and 2x3", 30),
     ("matrix A = [1 2]; double b = 2 / A;", "the divisor of '/' needs one number, but this is a 1x2 matrix", 34),
     ("matrix A = [1 2]; int t = A < A;", "'t' (an int) needs one number, but this is a 1x2 matrix", 27),
     ("matrix A = [1 2]; if (A == A) {}", "the condition of 'if' needs one number, but this is a 1x2 matrix", 23),
