@@ -24,7 +24,7 @@ def _scalar(x: float) -> str:
         return "Inf" if x > 0 else "-Inf"
     if x.is_integer() and abs(x) < 1e10:
         return str(int(x))
-    # Octave's format short: 5 significant digits, e-notation outside 0.01 <= |x| < 10^4 (about)
+    # Octave's format short: 5 significant digits, e-notation outside 0.01 <= |x| < 10^4
     digits = math.floor(math.log10(abs(x))) + 1
     if digits >= 5 or digits <= -2:
         return f"{x:.4e}"
