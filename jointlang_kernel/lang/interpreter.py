@@ -280,19 +280,46 @@ class Interpreter:
         return None
 
     def _locate(self, err: JointLangError, tb) -> None:
-        """Attach the position of the innermost JointLang construct on the traceback."""
-        found = None
+        """Attach the position of the innermost JointLang construct on the traceback, and a note per
+        function call that led there: ``in move_to(30, 0), called from In[8]:14:1``."""
+        frames = []
         while tb is not None:
-            found = self._where(tb.tb_frame.f_code, tb.tb_lasti) or found
+            where = self._where(tb.tb_frame.f_code, tb.tb_lasti)
+            if where is not None:
+                frames.append((tb.tb_frame, where))
             tb = tb.tb_next
-        if found:
-            err.located(*found)
+        if not frames:
+            return
+        err.located(*frames[-1][1])
+        if err.notes:
+            return
+        chain = []
+        for (frame, _), (_, (span, _, filename)) in zip(frames[1:][::-1], frames[:-1][::-1]):
+            code = frame.f_code
+            if not code.co_name.startswith("jf_"):
+                continue
+            args = ", ".join(_shown(frame.f_locals.get(n)) for n in code.co_varnames[:code.co_argcount])
+            chain.append(f"in {code.co_name[3:]}({args}), called from {filename}:{span.line}:{span.col}")
+        if len(chain) > 6:
+            chain = [*chain[:4], f"... {len(chain) - 5} more calls ...", chain[-1]]
+        err.notes = tuple(chain)
 
     def _where(self, code, lasti: int) -> tuple[Span, str, str] | None:
         """(span, source, filename) of an instruction, if it belongs to compiled JointLang."""
         unit = self._units.get(code.co_filename)
         span = _position(code, lasti) if unit is not None else None
         return (span, *unit) if span is not None else None
+
+
+def _shown(v) -> str:
+    """An argument as a call chain note shows it."""
+    if isinstance(v, np.ndarray):
+        return f"a {v.shape[0]}x{v.shape[1]} matrix"
+    if isinstance(v, float):
+        return f"{v:g}"
+    if isinstance(v, str):
+        return '"' + v.encode("unicode_escape").decode("ascii").replace('"', '\\"') + '"'
+    return str(v)
 
 
 def _failing(error: JointLangRuntimeError):

@@ -278,3 +278,20 @@ def test_int_division_kept_an_int_does_not_warn():
 def test_printf_of_a_matrix_with_a_fraction_for_d_is_an_error_not_octaves_silent_switch():
     err = error_of('printf("%d\\n", [1 2.5]);')
     assert "value 2 to print is 2.5" in err.render() and "'%g'" in err.render()
+
+
+# ---- a run-time error inside a function names the calls that led there -------------------------
+
+def test_a_run_time_error_in_a_function_names_each_call_with_its_arguments():
+    err = error_of("double step(double x, double y) {\n    return sqrt(x - y);\n}\n"
+                   "void move_to(double x, double y, int n) {\n    double s = 0;\n"
+                   "    for (int i = 0; i < n; i++) s += step(x, y + i);\n}\nmove_to(30, 29, 5);\n")
+    assert (err.span.line, err.span.col) == (2, 12)
+    assert err.notes == ("in step(30, 31), called from prog.jc:6:38", "in move_to(30, 29, 5), called from prog.jc:8:1")
+    assert err.render().endswith("note: in move_to(30, 29, 5), called from prog.jc:8:1")
+
+
+def test_a_deep_recursion_error_shortens_its_chain():
+    err = error_of("int down(int n) { return n == 0 ? 1 / n : down(n - 1); }\ndown(50);")
+    assert len(err.notes) == 6 and "more calls" in err.notes[4]
+    assert err.notes[0] == "in down(0), called from prog.jc:1:43" and err.notes[-1].endswith("prog.jc:2:1")

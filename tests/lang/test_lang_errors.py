@@ -121,6 +121,7 @@ def test_runtime_error_inside_a_function_points_at_the_failing_construct(run):
         "prog.jc:2:12: error: index 7 is out of range for a 1x3 matrix (valid: 1 to 3)",
         "    2 |     return v[k];",
         "      |            ^^^^",
+        "note: in at(a 1x3 matrix, 7), called from prog.jc:5:14",
     ]
 
 
