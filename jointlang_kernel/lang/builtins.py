@@ -524,6 +524,11 @@ _TABLE = [
 ]
 
 STANDARD_BUILTINS: dict[str, Builtin] = {b.name: b for b in _TABLE}
+# built-ins whose names are everyday variable names (int sum = 0;): a variable or parameter may take
+# one and hides the built-in where it is visible, as in MATLAB
+MAY_BE_VARIABLES = frozenset({"sum", "prod", "mean", "diff", "size", "numel", "length", "isempty", "find", "any",
+                              "all", "cross", "dot", "mod", "rem", "fix", "trunc", "linspace", "cumsum", "fmin",
+                              "fmax", "hypot"})
 MATRIX_FORM = "jbm_"    # the Python name prefix of a built-in's matrix form in compiled code
 
 # checked and compiled by hand (printf is variadic, disp takes any type, assert's message is optional)

@@ -13,7 +13,7 @@ from typing import Mapping
 
 from jointlang_kernel.errors import JointLangCompileError, Span
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
+from jointlang_kernel.lang.builtins import CONSTANTS, MAY_BE_VARIABLES, SPECIAL_FORMS, Builtin, Param, format_signature
 from jointlang_kernel.lang.keywords import KEYWORDS, MATLAB_WORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
 from jointlang_kernel.lang.runtime import JointLangWarning
@@ -191,6 +191,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     # ---- declarations ----------------------------------------------------------------------
     def _check_new_name(self, name: str, span: Span, what: str) -> None:
+        if name in MAY_BE_VARIABLES and what != "function":
+            return
         if name in self.builtins or name in SPECIAL_FORMS:
             raise self.error(f"'{name}' is a built-in function and cannot be used as a {what} name", span,
                              hint=f"choose another name, e.g. 'my_{name}'")
