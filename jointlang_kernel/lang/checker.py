@@ -816,8 +816,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return M if M in (inverted, rt) else D
         if op == "/":
             if rt is M:
-                raise self.error("'/' cannot divide by a matrix", where,
-                                 hint="to solve A x = b write A^-1 * b; to divide a matrix by a number write A / s")
+                raise self.error("'/=' cannot divide by a matrix", where,
+                                 hint="write A = A / B for MATLAB's right division, or A / s to divide by a number")
             if lt is M:
                 return M
             return I if lt is I and rt is I else D
@@ -947,9 +947,6 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if types[0] is not S:
             raise self.error(f"the first argument of printf must be a format string, not {article(types[0])}",
                              e.args[0].span, hint='printf("%f\\n", x);')
-        for a, t in zip(e.args[1:], types[1:]):
-            if t is M:
-                raise self.error("printf cannot print a matrix", a.span, hint="use disp(A), or print elements A[i,j]")
         fmt = e.args[0]
         if isinstance(fmt, N.Str):
             try:

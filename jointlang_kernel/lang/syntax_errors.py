@@ -190,9 +190,6 @@ def explain(exc: UnexpectedInput, source: str, prep: Prepared, pos: Positions, f
             "'": "strings use double quotes: \"text\"",
             "~": "MATLAB's '~=' is '!=' in JointLang and its '~x' is '!x' (JointLang has no bitwise operators)",
         }.get(ch)
-        if ch == "?":
-            return err("JointLang has no conditional operator '? :'", exc.pos_in_stream,
-                       hint="write it as an if: 'if (x > 2) { y = 1; } else { y = 0; }'")
         return err(f"unexpected character '{ch}'", exc.pos_in_stream, hint=hint)
 
     if isinstance(exc, UnexpectedEOF):

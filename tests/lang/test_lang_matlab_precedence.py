@@ -67,7 +67,7 @@ def test_left_division_agrees_with_octave():
 
 def test_left_division_is_a_solve_with_the_inverse_s_checks():
     for source, message in [("matrix A = [1 2; 2 4]; matrix x = A \\ [1; 2];", "the 2x2 matrix is singular, so it has no inverse"),
-                            ("matrix A = [1 2 3]; matrix x = A \\ [1; 2];", "only a square matrix has an inverse; this one is 1x3")]:
+                            ("matrix A = [1 2 3]; matrix x = A \\ [1; 2];", "matrix sizes do not match for '\\': 1x3 and 2x1")]:
         with pytest.raises(JointLangError) as info:
             Interpreter().execute(source, "t.jc")
         assert info.value.message == message
