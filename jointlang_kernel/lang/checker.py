@@ -549,7 +549,11 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             hint = f"did you mean '{close[0]}'?"
         else:
             hint = f"declare it first, e.g. '{as_type or 'double'} {name};'"
-        return self.error(f"'{name}' is not declared", span, hint=hint)
+        err = self.error(f"'{name}' is not declared", span, hint=hint)
+        if self.cell and name not in MATLAB_WORDS:
+            err.notes = (f"in a notebook, a variable another cell declares exists only once that cell has run: "
+                         f"if a cell declares '{name}', run it first",)
+        return err
 
     def _var(self, e: N.Name, as_type: Type | None = None) -> Var:
         v = self._lookup(e.name)

@@ -58,7 +58,9 @@ def test_an_error_fails_the_cell_with_the_jointlang_error_and_no_python_tracebac
     assert text == (f"In[{count}]:3:3: error: 'zqxwv' is not declared\n"
                     "    3 |   zqxwv = 2;\n"
                     "      |   ^^^^^\n"
-                    "hint: declare it first, e.g. 'int zqxwv;'")
+                    "hint: declare it first, e.g. 'int zqxwv;'\n"
+                    "note: in a notebook, a variable another cell declares exists only once that cell has run: "
+                    "if a cell declares 'zqxwv', run it first")
     errors = [m for m in messages if m["msg_type"] == "error"]
     assert len(errors) == 1 and plain(errors[0]["content"]["traceback"]) == text
     assert "Traceback" not in text and ".py" not in text

@@ -165,3 +165,15 @@ def test_a_global_redeclared_with_a_new_type_rechecks_the_functions_that_use_it(
     assert info.value.message == ("'twice' (defined in cell2) no longer fits what it uses: "
                                   "'scale' is now a string variable")
     assert "'*' cannot be used with a string" in info.value.hint
+
+
+def test_an_undeclared_name_in_a_cell_says_another_cell_may_have_to_run_first():
+    from jointlang_kernel.errors import JointLangError
+    from jointlang_kernel.lang.interpreter import Interpreter
+    with pytest.raises(JointLangError) as info:
+        Interpreter(write=lambda s: None).execute("A[1] = 2;", "In[3]", cell=True)
+    assert info.value.notes == ("in a notebook, a variable another cell declares exists only once that cell has "
+                                "run: if a cell declares 'A', run it first",)
+    with pytest.raises(JointLangError) as info:
+        Interpreter(write=lambda s: None).execute("A[1] = 2;", "prog.jc")
+    assert info.value.notes == ()
