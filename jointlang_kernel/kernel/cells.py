@@ -32,6 +32,9 @@ class Segment:
         return "\n" * (self.line - 1) + self.text
 
 
+HELP_LINE = re.compile(r"^\s*(?:\?\s*([A-Za-z_]\w*)|([A-Za-z_]\w*)\s*\?|help\s+([A-Za-z_]\w*))\s*;?\s*$")
+
+
 def _scan_line(line: str, state: dict) -> None:
     """Advance the open-bracket/comment state over one line."""
     i, n = 0, len(line)
@@ -71,7 +74,17 @@ def split_cell(source: str) -> list[Segment]:
     state = {"depth": 0, "comment": False}
     lines = source.split("\n")
     for number, line in enumerate(lines, start=1):
-        match = MAGIC_LINE.match(line) if state["depth"] == 0 and not state["comment"] else None
+        at_top = state["depth"] == 0 and not state["comment"]
+        match = MAGIC_LINE.match(line) if at_top else None
+        asked = HELP_LINE.match(line) if at_top and not match else None
+        if asked:       # ?Name, Name? and help Name (IPython's and MATLAB's ways) are %help Name
+            if any(part.strip() for part in code):
+                segments.append(Segment("code", code_start, "\n".join(code)))
+            code = []
+            code_start = number + 1
+            name = asked.group(1) or asked.group(2) or asked.group(3)
+            segments.append(Segment("magic", number, f"%help {name}", col=len(line) - len(line.lstrip()) + 1))
+            continue
         if match:
             if any(part.strip() for part in code):
                 segments.append(Segment("code", code_start, "\n".join(code)))

@@ -1,5 +1,6 @@
 """The magics of the issue, through the kernel."""
 
+import pytest
 from kernel_harness import execute
 
 
@@ -101,6 +102,13 @@ def test_export_magic_checks_its_arguments(kernel):
 
 def test_help_of_a_builtin_shows_signature_and_doc(kernel):
     assert ok(execute(kernel, "%help sqrt")).stdout.startswith("double sqrt(double x)")
+
+
+@pytest.mark.parametrize("asked", ["?PushJointPoly", "PushJointPoly?", "help PushJointPoly", "  ? PushJointPoly  "])
+def test_question_marks_and_help_show_the_help_as_percent_help_does(kernel, asked):
+    want = ok(execute(kernel, "%help PushJointPoly")).stdout
+    assert want.startswith("void PushJointPoly(int joint, matrix c, double duration)")
+    assert ok(execute(kernel, asked)).stdout == want
 
 
 def test_help_without_a_name_lists_magics_and_builtins(kernel):
