@@ -16,22 +16,31 @@ from fuzzgen import Program, programs
 from hypothesis import given, settings
 from reliability import record
 
-from jointlang_kernel.errors import JointLangRuntimeError
+from jointlang_kernel.errors import JointLangError
 from jointlang_kernel.lang.interpreter import Interpreter
 
 
+INT_RANGE = ("int overflow", "does not fit in an int", "outside C's 32-bit int")
+
+
 def run_jointlang(program: Program) -> tuple[str, bool]:
+    out, stopped, _ = run_jointlang_why(program)
+    return out, stopped
+
+
+def run_jointlang_why(program: Program) -> tuple[str, bool, str]:
+    """Output, whether a run-time error stopped it, and that error's message."""
     out: list[str] = []
     it = Interpreter(write=out.append)
     try:
         with cpu_time_limit(2.0):
             it.execute(program.source, "prog.jc")
-    except JointLangRuntimeError as err:
+    except JointLangError as err:
         assert "problem in JointLang itself" not in (err.hint or ""), err.render()
-        return "".join(out), True
+        return "".join(out), True, err.message
     except CaseTimeout:
         raise AssertionError("a generated program did not finish in time:\n" + program.source) from None
-    return "".join(out), False
+    return "".join(out), False, ""
 
 
 def test_scalar_programs_print_what_their_python_translation_prints():
@@ -43,9 +52,16 @@ def test_scalar_programs_print_what_their_python_translation_prints():
         nonlocal cases, stopped
         cases += 1
         features.update(program.features)
-        got = run_jointlang(program)
+        *got, why = run_jointlang_why(program)
+        got = tuple(got)
         want = program.reference_output()
         stopped += got[1]
+        if any(words in why for words in INT_RANGE):
+            # C's int is 32 bits and its overflow undefined; JointLang stops there, the unbounded
+            # translation goes on: what JointLang printed before must be what the translation printed
+            assert want[0].startswith(got[0]), (f"before the int overflow JointLang and the translation differ\n"
+                                                 f"--- program ---\n{program.source}")
+            return
         assert got == want, (f"JointLang and the Python translation differ\n--- program ---\n{program.source}"
                              f"--- python ---\n{program.python}")
 
