@@ -15,12 +15,12 @@ from typing import Callable
 from pygments.lexer import RegexLexer, bygroups, words
 from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation, String, Text, Whitespace
 
-from jointlang_kernel.lang.keywords import CONTROL_KEYWORDS, TYPE_KEYWORDS
+from jointlang_kernel.lang.keywords import KEYWORDS, TYPE_KEYWORDS
 
 __all__ = ["JointLangLexer", "KEYWORD_WORDS", "TYPE_WORDS", "builtin_words", "constant_words"]
 
 #: Reserved words of the statement language (C's control flow).
-KEYWORD_WORDS = tuple(sorted(CONTROL_KEYWORDS))
+KEYWORD_WORDS = tuple(sorted(KEYWORDS - TYPE_KEYWORDS))   # control words and qualifiers
 
 #: The value types.
 TYPE_WORDS = tuple(sorted(TYPE_KEYWORDS))

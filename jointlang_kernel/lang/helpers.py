@@ -8,7 +8,7 @@ import numpy as np
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang import elementwise as ew
 from jointlang_kernel.lang import runtime as rt
-from jointlang_kernel.lang.printf import sprintf
+from jointlang_kernel.lang.printf import sprintf, sprintf_cycle
 
 _PREFIX = "_rt_"
 TOP = _PREFIX + "top"          # the function holding a unit's top-level statements
@@ -21,11 +21,12 @@ def _assert(cond, message: str = "assertion failed") -> None:
 
 SHARED = {
     "madd": rt.madd, "msub": rt.msub, "mmul": rt.mmul, "mdiv": rt.mdiv, "mpow": rt.mpow, "mneg": rt.mneg,
-    "solve": rt.solve, "inverse": rt.inverse, "mtranspose": rt.mtranspose,
-    "spow": rt.spow, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul, "to_int": rt.to_int, "float": float,
+    "solve": rt.solve, "left_divide": rt.left_divide, "right_divide": rt.right_divide, "inverse": rt.inverse, "mtranspose": rt.mtranspose,
+    "spow": rt.spow, "ldiv": rt.ldiv, "idiv": rt.idiv, "imod": rt.imod, "imul": rt.imul, "int_overflow": rt.int_overflow, "to_int": rt.to_int, "float": float,
     "range": range, "row": rt.row, "matrix": rt.matrix, "concat": rt.concat, "as_matrix": rt.as_matrix, "scalar": rt.scalar,
+    "end": rt.end, "span": rt.span, "index": rt.index, "index_set": rt.index_set, "mask": rt.mask,
     "get1": rt.get1, "get2": rt.get2, "set1": rt.set1, "set2": rt.set2, "empty": lambda: np.zeros((0, 0)),
-    "emul": ew.emul, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "assert": _assert,
+    "emul": ew.emul, "ecompare": ew.ecompare, "ediv": ew.ediv, "epow": ew.epow, "sprintf": sprintf, "sprintf_cycle": sprintf_cycle, "assert": _assert,
 }
 PER_INTERPRETER = ("write", "disp")     # bound by each Interpreter to its own output
 

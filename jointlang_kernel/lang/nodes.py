@@ -96,6 +96,35 @@ class Index(Expr):
     ty: Type | None = None
 
 
+class Range(Expr):
+    """MATLAB's a:b and a:step:b, a row vector."""
+    start: Expr
+    step: Expr | None
+    stop: Expr
+    ty: Type | None = None
+
+
+class Colon(Expr):
+    """A ':' alone as an index, A[:, j]: the whole row or column."""
+    ty: Type | None = None
+
+
+class End(Expr):
+    """MATLAB's ``end`` inside an index: the last index of that dimension of the matrix indexed."""
+    index: Expr                    # the Index node it belongs to
+    position: int                  # which index (0-based) of how many
+    count: int
+    ty: Type | None = None
+
+
+class Ternary(Expr):
+    """C's cond ? a : b."""
+    cond: Expr
+    then: Expr
+    orelse: Expr
+    ty: Type | None = None
+
+
 class Call(Expr):
     name: str
     name_span: Span
@@ -136,6 +165,7 @@ class VarDecl(Stmt):
     type: Type
     type_span: Span
     items: list[Declarator]
+    const: bool = False            # C's const: the variables cannot be assigned after their declaration
 
 
 class ExprStmt(Stmt):
@@ -155,6 +185,20 @@ class If(Stmt):
 class While(Stmt):
     cond: Expr
     body: Stmt
+
+
+class DoWhile(Stmt):
+    """C's do { ... } while (cond);: the body once, then again while cond holds."""
+    body: Stmt
+    cond: Expr
+
+
+class Prototype(Stmt):
+    """C's declaration of a function, ``double f(double);``: checked against its definition."""
+    returns: Type
+    name: str
+    name_span: Span
+    params: list[Param]
 
 
 class For(Stmt):
@@ -182,8 +226,9 @@ class Empty(Stmt):
 
 class Param(Node):
     type: Type
-    name: str
+    name: str | None               # None only in a prototype
     py: str | None = None
+    const: bool = False
 
 
 class FuncDef(Node):

@@ -5,6 +5,8 @@ from __future__ import annotations
 import functools
 import math
 import re
+
+import numpy as np
 from dataclasses import dataclass
 
 from jointlang_kernel.errors import JointLangRuntimeError
@@ -141,6 +143,46 @@ def sprintf(fmt: str, *args) -> str:
     return "".join(out)
 
 
+def sprintf_cycle(fmt: str, *args) -> str:
+    """Octave's printf with matrices: every matrix's elements (column by column) and the other
+    values in one list; the format is used again until the list is used up, and the output stops at
+    the first conversion left without a value ("%d %d\\n" of [1 2 3] is "1 2\\n3 ")."""
+    try:
+        f = parse_format(fmt)
+    except FormatError as e:
+        raise JointLangRuntimeError(str(e)) from None
+    values: list = []
+    for a in args:
+        values.extend(a.T.ravel().tolist() if a.__class__ is np.ndarray else [a])
+    if not f.conversions:
+        return "".join(f.pieces)
+    out: list[str] = []
+    k = 0
+    if not values:      # no values at all: the format once, its conversions empty
+        return "".join(p if isinstance(p, str) else "" for p in f.pieces)
+    while True:
+        for p in f.pieces:
+            if isinstance(p, str):
+                out.append(p)
+                continue
+            if k == len(values):
+                return "".join(out)
+            v = values[k]
+            k += 1
+            if isinstance(v, float) and p.conv in "diuxXoc":
+                if not v.is_integer():
+                    raise JointLangRuntimeError(
+                        f"'{p.text}' prints an int, but value {k} to print is {v!r}",
+                        hint="use '%g' or '%f' for numbers with a fraction (Octave would switch to one silently)")
+                v = int(v)
+            problem = type_problem(p, _type_of(v), k)
+            if problem:
+                raise JointLangRuntimeError(problem.replace(f"argument {k + 1}", f"value {k}"))
+            out.append(format_one(p, v))
+        if k == len(values):
+            return "".join(out)
+
+
 def count_message(wanted: int, given: int) -> str:
     conv = "conversion" if wanted == 1 else "conversions"
     arg = "value" if given == 1 else "values"
@@ -153,8 +195,7 @@ def format_one(conv: Conversion, v) -> str:
     if c in "fFeEgG":
         return _floating(conv, float(v))
     if c == "s":
-        text = v if conv.precision is None else v[:conv.precision]
-        return _pad(conv, "", text, zeros=False)
+        return _string(conv, v)
     v = int(v)
     if c == "c":
         if not 0 <= v <= 127:   # above ASCII C prints one byte of a multi-byte character: no text
@@ -162,6 +203,27 @@ def format_one(conv: Conversion, v) -> str:
                                         hint='print other characters inside a string with %s, e.g. printf("%s", "é")')
         return _pad(conv, "", chr(v), zeros=False)
     return _integer(conv, v)
+
+
+def _string(conv: Conversion, v: str) -> str:
+    """%s as C prints a char array: width and precision count bytes of the UTF-8 text ("°C" is 3)."""
+    if v.isascii():
+        text = v if conv.precision is None else v[:conv.precision]
+        return _pad(conv, "", text, zeros=False)
+    data = v.encode("utf-8")
+    if conv.precision is not None and conv.precision < len(data):
+        data = data[:conv.precision]
+        try:
+            data.decode("utf-8")
+        except UnicodeDecodeError:
+            raise JointLangRuntimeError(
+                f"'{conv.text}' would cut the string {v!r} inside a character (C counts bytes, and "
+                "a character outside ASCII takes 2 to 4)", hint="choose a precision that ends on a whole character") from None
+    room = conv.width - len(data)
+    text = data.decode("utf-8")
+    if room <= 0:
+        return text
+    return text + " " * room if "-" in conv.flags else " " * room + text
 
 
 def _integer(conv: Conversion, v: int) -> str:

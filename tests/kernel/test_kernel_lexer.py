@@ -61,13 +61,13 @@ def test_every_language_keyword_is_highlighted_completed_and_explained():
     Shift-Tab take them from there, and highlight no other word as a keyword."""
     from jointlang_kernel.kernel.inspection import describe
     from jointlang_kernel.kernel.magics import MAGICS
-    from jointlang_kernel.lang.keywords import C_ONLY_WORDS, CONTROL_KEYWORDS, KEYWORD_DOCS, KEYWORDS, TYPE_KEYWORDS
+    from jointlang_kernel.lang.keywords import C_ONLY_WORDS, KEYWORD_DOCS, KEYWORDS, TYPE_KEYWORDS
 
     for word in KEYWORDS:
         assert tokens(word) == [(Keyword.Type if word in TYPE_KEYWORDS else Keyword, word)]
         assert (word, "keyword") in _completions(word)
         assert describe(word, None, MAGICS) == KEYWORD_DOCS[word]
-    assert (set(TYPE_WORDS), set(KEYWORD_WORDS)) == (TYPE_KEYWORDS, CONTROL_KEYWORDS)
+    assert (set(TYPE_WORDS), set(KEYWORD_WORDS)) == (TYPE_KEYWORDS, KEYWORDS - TYPE_KEYWORDS)
     for word in set(C_ONLY_WORDS) - KEYWORDS:
         assert tokens(word) == [(Name, word)] and (word, "keyword") not in _completions(word)
 
