@@ -16,6 +16,9 @@ from dataclasses import dataclass
 __all__ = ["Segment", "split_cell", "code_only", "MAGIC_LINE"]
 
 MAGIC_LINE = re.compile(r"^[ \t]*%([A-Za-z_]\w*)(.*)$")
+# the line nbgrader's autograde puts in front of a graded cell it restores (a deleted cell put back):
+# a Python comment, which JointLang reads as a comment too
+RESTORED_NOTE = re.compile(r"^# This cell \(id:[^)]*\) was missing from the submission\..*$")
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,8 @@ def split_cell(source: str) -> list[Segment]:
     code_start = 1
     state = {"depth": 0, "comment": False}
     lines = source.split("\n")
+    if lines and RESTORED_NOTE.match(lines[0]):
+        lines[0] = ""
     for number, line in enumerate(lines, start=1):
         match = MAGIC_LINE.match(line) if state["depth"] == 0 and not state["comment"] else None
         if match:

@@ -177,11 +177,10 @@ class CellRunner:
             if err.filename == "<cell>":
                 err.filename = filename
             return self._failed(type(err).__name__, err.message, err.render())
-        except KeyboardInterrupt:
-            err = JointLangError(
-                "the cell was interrupted",
-                hint="variables assigned before the interrupt keep their values",
-            )
+        except KeyboardInterrupt as exc:
+            err = self._interrupted(exc.__traceback__)
+            if err.filename == "<cell>":
+                err.filename = filename
             return self._failed("Interrupted", err.message, err.render())
         except Exception as exc:  # a bug in the package, not the student's doing
             self.log.error("internal error while running a cell", exc_info=True)
@@ -193,6 +192,25 @@ class CellRunner:
             return self._failed("InternalError", detail, text)
         finally:
             self.output.finish()
+
+    def _interrupted(self, tb) -> JointLangError:
+        """The interrupt (the user's, or a grader's cell time limit) as an error at the innermost
+        JointLang line that was running, naming the function it was in."""
+        interpreter = self.jl_session.interpreter
+        place, function = None, None
+        while tb is not None:
+            found = interpreter._where(tb.tb_frame.f_code, tb.tb_lasti)
+            if found is not None:
+                place = found
+                name = tb.tb_frame.f_code.co_name
+                function = name[3:] if name.startswith("jf_") else None
+            tb = tb.tb_next
+        where = f" while running {function}()" if function else ""
+        err = JointLangError(
+            f"the cell was interrupted{where} (stopped by hand, or past the time limit of a cell)",
+            hint="variables assigned before the interrupt keep their values; a loop that never ends, or a "
+                 "computation too big for the time, is the usual cause")
+        return err.located(*place) if place is not None else err
 
     def _failed(self, ename: str, evalue: str, text: str) -> CellError:
         self.output.finish()        # throttled output's tail comes before the error, not after it

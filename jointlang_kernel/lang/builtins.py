@@ -189,14 +189,20 @@ def _norm(a: np.ndarray) -> float:
     return float(np.linalg.norm(a, 2))
 
 
+def _shown(x: float) -> str:
+    """A checked value as a check shows it: a whole number without decimals (112), others to 3 (0.125)."""
+    x = float(x) + 0.0
+    return f"{x:.0f}" if x.is_integer() and abs(x) < 1e15 else f"{x:.3f}"
+
+
 def _check(what: str, actual: float, expected: float, tol: float) -> str:
     """A graded check: an error that says what went wrong (so nbgrader's cell scores 0 and its
     feedback shows the sentence), or one short line of success to print."""
     if not tol >= 0:
         raise JointLangRuntimeError(f"check needs a tolerance of 0 or more, not {_num(tol)}")
     if not abs(actual - expected) <= tol:      # NaN never passes
-        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected {expected:g} \u00b1 {tol:g}")
-    return f"\u2713 {what}: {actual:.3f}\n"
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected {expected:g} \u00b1 {tol:g}")
+    return f"\u2713 {what}: {_shown(actual)}\n"
 
 
 def _check_between(what: str, actual: float, low: float, high: float) -> str:
@@ -204,8 +210,8 @@ def _check_between(what: str, actual: float, low: float, high: float) -> str:
     if not low <= high:
         raise JointLangRuntimeError(f"checkBetween needs low <= high, not {_num(low)} and {_num(high)}")
     if not low <= actual <= high:
-        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected between {low:g} and {high:g}")
-    return f"\u2713 {what}: {actual:.3f}\n"
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected between {low:g} and {high:g}")
+    return f"\u2713 {what}: {_shown(actual)}\n"
 
 
 def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> str:
@@ -219,7 +225,7 @@ def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: floa
         deviation[np.isnan(deviation)] = np.inf
         r, c = np.unravel_index(int(np.argmax(deviation)), deviation.shape)
         if not deviation[r, c] <= tol:
-            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {actual[r, c]:.3f}, "
+            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {_shown(actual[r, c])}, "
                                         f"expected {expected[r, c]:g} \u00b1 {tol:g}")
     return f"\u2713 {what}: {size(actual)}, within {tol:g}\n"
 

@@ -154,6 +154,23 @@ DOCS = {
         "Grip(0) opens it: the held object is set down on the table straight below where it is."
     ),
     "Holding": "The id of the object the gripper holds, or 0.",
+    "GetObjectYaw": "The yaw of object (or obstacle) id now: degrees counterclockwise about the vertical.",
+    "EndRun": (
+        "End the run in progress now, at the current tick, whether or not its polynomials are used up "
+        "(StopTimerAt(GetTime()) in one word); without a run in progress it does nothing. After it, joints can "
+        "be set and a new run started in the same cell."
+    ),
+    "GetRunHand": (
+        "The hand position at every sample of the last run (the one in progress, or the one that ended last), "
+        "as a 3xN matrix: column k is [x; y; z] at t = (k-1)*dt. An empty 3x0 matrix before any run."
+    ),
+    "checkRun": (
+        "checkRun(what, start, finish, tol) is check() for a motion: it stops unless the last run (in progress "
+        "or ended) started with every joint within tol of `start`, moved by its polynomials to within tol of "
+        "`finish` (NumJoints x 1 joint values; an empty matrix zeros(0, 0) skips one of them), was not stopped "
+        "by a limit switch or a collision, and the arm is still where the run left it (no joint set by hand "
+        "since). Else it prints \"\u2713 what\" with the two poses and the run's length."
+    ),
 }
 
 
@@ -163,6 +180,69 @@ def _int_arg(value, what: str) -> int:
     if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
         return int(value)
     raise JointLangRuntimeError(f"{what} must be a whole number, got {value!r}")
+
+
+def _pose(q) -> str:
+    return "(" + ", ".join(_number(x) for x in q) + ")"
+
+
+def _number(x: float) -> str:
+    """A joint value as a check shows it: whole numbers without decimals, others to 3."""
+    x = float(x) + 0.0
+    return f"{x:.0f}" if x.is_integer() and abs(x) < 1e15 else f"{x:.3f}"
+
+
+def _joint_values(value, n: int, what: str, name: str):
+    """``start``/``finish`` of checkRun as n joint values, or None for an empty matrix (not checked)."""
+    value = np.asarray(value, dtype=float)
+    if value.size == 0:
+        return None
+    if value.ndim != 2 or 1 not in value.shape or value.size != n:
+        raise JointLangRuntimeError(
+            f"checkRun needs `{name}` as {n} joint values ({n}x1), not a {value.shape[0]}x{value.shape[1]} matrix",
+            hint=f"{what}: one value per joint, or zeros(0, 0) to leave it unchecked")
+    return value.ravel()
+
+
+def check_run(robot: "Robot", what: str, start, finish, tol: float) -> str:
+    """checkRun: the last run moved the arm from ``start`` to ``finish`` by its polynomials, with
+    nothing set by hand at the start (the recording's first sample is the pose StartTimer() found),
+    nothing stopping it, and nothing set by hand since (the pose now is its last sample)."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"checkRun needs a tolerance of 0 or more, not {tol:g}")
+    n = robot.arm.n
+    start, finish = _joint_values(start, n, what, "start"), _joint_values(finish, n, what, "finish")
+    rec = robot.recording
+    if rec is None or len(rec) == 0:
+        raise JointLangRuntimeError(
+            f"{what}: no run was recorded; the arm has to move by its polynomials "
+            "(PushJointPoly, then StartTimer())")
+    if rec.end_reason == "limit":
+        raise JointLangRuntimeError(f"{what}: the run was stopped: {rec.message}")
+    first, last = rec.pos[0], rec.pos[-1]
+    if start is not None:
+        bad = np.flatnonzero(~(np.abs(first - start) <= tol))
+        if bad.size:
+            j = int(bad[0])
+            raise JointLangRuntimeError(
+                f"{what}: the run started with joint {j + 1} at {_number(first[j])}, expected "
+                f"{_number(start[j])} \u00b1 {tol:g}: the arm starts where the task says, and moves from there "
+                "by its polynomials")
+    if not robot.running:
+        moved = np.flatnonzero(~(np.abs(robot.q - last) <= 1e-9))
+        if moved.size:
+            j = int(moved[0])
+            raise JointLangRuntimeError(
+                f"{what}: joint {j + 1} is at {_number(robot.q[j])}, but the run left it at {_number(last[j])}: "
+                "a joint was set by hand after the run")
+    if finish is not None:
+        bad = np.flatnonzero(~(np.abs(last - finish) <= tol))
+        if bad.size:
+            j = int(bad[0])
+            raise JointLangRuntimeError(
+                f"{what}: the run ended with joint {j + 1} at {_number(last[j])}, expected "
+                f"{_number(finish[j])} \u00b1 {tol:g}")
+    return f"\u2713 {what}: from {_pose(first)} to {_pose(last)} in {rec.duration:g} s\n"
 
 
 def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
@@ -232,6 +312,22 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
     def region(f):
         return lambda labels, k: f(labels, _int_arg(k, "the region number"))
 
+    def grip(close):
+        robot.grip(bool(close))
+        if close and not robot.workspace.held:
+            hand = robot.hand()
+            host.warn_at_call(
+                f"Grip(1) closed the gripper on nothing: no movable object's top centre is within "
+                f"{robot.arm.grip_tolerance:g} {robot.arm.length_unit} of the hand at ({hand[0]:.2f}, {hand[1]:.2f}, {hand[2]:.2f})")
+
+    def end_run():
+        if robot.running:
+            robot.stop_at(robot.time)
+
+    def run_hand():
+        rec = robot.recording
+        return np.zeros((3, 0)) if rec is None else rec.hand.T.astype(float)
+
     def show(img):
         if host.display is not None:
             host.display(vision.image_figure(img))
@@ -265,9 +361,15 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         yield "RegionOrientation", (Param("labels", M), Param("k", I)), D, region(vision.region_orientation)
         yield "Conv2", (Param("img", M), Param("kernel", M)), M, vision.conv2
         yield "ImShow", (Param("img", M),), V, show
-        yield "Grip", (Param("close", I),), V, lambda close: robot.grip(bool(close))
+        yield "Grip", (Param("close", I),), V, grip
         yield "Holding", (), I, lambda: robot.workspace.held
+        yield "GetObjectYaw", (Param("id", I),), D, lambda ident: float(robot.workspace.get(_int_arg(ident, "the object id")).yaw)
+        yield "EndRun", (), V, end_run
+        yield "GetRunHand", (), M, run_hand
+        yield "checkRun", (Param("what", S), Param("start", M), Param("finish", M), Param("tol", D)), V, \
+            lambda what, start, finish, tol: check_run(robot, what, start, finish, tol)
 
     optional = {"GetCameraImage": 0}   # how many parameters are required where not all are
-    return {name: Builtin(name, params, ret, DOCS[name], func, optional.get(name))
+    prints = {"checkRun"}              # returns the text of its success line
+    return {name: Builtin(name, params, ret, DOCS[name], func, optional.get(name), prints=name in prints)
             for name, params, ret, func in table()}

@@ -147,14 +147,31 @@ def region_orientation(labels: np.ndarray, k: int) -> float:
     return 90.0 if angle <= -90.0 else angle + 0.0
 
 
+_CONV_CHUNK_WORK = 2_000_000   # multiply-adds of one scipy call at most (a few ms)
+
+
 def conv2(img: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """MATLAB's conv2(img, kernel, 'same'): a true convolution (kernel flipped), zero outside the image."""
     img, kernel = _image(img), _image(kernel, "the kernel")
     from scipy import signal
 
-    full = signal.convolve2d(img, kernel, mode="full")
     r0, c0 = kernel.shape[0] // 2, kernel.shape[1] // 2   # ceil((m-1)/2): where MATLAB cuts 'same' from 'full'
-    return full[r0:r0 + img.shape[0], c0:c0 + img.shape[1]]
+    if img.size * kernel.size <= _CONV_CHUNK_WORK:
+        full = signal.convolve2d(img, kernel, mode="full")
+        return full[r0:r0 + img.shape[0], c0:c0 + img.shape[1]]
+    # a big one in bands of output rows, each element summed as in one call: between the bands an
+    # interrupt (the user's, a grader's cell time limit) gets through, which one long call would block
+    kr, kc = kernel.shape
+    padded = np.pad(img, ((kr - 1, kr - 1), (kc - 1, kc - 1)))
+    rows, cols = img.shape
+    out = np.empty((rows, cols))
+    band = max(1, _CONV_CHUNK_WORK // max(1, (cols + kc - 1) * kernel.size))
+    for a in range(0, rows, band):
+        b = min(rows, a + band)
+        # output rows a..b of 'same' are rows a+r0..b+r0 of 'full', i.e. padded rows a+r0 .. b+r0+kr-1 ('valid')
+        part = signal.convolve2d(padded[a + r0:b + r0 + kr - 1], kernel, mode="valid")
+        out[a:b] = part[:, c0:c0 + cols]
+    return out
 
 
 def image_figure(img: np.ndarray, title: str | None = None):
