@@ -31,12 +31,12 @@ BUILTIN_WORDS = (
     "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
     "sind", "cosd", "tand", "asind", "acosd", "atand", "atan2d", "deg2rad", "rad2deg",
     "zeros", "ones", "eye", "rows", "cols", "inv", "det", "transpose", "norm",
-    "check", "checkBetween", "checkMatrix", "checkRun",
+    "check", "checkBetween", "checkAngle", "checkMatrix", "checkRun",
     "PushJointPoly", "StartTimer", "StopTimerAt", "Wait", "GetTime", "GetJointAngle",
     "GetJointVelocity", "GetHandPosition", "NumJoints", "SetJointAngle", "Trace", "Plot", "ExportM",
     "PlaceBox", "PlaceCylinder", "PlaceObstacle", "GetObjectPosition", "GetCameraImage", "GetCameraMatrix",
     "PixelToTable", "Threshold", "Label", "NumRegions", "RegionArea", "RegionCentroid", "RegionOrientation",
-    "Conv2", "ImShow", "Grip", "Holding", "GetObjectYaw", "EndRun", "GetRunHand",
+    "Conv2", "ImShow", "Grip", "Holding", "GetObjectYaw", "EndRun", "GetRunHand", "StudentSeed",
 )
 
 

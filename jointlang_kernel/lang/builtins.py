@@ -214,6 +214,20 @@ def _check_between(what: str, actual: float, low: float, high: float) -> str:
     return f"\u2713 {what}: {_shown(actual)}\n"
 
 
+def _check_angle(what: str, actual: float, expected: float, tol: float, period: float) -> str:
+    """check() for angles equal modulo ``period`` (360 for a heading, 180 for an axis such as a
+    region's orientation): the message shows both angles, not their wrapped difference."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"checkAngle needs a tolerance of 0 or more, not {_num(tol)}")
+    if not period > 0:
+        raise JointLangRuntimeError(f"checkAngle needs a period greater than 0, not {_num(period)}")
+    apart = abs(math.remainder(actual - expected, period)) if math.isfinite(actual - expected) else math.nan
+    if not apart <= tol:
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected {expected:g} \u00b1 {tol:g} "
+                                    f"(angles equal modulo {period:g}; these are {_shown(apart)} apart)")
+    return f"\u2713 {what}: {_shown(actual)}\n"
+
+
 def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> str:
     """check() for matrices: the size first, then the element furthest from its expected value."""
     if not tol >= 0:
@@ -307,6 +321,11 @@ _TABLE = [
         "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
         "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
         _check_between, prints=True),
+    _fn("checkAngle", "string what, double actual, double expected, double tol, double period", V,
+        "checkAngle(what, actual, expected, tol, period) is check() for angles equal modulo period (360 for a "
+        "heading, 180 for an orientation such as RegionOrientation's): it stops with \"what: got 85.196, expected "
+        "-84 \u00b1 3 (angles equal modulo 180; these are ...)\" and else prints \"\u2713 what: 96.000\".",
+        _check_angle, prints=True),
     _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
         "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
         "or names the element furthest from its expected value, and else prints \"\u2713 what\" "

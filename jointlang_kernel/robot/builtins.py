@@ -23,6 +23,7 @@ from jointlang_kernel.robot.camera import camera_for, gray
 from jointlang_kernel.robot.controller import EPS
 from jointlang_kernel.robot.simulator import ticks_within
 from jointlang_kernel.robot.workspace import OBSTACLE_COLOR, color_rgb
+from jointlang_kernel.student import student_id, student_seed
 
 if TYPE_CHECKING:  # pragma: no cover
     from jointlang_kernel.robot.robot import Robot
@@ -154,6 +155,11 @@ DOCS = {
         "Grip(0) opens it: the held object is set down on the table straight below where it is."
     ),
     "Holding": "The id of the object the gripper holds, or 0.",
+    "StudentSeed": (
+        "A whole number from 0 to 999999 fixed by who the student is, for numbers that differ from student to "
+        "student (seed + StudentSeed()): from the hub's user name while the student works, from nbgrader's "
+        "student id while nbgrader grades the submission, and 0 where there is no student (a laptop)."
+    ),
     "GetObjectYaw": "The yaw of object (or obstacle) id now: degrees counterclockwise about the vertical.",
     "EndRun": (
         "End the run in progress now, at the current tick, whether or not its polynomials are used up "
@@ -235,6 +241,14 @@ def check_run(robot: "Robot", what: str, start, finish, tol: float) -> str:
             raise JointLangRuntimeError(
                 f"{what}: joint {j + 1} is at {_number(robot.q[j])}, but the run left it at {_number(last[j])}: "
                 "a joint was set by hand after the run")
+        things = robot.workspace.things
+        recorded = rec.objects[-1] if rec.objects.shape[1] else np.zeros((0, 4))
+        for thing, seen in zip(things, recorded):
+            now = np.array(thing.position[:2])
+            if np.all(np.isfinite(seen[:2])) and not np.all(np.abs(now - seen[:2]) <= 1e-6):
+                raise JointLangRuntimeError(
+                    f"{what}: {thing.kind()} is at ({now[0]:.2f}, {now[1]:.2f}), but the run left it at "
+                    f"({seen[0]:.2f}, {seen[1]:.2f}): it was moved by hand after the run")
     if finish is not None:
         bad = np.flatnonzero(~(np.abs(last - finish) <= tol))
         if bad.size:
@@ -365,6 +379,7 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         yield "Holding", (), I, lambda: robot.workspace.held
         yield "GetObjectYaw", (Param("id", I),), D, lambda ident: float(robot.workspace.get(_int_arg(ident, "the object id")).yaw)
         yield "EndRun", (), V, end_run
+        yield "StudentSeed", (), I, lambda: student_seed(student_id())
         yield "GetRunHand", (), M, run_hand
         yield "checkRun", (Param("what", S), Param("start", M), Param("finish", M), Param("tol", D)), V, \
             lambda what, start, finish, tol: check_run(robot, what, start, finish, tol)
