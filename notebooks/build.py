@@ -5,8 +5,10 @@
 
 ``notebooks/source/<assignment>/<assignment>.ipynb`` is the only copy an instructor edits. From it:
 
-* ``notebooks/solutions/<assignment>.ipynb`` is the source, executed: the solution regions filled
-  in, every check passing, its stored outputs the ones ``pytest --nbval`` compares against.
+* ``notebooks/solutions/<assignment>.ipynb`` is the source without its hidden tests, executed: the
+  solution regions filled in, every visible check passing, its stored outputs the ones
+  ``pytest --nbval`` compares against. It can be given to students after the deadline: the hidden
+  tests (only in ``source/``, and run by ``nbgrader autograde``) are in neither its code nor its outputs.
 * ``notebooks/assignments/<assignment>.ipynb`` is nbgrader's student release
   (``nbgrader generate_assignment``: solutions replaced by the stub, hidden tests removed, no
   outputs). It ships without outputs, so nbval has nothing of the unfinished skeleton to compare:
@@ -120,19 +122,32 @@ def run(nb: nbformat.NotebookNode, workdir: Path, *, allow_errors: bool, timeout
     nb.metadata.pop("widgets", None)
 
 
-def executed(source: Path, target: Path | None = None, *, allow_errors: bool = False) -> nbformat.NotebookNode:
-    """``source`` run with the kernel in ``target``'s folder (its own by default), its outputs made stable."""
+def without_hidden_tests(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
+    """The notebook with nbgrader's ``BEGIN HIDDEN TESTS`` ... ``END HIDDEN TESTS`` regions removed
+    (nbgrader's own preprocessor, as generate_assignment uses it)."""
+    from nbgrader.preprocessors import ClearHiddenTests
+
+    ClearHiddenTests().preprocess(nb, {})
+    return nb
+
+
+def executed(source: Path, target: Path | None = None, *, allow_errors: bool = False,
+             hidden_tests: bool = True) -> nbformat.NotebookNode:
+    """``source`` run with the kernel in ``target``'s folder (its own by default), its outputs made stable;
+    without ``hidden_tests`` their regions are removed before it runs (so neither code nor output is left)."""
     target = source if target is None else target
     nb = nbformat.read(source, as_version=4)
+    if not hidden_tests:
+        without_hidden_tests(nb)
     run(nb, target.parent, allow_errors=allow_errors)
     _stable_widget_outputs(nb, Path(os.path.relpath(target, REPO)).as_posix())
     return nb
 
 
-def execute(source: Path, target: Path) -> float:
+def execute(source: Path, target: Path, *, hidden_tests: bool = True) -> float:
     """Run ``source`` with the kernel in ``target``'s folder and store the result as ``target``."""
     start = time.monotonic()
-    nb = executed(source, target)
+    nb = executed(source, target, hidden_tests=hidden_tests)
     nbformat.validate(nb)
     nbformat.write(nb, target)
     return time.monotonic() - start
@@ -243,12 +258,14 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as course:
         released = releases(names, Path(course)) if names else {}
         for name in names:
-            built = [(SOLUTIONS / f"{name}.ipynb", execute(source_path(name), SOLUTIONS / f"{name}.ipynb")),
+            solution = SOLUTIONS / f"{name}.ipynb"
+            built = [(solution, execute(source_path(name), solution, hidden_tests=False)),
                      (ASSIGNMENTS / f"{name}.ipynb", student_version(released[name], ASSIGNMENTS / f"{name}.ipynb"))]
             for target, seconds in built:
                 total, count = total + seconds, count + 1
                 print(f"{os.path.relpath(target)}: {seconds:.1f} s")
-    if not args.which and not args.no_image:
+    if not args.which and not args.no_image and (REPO / "examples" / "assignment1.jc").is_file():
+        # only in the repository: a course copied elsewhere has no examples/ beside it
         print(f"{os.path.relpath(plots_image())} redrawn")
     print(f"{count} notebook(s) in {total:.1f} s")
     return 0

@@ -114,7 +114,7 @@ def test_the_solution_scores_full_points_without_errors(course):
         assert [o.get("name") for o in cell.outputs] == ["stdout"], "a passing check prints only its ✓ lines"
         assert all(line.startswith("✓ ") for line in cell.outputs[0].text.splitlines())
     hidden = next(c for c in graded if c.metadata["nbgrader"]["grade_id"] == "check_cubic_velocity")
-    assert "✓ distance travelled from 10 to 30 deg in 2 s: 20.000" in hidden.outputs[0].text, \
+    assert "✓ distance travelled in another move: 20\n" in hidden.outputs[0].text, \
         "the hidden checks are put back and run at autograde"
 
 
@@ -164,6 +164,6 @@ def test_the_course_config_sets_the_grading_limits():
     config = PyFileConfigLoader("nbgrader_config.py", path=str(REPO / "notebooks")).load_config()
     assert 5 <= config.Execute.timeout <= 60
     assert config.Execute.interrupt_on_timeout is True
-    assert config.IgnorePattern.enabled is True and config.IgnorePattern.pattern == r"^warning: "
+    assert config.IgnorePattern.enabled is True and config.IgnorePattern.pattern == r"^(?:\S+:\d+:\d+: )?warning: "
     assert "jointlang" in config.ClearSolutions.code_stub
     assert os.environ.get("JOINTLANG_SPEED") == "max", "the config sets the speed for the kernels it starts"
