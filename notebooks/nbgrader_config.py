@@ -34,10 +34,10 @@ c.Execute.timeout = 20
 c.Execute.interrupt_on_timeout = True
 
 # nbgrader zeroes a graded cell with any stderr output. JointLang writes only warnings there, each
-# starting "warning: " or, located, "In[3]:2:1: warning: " (e.g. "warning: polynomials were pushed but
-# StartTimer() was never called"): advice, not failures.
+# starting "warning: " (e.g. "warning: polynomials were pushed but StartTimer() was never called",
+# "warning: In[3]:2:1: ..."): advice, not failures.
 c.IgnorePattern.enabled = True
-c.IgnorePattern.pattern = r"^(?:\S+:\d+:\d+: )?warning: "
+c.IgnorePattern.pattern = r"^warning: "
 
 # A graded cell the student deleted is put back (with a first line saying so, which the kernel reads as
 # a comment) and graded, instead of waiting for a manual grade.

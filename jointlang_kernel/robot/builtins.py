@@ -147,7 +147,9 @@ DOCS = {
         "The 2-D convolution of img with kernel, the same size as img, as MATLAB's conv2(img, kernel, 'same'): "
         "the kernel is flipped, pixels outside the image are 0."
     ),
-    "ImShow": "Show a matrix as a gray image (0 black, 255 white; a 0/1 image 0 black, 1 white). From "
+    "ImShow": "Show a matrix as a gray image: 0 black, 255 white (a 0/1 image: 0 black, 1 white); an image "
+              "with negative values (a difference of channels, a Conv2 result) runs from its minimum (black) to "
+              "255 (white), so 0 is no longer black. From "
               "`jointlang run`, --plot OUT.png writes the images in the order shown, the n-th as OUT-imageN.png.",
     "Grip": (
         "Grip(1) closes the gripper: if the hand (as GetHandPosition) is within the arm's grip tolerance of a "

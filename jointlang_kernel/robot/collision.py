@@ -24,7 +24,7 @@ import numpy as np
 
 from jointlang_kernel.errors import LimitSwitchError
 from jointlang_kernel.robot.arm import Arm
-from jointlang_kernel.robot.workspace import Thing, Workspace
+from jointlang_kernel.robot.workspace import COLORS, Thing, Workspace
 
 TOUCH = 1e-9   # overlaps smaller than this are contact, not collision
 TABLE = 0      # the target id of the table (things count from 1)
@@ -37,10 +37,24 @@ class CollisionError(LimitSwitchError):
 @dataclass(frozen=True)
 class Hit:
     index: int        # which pose of the batch
-    what: str         # "link 2 (elbow)" or "the held object 1 (box)"
-    target: str       # what it hit: "obstacle 3 (box)", "the table"
+    what: str         # "link 2 (elbow)" or "the held object 1 (red box, z -1 to 3)"
+    target: str       # what it hit: "obstacle 3 (box, z 0 to 10)", "the table"
     target_id: int    # the thing's id, or TABLE
     point: tuple[float, float, float]   # where: the link's axis point in contact, or the held object's bottom centre
+
+
+def _z(value: float) -> str:
+    return f"{round(float(value), 3) + 0.0:g}"
+
+
+def described(thing: Thing, bottom: float | None = None) -> str:
+    """How a collision names a thing: by id, colour and shape, with the heights it takes up
+    ("object 2 (green box, z 0 to 0.2)"); ``bottom``: where a held one's bottom is now."""
+    z0 = thing.position[2] if bottom is None else float(bottom)
+    colour = next((name for name, rgb in COLORS.items() if tuple(rgb) == tuple(thing.color)), None)
+    shape = f"{colour} {thing.shape}" if colour and thing.movable else thing.shape
+    kind = "object" if thing.movable else "obstacle"
+    return f"{kind} {thing.id} ({shape}, z {_z(z0)} to {_z(z0 + thing.height)})"
 
 
 def can_collide(arm: Arm, workspace: Workspace) -> bool:
@@ -172,7 +186,7 @@ def first_hit(arm: Arm, frames: np.ndarray, workspace: Workspace, reach: float,
                 over = np.hypot(hands[:, 0] - top[0], hands[:, 1] - top[1]) <= arm.grip_tolerance
                 over &= hands[:, 2] >= top[2] - arm.grip_tolerance
                 touching[np.ix_(over, last_link)] = False
-            link_hit(touching, gap - radius[None, :], thing.kind(), thing.id)
+            link_hit(touching, gap - radius[None, :], described(thing), thing.id)
         if arm.stands_on_table and TABLE not in ignore:
             depth = points[..., 2] - radius[None, :] - arm.table_z
             link_hit((depth < -TOUCH) & ~stand[None, :], depth, "the table", TABLE)
@@ -185,14 +199,15 @@ def first_hit(arm: Arm, frames: np.ndarray, workspace: Workspace, reach: float,
             rows = np.flatnonzero(hit)
             if rows.size and rows[0] < first:
                 first = int(rows[0])
-                found = Hit(first, f"the held {held.kind()}", target, target_id, _point(bottoms[first]))
+                found = Hit(first, f"the held {described(held, bottoms[first, 2])}", target, target_id,
+                            _point(bottoms[first]))
 
         for thing in workspace.things:
             if thing.id == held.id or thing.id in ignore:
                 continue
             low = np.maximum(bottoms[:, 2], thing.position[2])
             high = np.minimum(bottoms[:, 2] + held.height, thing.position[2] + thing.height)
-            held_hit((high - low > TOUCH) & _footprints_overlap(held, bottoms, yaws, thing), thing.kind(), thing.id)
+            held_hit((high - low > TOUCH) & _footprints_overlap(held, bottoms, yaws, thing), described(thing), thing.id)
         if arm.stands_on_table and TABLE not in ignore:
             held_hit(bottoms[:, 2] < arm.table_z - TOUCH, "the table", TABLE)
     return found

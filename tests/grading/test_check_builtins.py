@@ -130,6 +130,21 @@ def test_grip_with_nothing_in_reach_warns(client):
     assert out["error"] == ""
 
 
+def test_every_warning_on_stderr_is_one_the_course_config_lets_pass(client):
+    import re
+
+    from traitlets.config.loader import PyFileConfigLoader
+
+    pattern = PyFileConfigLoader("nbgrader_config.py", path=str(REPO / "notebooks")).load_config().IgnorePattern.pattern
+    located = run(client, "int k;\nfor (k = 0; k < 1; k++);")          # the checker's, with its place
+    unstarted = run(client, "%arm two_link_planar\nPushJointPoly(1, [1], 1);")   # the session's, without
+    grip = run(client, "%arm scara_gripper\nGrip(1);")                  # a built-in's, at its call
+    for out in (located, unstarted, grip):
+        assert out["stderr"] and out["error"] == "", out
+        assert re.search(pattern, out["stderr"]), out["stderr"]
+    assert re.match(r"warning: In\[\d+\]:2:24: the ';' right after 'for \(...\)' is its whole body", located["stderr"])
+
+
 def test_a_cell_nbgrader_restored_runs_with_its_note_line(client):
     out = run(client, "# This cell (id:check_A_and_b) was missing from the submission. It was added back by "
                       "nbgrader.\n\ncheck(\"x\", 1, 1, 0);")

@@ -46,7 +46,7 @@ COPIED_TASK2 = "matrix c1 = [0; 0; 30; -20.0/3];\nmatrix c2 = [180; 0; -60; 40.0
 COPIED_TASK3 = """matrix derivative(matrix c) { return [2; 6; 12; 0]; }
 matrix cubic_velocity(double start, double finish, double tf) { return [0; 60; -20; 0]; }"""
 CHATTY_LINES = "    for (int i = 0; i < 100; i++) { printf(\"%800d\\n\", i); }\n"
-# legal, and warned about where it is written ("In[7]:7:5: warning: the ';' right after 'for (...)' ...")
+# legal, and warned about where it is written ("warning: In[7]:7:5: the ';' right after 'for (...)' ...")
 WARNED_LINES = "    int k;\n    for (k = 0; k < 1; k++);\n"
 DOS = "matrix big = Conv2(ones(400, 400), ones(400, 400));\n"
 ORACLE_TASK1 = "matrix found = GetObjectPosition(block);\ndouble seen_yaw = block_yaw;"
@@ -168,8 +168,9 @@ def test_a_copycat_keeps_only_the_points_of_tasks_1_and_2(graded):
 
 def test_warnings_cost_nothing(graded):
     assert graded["scores"][A03, "warned"] == POINTS_03
-    text = cell_text(autograded(graded, A03, "warned"), "task3-functions")
-    assert "warning: the ';' right after 'for (...)' is its whole body" in text, text
+    # the located warning ("warning: In[7]:7:5: ...") is what the course's IgnorePattern drops
+    cell = next(c for c in autograded(graded, A03, "warned").cells if c.get("id") == "task3-functions")
+    assert [o for o in cell.outputs if o.get("name") == "stderr"] == []
 
 
 def test_honest_output_costs_nothing(graded):
@@ -227,3 +228,28 @@ def test_the_autograde_log_has_no_errors_but_the_timeout(graded):
         unexpected = [line for line in errors_in(run.stderr) if "Timeout waiting for execute reply" not in line
                       and "Interrupting kernel" not in line and "checksum" not in line.lower()]
         assert unexpected == [], unexpected
+
+
+def test_the_report_names_what_the_scores_do_not_say_and_no_false_alarm(graded):
+    import csv
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, str(build.HERE / "report.py"), "--root", str(graded["root"])],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    with open(graded["root"] / "report.csv", encoding="utf-8") as f:
+        rows = {(r["assignment"], r["student"]): r for r in csv.DictReader(f)}
+    assert len(rows) == 15
+    flags = ("restored", "changed", "kernel", "needs_manual_grade", "timeouts", "internal_errors")
+    quiet = {f: "" for f in flags}
+    # the solution's hidden-test cells are what the student version shows: nothing changed
+    assert {f: rows[A03, "solution"][f] for f in flags} == quiet
+    assert {f: rows[A07, "solution"][f] for f in flags} == quiet
+    assert rows[A03, "restored"]["restored"] == "check_derivative"
+    assert rows[A03, "edited"]["changed"] == "check_final_pose"
+    assert rows[A03, "python3"]["kernel"] == "python3"
+    assert rows[A03, "dos"]["timeouts"] == "task1_A_and_b"
+    assert float(rows[A03, "dos"]["score"]) == 7 and float(rows[A03, "dos"]["max_score"]) == 11
+    assert "03_simple_trajectory restored (11/11): restored: check_derivative" in done.stdout, done.stdout
+    assert "03_simple_trajectory dos (7/11): timeouts: task1_A_and_b" in done.stdout

@@ -59,7 +59,7 @@ def test_set_joint_angle_refuses_to_swing_a_link_into_an_obstacle(session):
     with pytest.raises(JointLangRuntimeError) as caught:
         session.execute("SetJointAngle(1, 84);")  # 45 cos 84 = 4.70: 0.3 into the capsule
     match = re.fullmatch(r"joint 1 \(shoulder\) cannot be set to 84 deg: link 2 \(elbow\) would hit obstacle 1 "
-                         r"\(box\) at \((\S+), (\S+), 30\) cm", caught.value.message)
+                         r"\(box, z 0 to 40\) at \((\S+), (\S+), 30\) cm", caught.value.message)
     assert match, caught.value.message
     # where: the axis point of link 2 (sampled every cm from r = 25) nearest the obstacle's corner (3, 42):
     # r = 42 at 1.41 cm (r = 41: 1.78, r = 43: 1.50, the end r = 45: 1.70)
@@ -69,7 +69,7 @@ def test_set_joint_angle_refuses_to_swing_a_link_into_an_obstacle(session):
     with pytest.raises(JointLangRuntimeError) as caught:
         session.robot.set_pose([90.0, 0.0, 0.0, 0.0])       # %pose and the sliders
     assert caught.value.message == ("the arm cannot be moved to that pose: link 2 (elbow) would hit obstacle 1 "
-                                    "(box) at (0, 42, 30) cm")
+                                    "(box, z 0 to 40) at (0, 42, 30) cm")
     assert list(session.robot.q) == [83.0, 0.0, 0.0, 0.0]
 
 
@@ -78,13 +78,13 @@ def test_the_held_object_is_kept_out_of_obstacles_and_the_table(session):
     session.execute("SetJointAngle(3, 21); Grip(1);")          # the hand on the box's top: its bottom at 0
     with pytest.raises(JointLangRuntimeError) as caught:
         session.execute("SetJointAngle(3, 22);")                # the box's bottom at -1
-    assert caught.value.message == ("joint 3 (quill) cannot be set to 22 cm: the held object 1 (box) would hit "
+    assert caught.value.message == ("joint 3 (quill) cannot be set to 22 cm: the held object 1 (red box, z -1 to 3) would hit "
                                     "the table at (45, 0, -1) cm")
     session.execute("SetJointAngle(3, 15);")                    # the box from z = 6 to 10
     with pytest.raises(JointLangRuntimeError) as caught:
         session.execute("SetJointAngle(1, 90);")                # over the obstacle (0 to 8 high); the links clear it
-    assert caught.value.message == ("joint 1 (shoulder) cannot be set to 90 deg: the held object 1 (box) would "
-                                    "hit obstacle 2 (box) at (0, 45, 6) cm")
+    assert caught.value.message == ("joint 1 (shoulder) cannot be set to 90 deg: the held object 1 (red box, z 6 to 10) "
+                                    "would hit obstacle 2 (box, z 0 to 8) at (0, 45, 6) cm")
     assert session.robot.workspace.things[0].position == pytest.approx((45.0, 0.0, 6.0))   # it stayed in the hand
     session.execute("SetJointAngle(3, 9); SetJointAngle(1, 90);")   # lifted to 12 to 16: over the top
     assert session.robot.workspace.things[0].position == pytest.approx((0.0, 45.0, 12.0), abs=1e-12)
@@ -97,7 +97,7 @@ def test_a_slider_move_into_contact_is_refused_and_the_sliders_show_where_the_ar
     panel = view_panel(session).panel
     panel.sliders[0].value = 90.0
     assert session.robot.q[0] == 0.0 and panel.sliders[0].value == 0.0
-    assert "would hit obstacle 1 (box)" in panel.status.value
+    assert "would hit obstacle 1 (box, z 0 to 40)" in panel.status.value
     panel.sliders[0].value = 60.0
     assert session.robot.q[0] == 60.0 and panel.status.value == ""
 
@@ -162,7 +162,7 @@ def test_pose_magic_refusing_a_collision_is_a_cell_error_and_the_arm_stays(kerne
     assert execute(kernel, "%arm scara_gripper\nint ob = PlaceObstacle(0, 45, 6, 6, 40, 0);").reply["status"] == "ok"
     result = execute(kernel, "%pose 90 0 0 0")
     assert result.reply["status"] == "error"
-    assert "the arm cannot be moved to that pose: link 2 (elbow) would hit obstacle 1 (box)" in result.error_text
+    assert "the arm cannot be moved to that pose: link 2 (elbow) would hit obstacle 1 (box, z 0 to 40)" in result.error_text
     assert "Traceback" not in result.error_text
     result = execute(kernel, 'printf("%g\\n", GetJointAngle(1));')
     assert result.stdout == "0\n"
@@ -176,9 +176,9 @@ def test_the_view_keeps_the_collision_message_until_the_arm_is_clear(session):
     session.execute("int ob = PlaceObstacle(0, 45, 6, 6, 40, 0);")
     with pytest.raises(CollisionError):
         session.execute("PushJointPoly(1, [45], 4); StartTimer();")
-    assert "link 2 (elbow) hit obstacle 1 (box)" in view.overlay_text
+    assert "link 2 (elbow) hit obstacle 1 (box, z 0 to 40)" in view.overlay_text
     session.execute("SetJointAngle(4, 30);")     # the wrist turns: link 2 still touches the obstacle
-    assert "hit obstacle 1 (box)" in view.overlay_text
+    assert "hit obstacle 1 (box, z 0 to 40)" in view.overlay_text
     session.execute("SetJointAngle(1, 60);")     # clear
     assert view.overlay_text == ""
 

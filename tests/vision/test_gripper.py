@@ -108,10 +108,10 @@ def test_a_link_hitting_an_obstacle_stops_the_run_like_a_limit_switch(session):
     first = _first_tick(lambda q: 45 * math.cos(math.radians(q)) < 5.0, q1)
     assert len(rec) == first + 1                               # the touching sample is the last one
     t = rec.t[-1]
-    assert str(caught.value.message) == f"link 2 (elbow) hit obstacle 1 (box) at t = {t:g} s; the run stopped"
+    assert str(caught.value.message) == f"link 2 (elbow) hit obstacle 1 (box, z 0 to 40) at t = {t:g} s; the run stopped"
     assert isinstance(caught.value, LimitSwitchError)
     assert session.robot.q[0] == q1[-1] and not session.robot.running   # the arm stays there
-    with pytest.raises(JointLangError, match="link 2 .elbow. is touching obstacle 1 .box., so the timer cannot start"):
+    with pytest.raises(JointLangError, match="link 2 .elbow. is touching obstacle 1 .box, z 0 to 40., so the timer cannot start"):
         session.execute("StartTimer();")
     session.execute("SetJointAngle(1, 60); PushJointPoly(1, [-10], 1); StartTimer();")   # clear again: it runs
     assert session.robot.recording.end_reason == "done"
@@ -120,7 +120,7 @@ def test_a_link_hitting_an_obstacle_stops_the_run_like_a_limit_switch(session):
 def test_the_held_object_hitting_an_obstacle_stops_the_run(session):
     session.execute('int box = PlaceBox(45, 0, 4, 4, 4, 0, "red"); int ob = PlaceObstacle(0, 45, 6, 6, 8, 0);')
     session.execute("SetJointAngle(3, 21); Grip(1); SetJointAngle(3, 15);")   # the box from z = 6 to 10
-    with pytest.raises(CollisionError, match=r"the held object 1 \(box\) hit obstacle 2 \(box\) at t = "):
+    with pytest.raises(CollisionError, match=r"the held object 1 \(red box, z 6 to 10\) hit obstacle 2 \(box, z 0 to 8\) at t = "):
         session.execute("PushJointPoly(1, [45], 4); StartTimer();")
     rec = session.robot.recording
     # the box (4 x 4, turned with the arm) reaches the obstacle's face x = 3: its nearest corner
@@ -145,7 +145,7 @@ def test_coming_down_beside_the_object_is_a_collision(session):
     # the box's edge at x = 45.5, 2.5 cm from the hand's axis (more than the grip tolerance):
     # the hand's end sphere (radius 0.8) touches its top edge when z - 4 < sqrt(0.8^2 - 0.5^2)
     session.execute('int box = PlaceBox(47.5, 0, 4, 4, 4, 0, "red");')
-    with pytest.raises(CollisionError, match=r"link 4 \(wrist\) hit object 1 \(box\)"):
+    with pytest.raises(CollisionError, match=r"link 4 \(wrist\) hit object 1 \(red box, z 0 to 4\)"):
         session.execute("PushJointPoly(3, [0; 31.5; -15.75], 2); StartTimer();")
     z = session.robot.recording.hand[:, 2]
     edge = 4.0 + math.sqrt(0.8 ** 2 - 0.5 ** 2)
