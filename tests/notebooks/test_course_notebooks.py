@@ -150,7 +150,10 @@ def _graded(nb) -> list:
 def test_the_solution_is_the_source_executed(name: str):
     source = nbformat.read(build.source_path(name.removesuffix(".ipynb")), as_version=4)
     solution = nbformat.read(SOLUTIONS / name, as_version=4)
-    assert _shape(solution) == _shape(source), "notebooks/solutions/ drifted from notebooks/source/: run notebooks/build.py"
+    released = build.without_hidden_tests(nbformat.read(build.source_path(name.removesuffix(".ipynb")), as_version=4))
+    assert _shape(solution) == _shape(released), "notebooks/solutions/ drifted from notebooks/source/: run notebooks/build.py"
+    text = "\n".join(c.source + "".join(o.get("text", "") for o in c.get("outputs", [])) for c in solution.cells)
+    assert "HIDDEN TESTS" not in text, "a solution given to students holds no hidden test, in code or output"
     assert all(c.get("outputs") == [] for c in source.cells if c.cell_type == "code"), "sources keep no outputs"
 
 
@@ -181,7 +184,7 @@ def test_check_cells_use_the_check_built_ins(name: str):
     assert graded
     for cell in graded:
         assert "assert(" not in cell.source, cell.source
-        assert re.search(r"\b(check|checkBetween|checkMatrix)\(", cell.source), cell.source
+        assert re.search(r"\b(check|checkBetween|checkAngle|checkMatrix|checkRun)\(", cell.source), cell.source
         points = cell.metadata["nbgrader"]["points"]
         assert f"({points} point" in cell.source.splitlines()[0], "the first line tells the student the points"
     # the task text is the same in the student version
@@ -221,7 +224,7 @@ def test_html_lecture_page_highlights_jointlang(tmp_path: Path):
     assert '<span class="nb">PushJointPoly</span>' in html
     assert '<span class="nb">StartTimer</span>' in html
     assert '<span class="mi">90</span>' in html
-    assert '<span class="c1">// check: where the arm ended (3 points)</span>' in html
+    assert '<span class="c1">// check: the run moved the arm from the start to the end pose (3 points)</span>' in html
     assert '<span class="nb">check</span>' in html
     assert '<span class="kp">%arm</span>' in html
     # the plots of the run and the task text
