@@ -187,3 +187,20 @@ def test_the_readme_lists_the_check_built_ins():
     readme = (REPO / "README.md").read_text(encoding="utf-8")
     for name in ("check", "checkBetween", "checkMatrix"):
         assert f"| `{signature(STANDARD_BUILTINS[name])}` |" in readme
+
+
+def test_the_student_is_the_one_nbgrader_grades_else_the_hub_user_else_nobody(tmp_path):
+    from jointlang_kernel.student import student_id, student_seed
+
+    graded = tmp_path / "course" / "autograded" / "ada" / "07_see_locate_pick_place"
+    assert student_id(graded, env={"JUPYTERHUB_USER": "bob"}) == "ada"
+    assert student_id(tmp_path / "release" / "07", env={"JUPYTERHUB_USER": "bob"}) == "bob"
+    assert student_id(tmp_path, env={}) == ""
+    assert student_seed("") == 0
+    assert student_seed("ada") != student_seed("bob")
+    assert all(0 <= student_seed(s) < 1_000_000 for s in ("ada", "bob", "ünï"))
+
+
+def test_student_seed_without_a_student_is_zero(client):
+    out = run(client, 'printf("%d\\n", StudentSeed());')
+    assert out["stdout"] == "0\n", out
