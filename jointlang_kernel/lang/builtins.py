@@ -314,17 +314,18 @@ _TABLE = [
         "assert(condition, message) stops the program with the message if the condition is false "
         "(0); check() also says what was expected and what came.", None, required=1),
     _fn("check", "string what, double actual, double expected, double tol", V,
-        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
+        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0, "
         "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
-        "\"\u2713 what: 90.000\".", _check, prints=True),
+        "\"\u2713 what: 89.900\" (a whole number without decimals, others to 3).", _check, prints=True),
     _fn("checkBetween", "string what, double actual, double low, double high", V,
-        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
-        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
+        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3, "
+        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.500\".",
         _check_between, prints=True),
     _fn("checkAngle", "string what, double actual, double expected, double tol, double period", V,
         "checkAngle(what, actual, expected, tol, period) is check() for angles equal modulo period (360 for a "
         "heading, 180 for an orientation such as RegionOrientation's): it stops with \"what: got 85.196, expected "
-        "-84 \u00b1 3 (angles equal modulo 180; these are ...)\" and else prints \"\u2713 what: 96.000\".",
+        "-84 \u00b1 3 (angles equal modulo 180; these are 10.804 apart)\" when they are further apart than tol, and "
+        "else prints \"\u2713 what: 95.196\".",
         _check_angle, prints=True),
     _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
         "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "

@@ -83,5 +83,5 @@ def test_check_lines_go_to_the_interpreters_output_not_to_sys_stdout(capsys):
     out = []
     Interpreter(write=out.append).execute('check("a", 1.0, 1.0, 0.1); checkMatrix("m", [1 2], [1 2], 0.1);\n'
                                           'checkBetween("b", 2, 1, 3);')
-    assert out == ["\u2713 a: 1.000\n", "\u2713 m: 1x2, within 0.1\n", "\u2713 b: 2.000\n"]
+    assert out == ["\u2713 a: 1\n", "\u2713 m: 1x2, within 0.1\n", "\u2713 b: 2\n"]
     assert capsys.readouterr().out == ""
