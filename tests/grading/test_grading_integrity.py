@@ -8,7 +8,8 @@ returning constants, plus the teleport); a *chatty* solution (derivative prints 
 lines per call); a *warned* one (derivative has a construct the checker warns about); a *dos* (a Conv2 far past the cell time
 limit in Task 1's cell); a solution whose graded cell was deleted (nbgrader puts it back after the nbgrader cell before it); a teleport
 whose motion check was edited to pass (nbgrader puts the original back); a solution whose kernel was
-switched to python3. Assignment 07 (9 points): the solution for two students (each sees a block of
+switched to python3. Assignment 05 (10 points): the solution; Task 1 without the zero polynomials of the idle joints; Task 1
+moving the joints by hand. Assignment 07 (9 points): the solution for two students (each sees a block of
 their own); an *oracle* that reads the block's pose from the table instead of the camera, as the
 assignment's text once allowed and as ``locate`` could; a pick-and-place that collides and then opens
 the gripper by hand.
@@ -30,9 +31,12 @@ from test_nbgrader_course import errors_in, nbgrader
 pytestmark = pytest.mark.timeout(900)
 
 A03 = "03_simple_trajectory"
+A05 = "05_pen_arm_letter"
 A07 = "07_see_locate_pick_place"
 ALL_03 = {"task1_A_and_b", "task2_coefficients", "task3_functions"}
+ALL_05 = {"task1_pen_to_and_glide", "task2_line_to", "task3_letter"}
 ALL_07 = {"task1_locate", "task2_ik", "task3_pick_place"}
+POINTS_05 = {"check_pen_to_and_glide": 3, "check_line_to": 3, "check_letter": 4}
 POINTS_03 = {"check_A_and_b": 2, "check_coefficients": 2, "check_derivative": 1,
              "check_cubic_velocity": 3, "check_final_pose": 3}
 POINTS_07 = {"check_locate": 3, "check_ik": 2, "check_pick_place": 4}
@@ -92,6 +96,37 @@ def submissions_03(release) -> dict[str, nbformat.NotebookNode]:
     }
 
 
+# 05's Task 1 with the joints moved by hand instead of by polynomials
+TELEPORT_05 = """void pen_to(double depth, double tf)
+{
+    SetJointAngle(3, depth);
+    at3 = depth;
+    plan_time = plan_time + tf;
+}
+
+void glide(double x, double y, double tf)
+{
+    SetJointAngle(1, ik1(x, y));
+    SetJointAngle(2, ik2(x, y));
+    at1 = ik1(x, y);
+    at2 = ik2(x, y);
+    hx = x;
+    hy = y;
+    plan_time = plan_time + tf;
+}"""
+
+
+def submissions_05(release) -> dict[str, nbformat.NotebookNode]:
+    task1 = source_cell(A05, "task1-pen-to-and-glide")
+    idle = task1.replace("    PushJointPoly(1, [0], tf);\n    PushJointPoly(2, [0], tf);\n", "")
+    assert idle != task1
+    return {
+        "solution": build.submission(release, A05, ALL_05),
+        "idle": build.submission(release, A05, ALL_05, {"task1_pen_to_and_glide": idle}),
+        "teleport": build.submission(release, A05, ALL_05, {"task1_pen_to_and_glide": TELEPORT_05}),
+    }
+
+
 def submissions_07(release) -> dict[str, nbformat.NotebookNode]:
     task1 = source_cell(A07, "pick-place-04")
     oracle_locate = re.sub(r"matrix locate\(matrix red, matrix green\)\n\{.*?\n\}\n",
@@ -117,7 +152,7 @@ def submissions_07(release) -> dict[str, nbformat.NotebookNode]:
 def graded(tmp_path_factory) -> dict:
     root = build.scratch_course(tmp_path_factory.mktemp("integrity"))
     runs = {}
-    for name, make in ((A03, submissions_03), (A07, submissions_07)):
+    for name, make in ((A03, submissions_03), (A05, submissions_05), (A07, submissions_07)):
         generated = nbgrader(root, "generate_assignment", name)
         assert generated.returncode == 0, generated.stderr
         for student, nb in make(root / "release" / name / f"{name}.ipynb").items():
@@ -126,7 +161,7 @@ def graded(tmp_path_factory) -> dict:
     from nbgrader.api import Gradebook
     scores = {}
     with Gradebook(f"sqlite:///{root / 'gradebook.db'}") as gb:
-        for name in (A03, A07):
+        for name in (A03, A05, A07):
             for sub in gb.assignment_submissions(name):
                 nb = gb.find_submission_notebook(name, name, sub.student.id)
                 scores[name, sub.student.id] = {g.name: g.score for g in nb.grades}
@@ -147,6 +182,7 @@ def test_autograde_runs_every_submission_without_dropping_one(graded):
         assert run.returncode == 0, run.stderr
         assert "Removing failed assignment" not in run.stderr, run.stderr[-3000:]
     assert sum(1 for key in graded["scores"] if key[0] == A03) == 10
+    assert sum(1 for key in graded["scores"] if key[0] == A05) == 3
     assert sum(1 for key in graded["scores"] if key[0] == A07) == 5
 
 
@@ -160,6 +196,15 @@ def test_a_teleport_scores_nothing_for_the_motion(graded):
     assert graded["scores"][A03, "teleport"] == {**POINTS_03, "check_final_pose": 0}
     text = cell_text(autograded(graded, A03, "teleport"), "check_final_pose")
     assert "the program's run: the run started with joint 1 at 90, expected 0 ± 0.5" in text, text
+
+
+def test_a_drawing_by_hand_scores_nothing_and_idle_joints_without_polynomials_are_caught(graded):
+    assert graded["scores"][A05, "solution"] == POINTS_05
+    assert graded["scores"][A05, "teleport"] == {k: 0 for k in POINTS_05}
+    # pen_to without the zero polynomials of joints 1 and 2: caught by Task 1's own check
+    assert graded["scores"][A05, "idle"]["check_pen_to_and_glide"] == 0
+    text = cell_text(autograded(graded, A05, "idle"), "check_pen_to_and_glide")
+    assert "the pen at t = 2 s, still over (0, 40) while it rose" in text, text
 
 
 def test_a_copycat_keeps_only_the_points_of_tasks_1_and_2(graded):
@@ -240,7 +285,7 @@ def test_the_report_names_what_the_scores_do_not_say_and_no_false_alarm(graded):
     assert done.returncode == 0, done.stderr
     with open(graded["root"] / "report.csv", encoding="utf-8") as f:
         rows = {(r["assignment"], r["student"]): r for r in csv.DictReader(f)}
-    assert len(rows) == 15
+    assert len(rows) == 18
     flags = ("restored", "changed", "kernel", "needs_manual_grade", "timeouts", "internal_errors")
     quiet = {f: "" for f in flags}
     # the solution's hidden-test cells are what the student version shows: nothing changed
