@@ -196,14 +196,14 @@ class CellRunner:
     def _interrupted(self, tb) -> JointLangError:
         """The interrupt (the user's, or a grader's cell time limit) as an error at the innermost
         JointLang line that was running, naming the function it was in."""
-        interpreter = self.jl_session.interpreter
+        session = self.session_if_built()      # interrupted while it is being built: no JointLang ran
         place, function = None, None
-        while tb is not None:
-            found = interpreter._where(tb.tb_frame.f_code, tb.tb_lasti)
+        while tb is not None and session is not None:
+            found = session.interpreter._where(tb.tb_frame.f_code, tb.tb_lasti)
             if found is not None:
                 place = found
-                name = tb.tb_frame.f_code.co_name
-                function = name[3:] if name.startswith("jf_") else None
+                if tb.tb_frame.f_code.co_name.startswith("jf_"):     # a JointLang function's frame
+                    function = tb.tb_frame.f_code.co_name[3:]
             tb = tb.tb_next
         where = f" while running {function}()" if function else ""
         err = JointLangError(
