@@ -3,6 +3,7 @@
     nbgrader generate_assignment 03_simple_trajectory    # source/ -> release/ (the student version)
     nbgrader autograde 03_simple_trajectory              # submitted/ -> autograded/
     nbgrader generate_feedback 03_simple_trajectory      # autograded/ -> feedback/ (HTML)
+    nbgrader export && python report.py                 # grades.csv, and report.csv beside it
 
 Run the commands from this folder. See the README's "For instructors".
 """
