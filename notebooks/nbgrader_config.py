@@ -3,6 +3,7 @@
     nbgrader generate_assignment 03_simple_trajectory    # source/ -> release/ (the student version)
     nbgrader autograde 03_simple_trajectory              # submitted/ -> autograded/
     nbgrader generate_feedback 03_simple_trajectory      # autograded/ -> feedback/ (HTML)
+    nbgrader export && python report.py                 # grades.csv, and report.csv beside it
 
 Run the commands from this folder. See the README's "For instructors".
 """
@@ -33,7 +34,12 @@ c.ClearSolutions.code_stub = {
 c.Execute.timeout = 20
 c.Execute.interrupt_on_timeout = True
 
-# nbgrader zeroes a graded cell with any stderr output. JointLang's warnings (e.g. "warning:
-# polynomials were pushed but StartTimer() was never called") are advice, not failures.
+# nbgrader zeroes a graded cell with any stderr output. JointLang writes only warnings there, each
+# starting "warning: " (e.g. "warning: polynomials were pushed but StartTimer() was never called",
+# "warning: In[3]:2:1: ..."): advice, not failures.
 c.IgnorePattern.enabled = True
 c.IgnorePattern.pattern = r"^warning: "
+
+# A graded cell the student deleted is put back (with a first line saying so, which the kernel reads as
+# a comment) and graded, instead of waiting for a manual grade.
+c.OverwriteCells.add_missing_cells = True

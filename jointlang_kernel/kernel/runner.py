@@ -179,10 +179,9 @@ class CellRunner:
                 err.filename = filename
             return self._failed(err, type(err).__name__, err.message, err.render())
         except KeyboardInterrupt as exc:
-            err = JointLangError(
-                "the cell was interrupted",
-                hint="variables assigned before the interrupt keep their values",
-            )
+            err = self._interrupted(exc.__traceback__)
+            if err.filename == "<cell>":
+                err.filename = filename
             return self._failed(exc, "Interrupted", err.message, err.render())
         except Exception as exc:  # a bug in the package, not the student's doing
             self.log.error("internal error while running a cell", exc_info=True)
@@ -204,6 +203,25 @@ class CellRunner:
                 session.abandon_run()
             except Exception:
                 self.log.error("stopping the run after an internal error failed", exc_info=True)
+
+    def _interrupted(self, tb) -> JointLangError:
+        """The interrupt (the user's, or a grader's cell time limit) as an error at the innermost
+        JointLang line that was running, naming the function it was in."""
+        session = self.session_if_built()      # interrupted while it is being built: no JointLang ran
+        place, function = None, None
+        while tb is not None and session is not None:
+            found = session.interpreter._where(tb.tb_frame.f_code, tb.tb_lasti)
+            if found is not None:
+                place = found
+                if tb.tb_frame.f_code.co_name.startswith("jf_"):     # a JointLang function's frame
+                    function = tb.tb_frame.f_code.co_name[3:]
+            tb = tb.tb_next
+        where = f" while running {function}()" if function else ""
+        err = JointLangError(
+            f"the cell was interrupted{where} (stopped by hand, or past the time limit of a cell)",
+            hint="variables assigned before the interrupt keep their values; a loop that never ends, or a "
+                 "computation too big for the time, is the usual cause")
+        return err.located(*place) if place is not None else err
 
     def _failed(self, exc: BaseException, ename: str, evalue: str, text: str) -> CellError:
         """The failed cell's error; what the failure held (a recursion's frames and matrices) is freed."""

@@ -231,14 +231,20 @@ def _largest_singular_value(a: np.ndarray) -> float:
     return scale * math.sqrt(max(top, 0.0))
 
 
+def _shown(x: float) -> str:
+    """A checked value as a check shows it: a whole number without decimals (112), others to 3 (0.125)."""
+    x = float(x) + 0.0
+    return f"{x:.0f}" if x.is_integer() and abs(x) < 1e15 else f"{x:.3f}"
+
+
 def _check(what: str, actual: float, expected: float, tol: float) -> str:
     """A graded check: an error that says what went wrong (so nbgrader's cell scores 0 and its
     feedback shows the sentence), or one short line of success to print."""
     if not tol >= 0:
         raise JointLangRuntimeError(f"check needs a tolerance of 0 or more, not {_num(tol)}")
     if not abs(actual - expected) <= tol:      # NaN never passes
-        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected {expected:g} \u00b1 {tol:g}")
-    return f"\u2713 {what}: {actual:.3f}\n"
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected {expected:g} \u00b1 {tol:g}")
+    return f"\u2713 {what}: {_shown(actual)}\n"
 
 
 def _check_between(what: str, actual: float, low: float, high: float) -> str:
@@ -246,8 +252,22 @@ def _check_between(what: str, actual: float, low: float, high: float) -> str:
     if not low <= high:
         raise JointLangRuntimeError(f"checkBetween needs low <= high, not {_num(low)} and {_num(high)}")
     if not low <= actual <= high:
-        raise JointLangRuntimeError(f"{what}: got {actual:.3f}, expected between {low:g} and {high:g}")
-    return f"\u2713 {what}: {actual:.3f}\n"
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected between {low:g} and {high:g}")
+    return f"\u2713 {what}: {_shown(actual)}\n"
+
+
+def _check_angle(what: str, actual: float, expected: float, tol: float, period: float) -> str:
+    """check() for angles equal modulo ``period`` (360 for a heading, 180 for an axis such as a
+    region's orientation): the message shows both angles, not their wrapped difference."""
+    if not tol >= 0:
+        raise JointLangRuntimeError(f"checkAngle needs a tolerance of 0 or more, not {_num(tol)}")
+    if not period > 0:
+        raise JointLangRuntimeError(f"checkAngle needs a period greater than 0, not {_num(period)}")
+    apart = abs(math.remainder(actual - expected, period)) if math.isfinite(actual - expected) else math.nan
+    if not apart <= tol:
+        raise JointLangRuntimeError(f"{what}: got {_shown(actual)}, expected {expected:g} \u00b1 {tol:g} "
+                                    f"(angles equal modulo {period:g}; these are {_shown(apart)} apart)")
+    return f"\u2713 {what}: {_shown(actual)}\n"
 
 
 def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: float) -> str:
@@ -261,7 +281,7 @@ def _check_matrix(what: str, actual: np.ndarray, expected: np.ndarray, tol: floa
         deviation[np.isnan(deviation)] = np.inf
         r, c = np.unravel_index(int(np.argmax(deviation)), deviation.shape)
         if not deviation[r, c] <= tol:
-            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {actual[r, c]:.3f}, "
+            raise JointLangRuntimeError(f"{what}: element ({r + 1},{c + 1}) is {_shown(actual[r, c])}, "
                                         f"expected {expected[r, c]:g} \u00b1 {tol:g}")
     return f"\u2713 {what}: {size(actual)}, within {tol:g}\n"
 
@@ -531,13 +551,19 @@ _TABLE = [
         "assert(condition, message) stops the program with the message if the condition is false "
         "(0); check() also says what was expected and what came.", None, required=1),
     _fn("check", "string what, double actual, double expected, double tol", V,
-        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0.000, "
+        "check(what, actual, expected, tol) is for check cells: it stops with \"what: got 0, "
         "expected 90 \u00b1 0.5\" when actual is further than tol from expected, and else prints "
-        "\"\u2713 what: 90.000\".", _check, prints=True),
+        "\"\u2713 what: 89.900\" (a whole number without decimals, others to 3).", _check, prints=True),
     _fn("checkBetween", "string what, double actual, double low, double high", V,
-        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3.000, "
-        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.000\".",
+        "checkBetween(what, actual, low, high) is check() for a range: it stops with \"what: got 3, "
+        "expected between 5 and 10\" unless low <= actual <= high, and else prints \"\u2713 what: 7.500\".",
         _check_between, prints=True),
+    _fn("checkAngle", "string what, double actual, double expected, double tol, double period", V,
+        "checkAngle(what, actual, expected, tol, period) is check() for angles equal modulo period (360 for a "
+        "heading, 180 for an orientation such as RegionOrientation's): it stops with \"what: got 85.196, expected "
+        "-84 \u00b1 3 (angles equal modulo 180; these are 10.804 apart)\" when they are further apart than tol, and "
+        "else prints \"\u2713 what: 95.196\".",
+        _check_angle, prints=True),
     _fn("checkMatrix", "string what, matrix actual, matrix expected, double tol", V,
         "checkMatrix(what, actual, expected, tol) is check() for matrices: it stops when the sizes differ "
         "or names the element furthest from its expected value, and else prints \"\u2713 what\" "
