@@ -6,7 +6,10 @@ session from Python (see :mod:`jointlang_kernel.ipython`). They are imported on 
 importing the package (as the kernel does at start-up) stays cheap.
 """
 
-__version__ = "0.1.0"
+try:  # written from the git tag when the package is built or installed (hatch-vcs)
+    from jointlang_kernel._version import __version__
+except ImportError:  # a checkout imported in place, never built nor installed
+    __version__ = "0+unknown"
 
 _PYTHON_API = ("variables", "get_variable", "set_variable", "recording", "session", "Run")
 

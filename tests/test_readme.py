@@ -43,7 +43,7 @@ def test_readme_first_program_moves_the_hand_and_draws_its_path(capsys):
 def test_both_set_up_commands_make_and_activate_a_virtual_environment():
     lab, tests = _commands()
     venv = "python3 -m venv .venv && . .venv/bin/activate && "
-    assert lab == venv + 'pip install ".[lab]" && jupyter lab notebooks/'
+    assert lab == venv + 'pip install ".[lab]" && jupyter lab --allow-root notebooks/'
     assert venv + 'pip install ".[test]" && python -m pytest' in tests
     assert "python3-venv" in tests.split(" && ")[1]  # Debian's venv module is a package of its own
     assert "apt-get install python3-venv" in _section("Set up")

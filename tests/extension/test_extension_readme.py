@@ -15,7 +15,7 @@ def _section() -> str:
 
 def test_the_two_lines_to_type():
     (block,) = re.findall(r"```\n(.*?)```", _section(), re.S)
-    assert block.splitlines() == ["%pip install jointlang", "%load_ext jointlang_kernel"]
+    assert block.splitlines() == ["%pip install jointlang-*-py3-none-any.whl", "%load_ext jointlang_kernel"]
 
 
 def test_the_python_api_it_names_exists():
