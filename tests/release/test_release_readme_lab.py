@@ -8,6 +8,7 @@ import shlex
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.request
 from pathlib import Path
@@ -35,16 +36,20 @@ def _lab_step() -> list[str]:
 
 def _start(argv: list[str], tmp: Path, uid: int | None) -> tuple[subprocess.Popen, int, str, Path]:
     port, token = free_port(), os.urandom(12).hex()
-    home = tmp / "home"
+    home = tmp / "home"  # tmp itself: a folder in /tmp that every user can reach (pytest's is root's only)
     home.mkdir()
     env = {k: v for k, v in os.environ.items() if not k.startswith(("JUPYTER", "IPYTHON"))}
     env.update(HOME=str(home), JUPYTER_CONFIG_DIR=str(home / ".jupyter"), JUPYTER_RUNTIME_DIR=str(home / "runtime"),
                JUPYTERLAB_WORKSPACES_DIR=str(home / "workspaces"), JUPYTERLAB_SETTINGS_DIR=str(home / "settings"))
-    prefix = []
+    prefix, command = [], [shutil.which(argv[0]), *argv[1:]]
     if uid is not None:
         os.chown(home, uid, uid)
         prefix = ["setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups"]
-    argv = [shutil.which(argv[0]), *argv[1:], "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--port-retries=0",
+        # `jupyter lab` is `python -m jupyterlab`; started so, because here the interpreter lives in
+        # root's home, where another user may run it but not through a script's #! line
+        assert argv[:2] == ["jupyter", "lab"]
+        command = [sys.executable, "-m", "jupyterlab", *argv[2:]]
+    argv = [*command, "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--port-retries=0",
             f"--IdentityProvider.token={token}", "--LabApp.news_url=",
             "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
     log = tmp / "lab.log"
@@ -68,9 +73,17 @@ def _answers(proc, port, token, log, timeout=90.0) -> str:
     raise AssertionError("JupyterLab did not answer:\n" + log.read_text(errors="replace")[-3000:])
 
 
+@pytest.fixture
+def tmp():
+    folder = Path(tempfile.mkdtemp(prefix="jointlang-readme-lab-"))
+    folder.chmod(0o755)
+    yield folder
+    shutil.rmtree(folder, ignore_errors=True)
+
+
 @pytest.mark.parametrize("uid", [None, NOBODY], ids=["root", "nobody"])
-def test_the_readme_lab_command_starts_jupyterlab(uid, tmp_path):
-    proc, port, token, log = _start(_lab_step(), tmp_path, uid)
+def test_the_readme_lab_command_starts_jupyterlab(uid, tmp):
+    proc, port, token, log = _start(_lab_step(), tmp, uid)
     try:
         listing = _answers(proc, port, token, log)
     finally:
@@ -78,10 +91,10 @@ def test_the_readme_lab_command_starts_jupyterlab(uid, tmp_path):
     assert '"01_language_tour.ipynb"' in listing  # the server's root is notebooks/
 
 
-def test_without_allow_root_jupyterlab_refuses_root(tmp_path):
+def test_without_allow_root_jupyterlab_refuses_root(tmp):
     """Why the flag is in the README's command."""
     argv = [word for word in _lab_step() if word != "--allow-root"]
-    proc, _port, _token, log = _start(argv, tmp_path, None)
+    proc, _port, _token, log = _start(argv, tmp, None)
     try:
         proc.wait(timeout=90)
     finally:
