@@ -89,7 +89,13 @@ def test_the_metadata_names_licence_pythons_and_entry_points(dist):
         assert f"jointlang-{VERSION}/{name}" in held
 
 
-def test_a_commit_after_the_tag_builds_as_the_next_development_version(tagged, tmp_path):
+def _dev_version_of(version: str, next_release: str, distance: int, src: Path) -> bool:
+    """``version`` is ``NEXT.devDISTANCE+gHASH`` with HASH an abbreviation of ``src``'s HEAD."""
+    found = re.fullmatch(rf"{re.escape(next_release)}\.dev{distance}\+g([0-9a-f]{{7,}})", version)
+    return bool(found) and git(src, "rev-parse", "HEAD").startswith(found.group(1))
+
+
+def test_a_commit_after_the_tag_builds_as_the_next_development_version(tmp_path):
     src = tree_copy(tmp_path / "after", history=False)
     git(src, "init", "-q")
     git(src, "add", "-A")
@@ -98,16 +104,14 @@ def test_a_commit_after_the_tag_builds_as_the_next_development_version(tagged, t
     (src / "CHANGELOG.md").write_text((src / "CHANGELOG.md").read_text() + "\n- one more change\n")
     git(src, "commit", "-q", "-am", "after the release")
     (wheel,) = build(src, tmp_path / "dist", "--wheel")
-    head = git(src, "rev-parse", "--short", "HEAD").strip()
-    assert _wheel_metadata(wheel)["Version"] == f"9.8.8.dev1+g{head}"
+    assert _dev_version_of(_wheel_metadata(wheel)["Version"], "9.8.8", 1, src)
 
 
 def test_a_clone_without_tags_and_a_tree_without_git_both_build(tmp_path):
     """CI clones may carry no tags; an archive of the sources has no git metadata at all."""
     untagged = tree_copy(tmp_path / "untagged")
-    head = git(untagged, "rev-parse", "--short", "HEAD").strip()
     (wheel,) = build(untagged, tmp_path / "dist-untagged", "--wheel")
-    assert _wheel_metadata(wheel)["Version"] == f"0.1.dev1+g{head}"
+    assert _dev_version_of(_wheel_metadata(wheel)["Version"], "0.1", 1, untagged)
     bare = tree_copy(tmp_path / "bare", history=False)
     (wheel,) = build(bare, tmp_path / "dist-bare", "--wheel")
     assert _wheel_metadata(wheel)["Version"] == "0.0"
@@ -128,8 +132,8 @@ def test_the_readme_lines_install_the_wheel_into_a_fresh_python_whose_kernel_run
     section = re.search(r"## In a Python notebook \(Colab, VS Code\)\n(.*?)\n## ", readme, re.S).group(1)
     (block,) = re.findall(r"```\n(.*?)```", section, re.S)
     script = (
-        "from IPython.testing.globalipapp import start_ipython\n"
-        "ip = start_ipython()\n"
+        "from IPython.core.interactiveshell import InteractiveShell\n"
+        "ip = InteractiveShell.instance()\n"
         f"for line in {block.splitlines()!r}:\n"
         "    name, _, arg = line[1:].partition(' ')\n"
         "    ip.run_line_magic(name, arg)\n"
