@@ -1,0 +1,145 @@
+"""Autograding with every core: one ``nbgrader autograde ASSIGNMENT --student=S`` per student,
+``W`` of them at once, against nbgrader's own serial run, the scores compared student by student.
+
+In scratch copies of the course, for one assignment: ``nbgrader generate_assignment``, then the
+same submissions (full, empty and partial solutions, and one whose first task is an endless loop,
+which the course's per-cell timeout interrupts) graded
+
+- serially, as the README says: one ``nbgrader autograde ASSIGNMENT --create`` over all of them;
+- by ``W`` workers for each ``--workers`` value, each worker taking the next student's
+  ``nbgrader autograde ASSIGNMENT --create --student=S``; every worker writes to the one SQLite
+  gradebook (``gradebook.db``), so any "database is locked" in a worker's log is counted.
+
+Prints wall time, speed-up against the serial run, failed commands, locked-database messages,
+whether every score equals the serial run's, and the slowest cell that finished (nbclient's
+timings in the autograded notebooks) with the longest a timed-out cell took: the figures to choose
+the per-cell timeout from. Run from the repository root:
+``python benchmarks/grading/parallel.py [--assignment 03_simple_trajectory] [--submissions 8] [--workers 1 2]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from datetime import datetime
+from pathlib import Path
+
+import nbformat
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run import REPO, build, nbgrader  # noqa: E402  (the course tooling and the nbgrader runner)
+
+ENDLESS = "while (1) {\n}"
+
+
+def submissions(name: str, count: int) -> dict[str, tuple[set[str], dict[str, str]]]:
+    """student -> (solution cells filled in, cells replaced): full, empty, each prefix of the tasks,
+    and one whose first task never ends."""
+    tasks = [c.metadata["nbgrader"]["grade_id"] for c in nbformat.read(build.source_path(name), as_version=4).cells
+             if c.metadata.get("nbgrader", {}).get("solution")]
+    kinds = [(set(tasks), {}), (set(), {}), (set(), {tasks[0]: ENDLESS})]
+    kinds += [(set(tasks[:k]), {}) for k in range(1, len(tasks))]
+    return {f"s{k:03d}": kinds[k % len(kinds)] for k in range(count)}
+
+
+def course_with(name: str, into: Path, subs: dict) -> Path:
+    course = build.scratch_course(into)
+    nbgrader(course, "generate_assignment", name)
+    release = course / "release" / name / f"{name}.ipynb"
+    for student, (solved, edits) in subs.items():
+        folder = course / "submitted" / student / name
+        folder.mkdir(parents=True, exist_ok=True)
+        nbformat.write(build.submission(release, name, solved, edits), folder / f"{name}.ipynb")
+    return course
+
+
+def autograde_student(course: Path, name: str, student: str) -> tuple[int, str]:
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
+    done = subprocess.run([sys.executable, "-m", "nbgrader", "autograde", name, "--create", f"--student={student}"],
+                          cwd=course, env=env, capture_output=True, text=True, timeout=1800)
+    return done.returncode, done.stdout + done.stderr
+
+
+def graded_by_workers(course: Path, name: str, students: list[str], workers: int) -> dict:
+    start = time.monotonic()
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        outcomes = dict(zip(students, pool.map(lambda s: autograde_student(course, name, s), students)))
+    wall = time.monotonic() - start
+    return {"wall": wall,
+            "failed": sorted(s for s, (rc, _log) in outcomes.items() if rc != 0),
+            "locked": sum(log.count("database is locked") for _rc, log in outcomes.values())}
+
+
+def scores(course: Path, name: str, students: list[str]) -> dict[str, float | None]:
+    from nbgrader.api import Gradebook, MissingEntry
+
+    found = {}
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gb:
+        for student in students:
+            try:
+                found[student] = gb.find_submission(name, student).score
+            except MissingEntry:
+                found[student] = None
+    return found
+
+
+def cell_times(course: Path, name: str, students: list[str]) -> tuple[float, float]:
+    """(slowest cell that finished, longest cell that did not) in the autograded notebooks, in s."""
+    finished, stopped = [0.0], [0.0]
+    for student in students:
+        path = course / "autograded" / student / name / f"{name}.ipynb"
+        if not path.exists():
+            continue
+        for cell in nbformat.read(path, as_version=4).cells:
+            timing = cell.get("metadata", {}).get("execution", {})
+            if "iopub.execute_input" in timing and "shell.execute_reply" in timing:
+                seconds = (datetime.fromisoformat(timing["shell.execute_reply"].replace("Z", "+00:00"))
+                           - datetime.fromisoformat(timing["iopub.execute_input"].replace("Z", "+00:00"))).total_seconds()
+                timed_out = any(o.get("ename") == "KeyboardInterrupt" or "Timeout" in o.get("ename", "")
+                                for o in cell.get("outputs", []) if o.get("output_type") == "error")
+                (stopped if timed_out else finished).append(seconds)
+    return max(finished), max(stopped)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--assignment", default="03_simple_trajectory")
+    parser.add_argument("--submissions", type=int, default=8)
+    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    args = parser.parse_args(argv)
+    name = args.assignment
+    subs = submissions(name, args.submissions)
+    students = sorted(subs)
+    rows = []
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
+    with tempfile.TemporaryDirectory() as scratch:
+        course = course_with(name, Path(scratch) / "serial", subs)
+        serial_wall = nbgrader(course, "autograde", name, "--create")
+        reference = scores(course, name, students)
+        slowest, stopped = cell_times(course, name, students)
+        rows.append(("serial: one autograde command", serial_wall, [], 0, True, slowest, stopped))
+        for workers in args.workers:
+            course = course_with(name, Path(scratch) / f"w{workers}", subs)
+            got = graded_by_workers(course, name, students, workers)
+            same = scores(course, name, students) == reference
+            slowest, stopped = cell_times(course, name, students)
+            rows.append((f"{workers} worker(s), one command per student", got["wall"], got["failed"], got["locked"],
+                         same, slowest, stopped))
+    print(f"\n{name}, {len(students)} submissions (scores {sorted(v for v in reference.values() if v is not None)}); "
+          f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
+    print("| grading | wall (s) | speed-up vs serial | failed commands | 'database is locked' | scores = serial "
+          "| slowest finished cell (s) | timed-out cell (s) |")
+    print("|---|---:|---:|---|---:|---|---:|---:|")
+    for label, wall, failed, locked, same, slowest, stopped in rows:
+        print(f"| {label} | {wall:.1f} | {serial_wall / wall:.2f} | {', '.join(failed) or 'none'} | {locked} "
+              f"| {'yes' if same else 'NO'} | {slowest:.2f} | {stopped:.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
