@@ -7,14 +7,18 @@ which the course's per-cell timeout interrupts) graded
 
 - serially, as the README says: one ``nbgrader autograde ASSIGNMENT --create`` over all of them;
 - by ``W`` workers for each ``--workers`` value, each worker taking the next student's
-  ``nbgrader autograde ASSIGNMENT --create --student=S``; every worker writes to the one SQLite
-  gradebook (``gradebook.db``), so any "database is locked" in a worker's log is counted.
+  ``nbgrader autograde ASSIGNMENT --create --student=S`` (nbgrader's start-up paid per student);
+- by ``W`` commands at once, each over its share of the students (every W-th one), the others left
+  out with ``--CourseDirectory.student_id_exclude`` (the start-up paid once per worker).
+
+Every worker writes to the one SQLite gradebook (``gradebook.db``), so any "database is locked"
+in a worker's output is counted.
 
 Prints wall time, speed-up against the serial run, failed commands, locked-database messages,
 whether every score equals the serial run's, and the slowest cell that finished (nbclient's
 timings in the autograded notebooks) with the longest a timed-out cell took: the figures to choose
 the per-cell timeout from. Run from the repository root:
-``python benchmarks/grading/parallel.py [--assignment 03_simple_trajectory] [--submissions 8] [--workers 1 2]``.
+``python benchmarks/grading/parallel.py [--assignment 03_simple_trajectory] [--submissions 8] [--workers 1 2] [--shares]``.
 """
 
 from __future__ import annotations
@@ -58,17 +62,24 @@ def course_with(name: str, into: Path, subs: dict) -> Path:
     return course
 
 
-def autograde_student(course: Path, name: str, student: str) -> tuple[int, str]:
+def autograde(course: Path, name: str, *selection: str) -> tuple[int, str]:
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
-    done = subprocess.run([sys.executable, "-m", "nbgrader", "autograde", name, "--create", f"--student={student}"],
-                          cwd=course, env=env, capture_output=True, text=True, timeout=1800)
+    done = subprocess.run([sys.executable, "-m", "nbgrader", "autograde", name, "--create", *selection],
+                          cwd=course, env=env, capture_output=True, text=True, timeout=3600)
     return done.returncode, done.stdout + done.stderr
 
 
-def graded_by_workers(course: Path, name: str, students: list[str], workers: int) -> dict:
+def graded_by_workers(course: Path, name: str, students: list[str], workers: int, shares: bool) -> dict:
+    """Per student (``shares`` false) or one command per worker over every W-th student."""
+    if shares:
+        jobs = {",".join(students[k::workers]): [f"--CourseDirectory.student_id_exclude="
+                                                 + ",".join(s for s in students if s not in students[k::workers])]
+                for k in range(workers)}
+    else:
+        jobs = {s: [f"--student={s}"] for s in students}
     start = time.monotonic()
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        outcomes = dict(zip(students, pool.map(lambda s: autograde_student(course, name, s), students)))
+        outcomes = dict(zip(jobs, pool.map(lambda job: autograde(course, name, *jobs[job]), jobs)))
     wall = time.monotonic() - start
     return {"wall": wall,
             "failed": sorted(s for s, (rc, _log) in outcomes.items() if rc != 0),
@@ -111,6 +122,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--assignment", default="03_simple_trajectory")
     parser.add_argument("--submissions", type=int, default=8)
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--shares", action="store_true",
+                        help="also grade with one command per worker over its share of the students")
     args = parser.parse_args(argv)
     name = args.assignment
     subs = submissions(name, args.submissions)
@@ -123,13 +136,15 @@ def main(argv: list[str] | None = None) -> int:
         reference = scores(course, name, students)
         slowest, stopped = cell_times(course, name, students)
         rows.append(("serial: one autograde command", serial_wall, [], 0, True, slowest, stopped))
-        for workers in args.workers:
-            course = course_with(name, Path(scratch) / f"w{workers}", subs)
-            got = graded_by_workers(course, name, students, workers)
-            same = scores(course, name, students) == reference
-            slowest, stopped = cell_times(course, name, students)
-            rows.append((f"{workers} worker(s), one command per student", got["wall"], got["failed"], got["locked"],
-                         same, slowest, stopped))
+        for shares in (False, True) if args.shares else (False,):
+            for workers in args.workers:
+                course = course_with(name, Path(scratch) / f"w{workers}{'s' if shares else ''}", subs)
+                got = graded_by_workers(course, name, students, workers, shares)
+                same = scores(course, name, students) == reference
+                slowest, stopped = cell_times(course, name, students)
+                label = "one command per worker over its share" if shares else "one command per student"
+                rows.append((f"{workers} worker(s), {label}", got["wall"], got["failed"], got["locked"],
+                             same, slowest, stopped))
     print(f"\n{name}, {len(students)} submissions (scores {sorted(v for v in reference.values() if v is not None)}); "
           f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| grading | wall (s) | speed-up vs serial | failed commands | 'database is locked' | scores = serial "
