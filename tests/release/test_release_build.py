@@ -17,7 +17,7 @@ import pytest
 
 from release_support import REPO, build, fresh_venv, git, probe_kernel, run_in, tree_copy
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 TAG, VERSION = "v9.8.7", "9.8.7"  # a version no real release has, tagged in a copy of this tree
 
 
@@ -68,11 +68,11 @@ def test_the_metadata_names_licence_pythons_and_entry_points(dist):
     meta = _wheel_metadata(dist["wheel"])
     assert meta["License-Expression"] == "BSD-3-Clause"
     assert meta["License-File"] == "LICENSE"
-    assert meta["Requires-Python"] == project["requires-python"] == ">=3.10"
+    assert meta["Requires-Python"] == project["requires-python"] == ">=3.11"  # tomllib, in 3.11 on
     assert meta["Description-Content-Type"] == "text/markdown"
     classifiers = meta.get_all("Classifier")
     pythons = sorted(int(c.rsplit(".", 1)[1]) for c in classifiers if re.fullmatch(r"Programming Language :: Python :: 3\.\d+", c))
-    assert pythons[0] == 10 and pythons == list(range(10, pythons[-1] + 1))  # from the oldest supported, no gap
+    assert pythons[0] == 11 and pythons == list(range(11, pythons[-1] + 1))  # from the oldest supported, no gap
     assert "License :: OSI Approved :: BSD License" not in classifiers  # the licence expression says it
     with zipfile.ZipFile(dist["wheel"]) as archive:
         names = archive.namelist()

@@ -7,6 +7,7 @@ on a reference kernel over ZMQ) reaches every student through the proxy."""
 import importlib.util
 import os
 import shutil
+import sys
 
 import pytest
 
@@ -18,6 +19,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
 def _benchmark():
     spec = importlib.util.spec_from_file_location("jointlang_hub_benchmark", REPO / "benchmarks" / "hub" / "run.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
 

@@ -90,6 +90,7 @@ def test_apt_txt_names_debian_packages():
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1800)  # the whole image's packages from the registry
 def test_the_recipe_installs_into_a_fresh_venv_whose_kernel_runs_a_program(tmp_path):
     src = tree_copy(tmp_path / "repo")
     git(src, "tag", "-a", "v9.8.7", "-m", "the term's release")
