@@ -22,7 +22,7 @@ The tour notebooks (``notebooks/*.ipynb``) are executed in place, each on its ow
 user runs it. Every run uses a fresh kernel whose working directory is the notebook's own folder
 (as a student's would be), with ``JOINTLANG_SPEED=max`` so runs are not paced, and this checkout
 on the Python path. Stored outputs are made deterministic: no
-execution timings, no widget state, and a widget's model id (random in every kernel) is replaced
+execution timings, no widget state, no kernel version, and a widget's model id (random in every kernel) is replaced
 by one derived from the notebook path and cell, together with the object addresses in the
 widget's text form. Files the solutions write (``.m`` scripts, saved arms) are ignored by git.
 """
@@ -120,6 +120,8 @@ def run(nb: nbformat.NotebookNode, workdir: Path, *, allow_errors: bool, timeout
         store_widget_state=False, resources={"metadata": {"path": str(workdir)}},
     ).execute()
     nb.metadata.pop("widgets", None)
+    # the kernel's version: a development build's changes with every commit, so it is not stored
+    nb.metadata.get("language_info", {}).pop("version", None)
 
 
 def without_hidden_tests(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:

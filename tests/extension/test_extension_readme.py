@@ -15,7 +15,7 @@ def _section() -> str:
 
 def test_the_two_lines_to_type():
     (block,) = re.findall(r"```\n(.*?)```", _section(), re.S)
-    assert block.splitlines() == ["%pip install jointlang", "%load_ext jointlang_kernel"]
+    assert block.splitlines() == ["%pip install jointlang-*-py3-none-any.whl", "%load_ext jointlang_kernel"]
 
 
 def test_the_python_api_it_names_exists():
@@ -23,3 +23,12 @@ def test_the_python_api_it_names_exists():
     assert named == {"variables", "get_variable", "set_variable", "recording"}
     assert all(callable(getattr(jointlang_kernel, name)) for name in named)
     assert callable(jointlang_kernel.load_ipython_extension)
+
+
+def test_the_python_tour_shows_the_same_two_lines():
+    import json
+
+    tour = Path(__file__).resolve().parents[2] / "notebooks" / "07_jointlang_in_python.ipynb"
+    first = "".join(json.loads(tour.read_text())["cells"][0]["source"])
+    (readme_block,) = re.findall(r"```\n(.*?)```", _section(), re.S)
+    assert readme_block in first
