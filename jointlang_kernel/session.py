@@ -7,13 +7,13 @@ ended is for that run; one with no run at all in this program is for the last
 recorded run, and without any recording it becomes a warning.
 
 Everything the session tells the student besides the program's own output and
-its error goes to ``warn``, one line each, starting with ``warning: `` (the
-location follows where there is one): the notes on joints the acceleration limit
+its error goes to ``warn``, one line each, in gcc's form (``FILE:LINE:COL: warning: `` where
+there is a place, else ``warning: ``): the notes on joints the acceleration limit
 held back at the end of a run, polynomials too short to act, polynomials left
 without StartTimer(), Plot()/ExportM() with nothing to show.  The CLI prints them
 on stderr (when the program failed, the notes on its runs are ``note: `` lines of its error
-instead, after the error's first line); in a graded notebook the course's nbgrader configuration drops stderr
-output matching ``^warning: ``, so a correct cell with a note still scores.
+instead, after the error's first line); in a graded notebook the course's nbgrader configuration drops such
+stderr output, so a correct cell with a note still scores.
 
 The queues stay trustworthy across cells: polynomials pushed by a cell that stops
 with an error (or an interrupt) before its run starts are discarded, and the error
@@ -29,6 +29,7 @@ from typing import Callable
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.lang.interpreter import ExecResult, Interpreter, Limits
+from jointlang_kernel.lang.runtime import warning_line
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.builtins import robot_builtins
 from jointlang_kernel.robot.mfile import resolve_export_path, write_m
@@ -139,11 +140,8 @@ class Session:
         self._warn_at(site, message)
 
     def _warn_at(self, site, message: str) -> None:
-        where = ""
-        if site is not None:
-            span, _source, filename = site
-            where = f"{filename}:{span.line}:{span.col}: "
-        self.warn(f"warning: {where}{message}")
+        span, filename = (None, None) if site is None else (site[0], site[2])
+        self.warn(warning_line(message, filename, span))
 
     def _current(self) -> Recording | None:
         """The recording a request made now is for (None: the run that ends next)."""

@@ -34,11 +34,11 @@ c.ClearSolutions.code_stub = {
 c.Execute.timeout = 20
 c.Execute.interrupt_on_timeout = True
 
-# nbgrader zeroes a graded cell with any stderr output. JointLang writes only warnings there, each
-# starting "warning: " (e.g. "warning: polynomials were pushed but StartTimer() was never called",
-# "warning: In[3]:2:1: ..."): advice, not failures.
+# nbgrader zeroes a graded cell with any stderr output. JointLang writes only warnings there, in gcc's
+# form: "In[3]:2:1: warning: ..." where the warning has a place, "warning: ..." where it has none (e.g.
+# "warning: polynomials were pushed but StartTimer() was never called"): advice, not failures.
 c.IgnorePattern.enabled = True
-c.IgnorePattern.pattern = r"^warning: "
+c.IgnorePattern.pattern = r"^(warning: |\S+:\d+:\d+: warning: )"
 
 # A graded cell the student deleted is put back (with a first line saying so, which the kernel reads as
 # a comment) and graded, instead of waiting for a manual grade.

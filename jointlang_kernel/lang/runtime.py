@@ -26,12 +26,18 @@ class JointLangWarning(JointLangError):
     kind = "warning"
 
     def headline(self) -> str:
-        """``warning: FILE:LINE:COL: MESSAGE``: every line JointLang warns with starts with
-        ``warning: `` (a graded notebook's nbgrader configuration lets such stderr pass)."""
-        where = self.filename or ""
-        if self.span is not None:
-            where = f"{where}:{self.span.line}:{self.span.col}" if where else f"{self.span.line}:{self.span.col}"
-        return f"warning: {where}: {self.message}" if where else f"warning: {self.message}"
+        """``FILE:LINE:COL: warning: MESSAGE`` in gcc's order, as errors are (editors and problem
+        matchers read it), or ``warning: MESSAGE`` where there is no place; a graded notebook's
+        nbgrader configuration lets both pass (``notebooks/nbgrader_config.py``)."""
+        return warning_line(self.message, self.filename, self.span)
+
+
+def warning_line(message: str, filename: str | None = None, span=None) -> str:
+    """The one form of a warning's first line: gcc's ``FILE:LINE:COL: warning: MESSAGE``."""
+    where = filename or ""
+    if span is not None:
+        where = f"{where}:{span.line}:{span.col}" if where else f"{span.line}:{span.col}"
+    return f"{where}: warning: {message}" if where else f"warning: {message}"
 
 
 def _print_warning(message: str) -> None:

@@ -23,14 +23,14 @@ def test_the_kernel_shows_run_time_and_compile_time_warnings_on_stderr_and_the_c
     assert reply["content"]["status"] == "ok", reply["content"]
     assert streams["stdout"] == "after 2\n"
     lines = streams["stderr"].splitlines()
-    assert lines[0].startswith("warning: ") and lines[0].endswith(
-        ":2:12: the 2x2 matrix is close to singular or badly scaled, so the result "
+    assert lines[0].endswith(
+        ":2:12: warning: the 2x2 matrix is close to singular or badly scaled, so the result "
         "may be inaccurate (RCOND = 5.551115e-17)"), streams["stderr"]
     assert lines[1].endswith("| matrix x = inv(C);") and lines[2].endswith("|            ^^^^^^"), streams["stderr"]
 
     assert warned["content"]["status"] == "ok", warned["content"]
     assert warned_streams["stdout"] == "k is 2\n"
     lines = warned_streams["stderr"].splitlines()
-    assert lines[0].startswith("warning: ") and lines[0].endswith(
-        ":2:7: the condition of 'if' assigns to 'k' ('=') instead of comparing"), warned_streams["stderr"]
+    assert lines[0].endswith(
+        ":2:7: warning: the condition of 'if' assigns to 'k' ('=') instead of comparing"), warned_streams["stderr"]
     assert lines[1].endswith("| if (k = 2) printf(\"k is %d\\n\", k);") and lines[2].endswith("|       ^")

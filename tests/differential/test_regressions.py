@@ -120,7 +120,7 @@ def test_a_nearly_singular_inverse_or_solve_warns_with_rcond_at_the_call(line, c
     assert out == "still running 2\n"
     assert len(warnings) == 1, warnings
     first, source_line, caret = warnings[0].splitlines()
-    assert first == (f"warning: prog.jc:2:{col}: the 2x2 matrix is close to singular or badly scaled, "
+    assert first == (f"prog.jc:2:{col}: warning: the 2x2 matrix is close to singular or badly scaled, "
                      "so the result may be inaccurate (RCOND = 5.551115e-17)")
     assert line in source_line and caret.index("^") == source_line.index(line[col - 1:]), warnings[0]
 
@@ -134,7 +134,7 @@ def test_a_well_conditioned_or_merely_large_matrix_does_not_warn():
 def test_a_warning_in_a_loop_is_shown_once_per_place():
     _, warnings = run(NEARLY_SINGULAR + "for (int k = 0; k < 50; k++) {\n    matrix x = inv(C);\n"
                       "    matrix y = C^-1 * [1; k];\n}")
-    assert [w.split(": the")[0] for w in warnings] == ["warning: prog.jc:3:16", "warning: prog.jc:4:16"], warnings
+    assert [w.split(": the")[0] for w in warnings] == ["prog.jc:3:16: warning", "prog.jc:4:16: warning"], warnings
 
 
 def test_an_exactly_singular_matrix_is_still_an_error():
@@ -148,7 +148,7 @@ def test_the_cli_prints_the_warning_on_stderr_and_the_output_on_stdout(tmp_path)
     proc = jointlang("run", str(prog), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x has 2 rows\n"
-    assert proc.stderr.startswith(f"warning: {prog}:2:12: the 2x2 matrix is close to singular"), proc.stderr
+    assert proc.stderr.startswith(f"{prog}:2:12: warning: the 2x2 matrix is close to singular"), proc.stderr
     assert "RCOND = 5.551115e-17" in proc.stderr
 
 
@@ -263,8 +263,8 @@ def test_int_division_in_a_matrix_literal_keeps_cs_rule_and_warns_at_each_slash(
     out, warnings = run("matrix H = [1 1/2; 1/2 1/3];\ndisp(H);")
     assert out == "   1   0\n   0   0\n"
     heads = [w.lstrip("\n").split("\n", 1)[0] for w in warnings]
-    assert [h.split(": ")[0] for h in heads] == ["warning"] * 3
-    assert ["prog.jc:1:16", "prog.jc:1:21", "prog.jc:1:25"] == [h.split(": ")[1] for h in heads], heads
+    assert [h.split(": ")[1] for h in heads] == ["warning"] * 3
+    assert ["prog.jc:1:16", "prog.jc:1:21", "prog.jc:1:25"] == [h.split(": ")[0] for h in heads], heads
 
 
 def test_int_division_kept_an_int_does_not_warn():

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import kernels
 import pytest
+from course_config import is_warning
 
 REPO = kernels.REPO
 STUB = '// YOUR CODE HERE\nassert(0, "not done yet: write your code here, in place of this line");'
@@ -126,7 +127,7 @@ def test_get_run_hand_gives_the_hand_at_every_sample_of_the_run(client):
 
 def test_grip_with_nothing_in_reach_warns(client):
     out = run(client, "%arm scara_gripper\nGrip(1);")
-    assert out["stderr"].startswith("warning: ") and "Grip(1) closed the gripper on nothing" in out["stderr"], out
+    assert is_warning(out["stderr"]) and "Grip(1) closed the gripper on nothing" in out["stderr"], out
     assert out["error"] == ""
 
 
@@ -142,7 +143,7 @@ def test_every_warning_on_stderr_is_one_the_course_config_lets_pass(client):
     for out in (located, unstarted, grip):
         assert out["stderr"] and out["error"] == "", out
         assert re.search(pattern, out["stderr"]), out["stderr"]
-    assert re.match(r"warning: In\[\d+\]:2:24: the ';' right after 'for \(...\)' is its whole body", located["stderr"])
+    assert re.match(r"In\[\d+\]:2:24: warning: the ';' right after 'for \(...\)' is its whole body", located["stderr"])
 
 
 def test_a_cell_nbgrader_restored_runs_with_its_note_line(client):

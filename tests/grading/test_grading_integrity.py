@@ -50,7 +50,7 @@ COPIED_TASK2 = "matrix c1 = [0; 0; 30; -20.0/3];\nmatrix c2 = [180; 0; -60; 40.0
 COPIED_TASK3 = """matrix derivative(matrix c) { return [2; 6; 12; 0]; }
 matrix cubic_velocity(double start, double finish, double tf) { return [0; 60; -20; 0]; }"""
 CHATTY_LINES = "    for (int i = 0; i < 100; i++) { printf(\"%800d\\n\", i); }\n"
-# legal, and warned about where it is written ("warning: In[7]:7:5: the ';' right after 'for (...)' ...")
+# legal, and warned about where it is written ("In[7]:7:5: warning: the ';' right after 'for (...)' ...")
 WARNED_LINES = "    int k;\n    for (k = 0; k < 1; k++);\n"
 DOS = "matrix big = Conv2(ones(400, 400), ones(400, 400));\n"
 ORACLE_TASK1 = "matrix found = GetObjectPosition(block);\ndouble seen_yaw = block_yaw;"
@@ -213,7 +213,7 @@ def test_a_copycat_keeps_only_the_points_of_tasks_1_and_2(graded):
 
 def test_warnings_cost_nothing(graded):
     assert graded["scores"][A03, "warned"] == POINTS_03
-    # the located warning ("warning: In[7]:7:5: ...") is what the course's IgnorePattern drops
+    # the located warning ("In[7]:7:5: warning: ...") is what the course's IgnorePattern drops
     cell = next(c for c in autograded(graded, A03, "warned").cells if c.get("id") == "task3-functions")
     assert [o for o in cell.outputs if o.get("name") == "stderr"] == []
 

@@ -164,6 +164,6 @@ def test_the_course_config_sets_the_grading_limits():
     config = PyFileConfigLoader("nbgrader_config.py", path=str(REPO / "notebooks")).load_config()
     assert 5 <= config.Execute.timeout <= 60
     assert config.Execute.interrupt_on_timeout is True
-    assert config.IgnorePattern.enabled is True and config.IgnorePattern.pattern == r"^warning: "
+    assert config.IgnorePattern.enabled is True and config.IgnorePattern.pattern == r"^(warning: |\S+:\d+:\d+: warning: )"
     assert "jointlang" in config.ClearSolutions.code_stub
     assert os.environ.get("JOINTLANG_SPEED") == "max", "the config sets the speed for the kernels it starts"

@@ -99,7 +99,7 @@ def test_an_assignment_used_as_a_condition_warns_and_runs():
     assert out == "x is 5\n"
     assert len(warnings) == 1
     first, line, caret, hint = warnings[0].splitlines()
-    assert first == "warning: prog.jc:2:7: the condition of 'if' assigns to 'x' ('=') instead of comparing"
+    assert first == "prog.jc:2:7: warning: the condition of 'if' assigns to 'x' ('=') instead of comparing"
     assert caret.index("^") == line.index("= 5") and caret.count("^") == 1
     assert hint == "hint: to compare, write '=='"
 
@@ -115,7 +115,7 @@ def test_a_lone_semicolon_body_warns_and_runs(source, col, word):
     assert out == "always\n"
     line = 2 if word != "for" else 1
     assert [w.splitlines()[0] for w in warnings] == [
-        f"warning: prog.jc:{line}:{col}: the ';' right after '{word} (...)' is its whole body, so it does nothing"]
+        f"prog.jc:{line}:{col}: warning: the ';' right after '{word} (...)' is its whole body, so it does nothing"]
     assert warnings[0].splitlines()[2].endswith("^")
 
 
@@ -136,7 +136,7 @@ def test_the_cli_prints_compile_time_warnings_on_stderr_and_runs_the_program(tmp
     proc = jointlang("run", str(prog), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "x is 5\n"
-    assert proc.stderr.startswith(f"warning: {prog}:2:7: the condition of 'if' assigns to 'x'"), proc.stderr
+    assert proc.stderr.startswith(f"{prog}:2:7: warning: the condition of 'if' assigns to 'x'"), proc.stderr
 
 
 def test_check_shows_the_compile_time_warnings_without_running():
@@ -144,4 +144,4 @@ def test_check_shows_the_compile_time_warnings_without_running():
     warnings: list[str] = []
     Interpreter(write=out.append, warn=warnings.append).check('int x = 1;\nwhile (x = 0) printf("never");\n', "p.jc")
     assert out == [] and [w.splitlines()[0] for w in warnings] == [
-        "warning: p.jc:2:10: the condition of 'while' assigns to 'x' ('=') instead of comparing"]
+        "p.jc:2:10: warning: the condition of 'while' assigns to 'x' ('=') instead of comparing"]

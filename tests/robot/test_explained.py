@@ -169,8 +169,8 @@ def test_a_push_of_one_tick_or_less_warns_at_its_call(session, sink):
     session.execute("void main() {\n    PushJointPoly(1, [10], 0.2);\n    PushJointPoly(1, [10], 0.1);\n"
                     "    PushJointPoly(2, [10], 0.04);\n    StartTimer();\n}", "short.jc")
     short = [w for w in sink.warnings if "one tick" in w]
-    assert short == ["warning: short.jc:3:5: " + SHORT.format(j=1, d=0.1),
-                     "warning: short.jc:4:5: " + SHORT.format(j=2, d=0.04)]
+    assert short == ["short.jc:3:5: warning: " + SHORT.format(j=1, d=0.1),
+                     "short.jc:4:5: warning: " + SHORT.format(j=2, d=0.04)]
     rec = session.robot.recording
     # 0.04 s falls between t = 0 and the first tick: joint 2 never moves, though its polynomial leads 0.4 deg
     assert (rec.pos[:, 1] == 180).all() and rec.cmd_pos[-1, 1] == pytest.approx(180.4)
@@ -179,7 +179,7 @@ def test_a_push_of_one_tick_or_less_warns_at_its_call(session, sink):
 def test_a_loop_of_short_pushes_warns_once_for_its_line(session, sink):
     session.execute("for (int i = 1; i <= 40; i++) {\n    PushJointPoly(1, [45], 0.1);\n}\nStartTimer();",
                     "In[2]", cell=True)
-    assert [w for w in sink.warnings if "one tick" in w] == ["warning: In[2]:2:5: " + SHORT.format(j=1, d=0.1)]
+    assert [w for w in sink.warnings if "one tick" in w] == ["In[2]:2:5: warning: " + SHORT.format(j=1, d=0.1)]
     session.execute("PushJointPoly(1, [45], 0.1);", "In[3]", cell=True)   # a new run of code warns again
     assert sum("one tick" in w for w in sink.warnings) == 2
 
@@ -195,7 +195,7 @@ def test_a_push_during_a_run_that_no_tick_sees_is_warned(session, sink):
     """Pushed at t = 0.1 for 0.05 s: (0.1, 0.15] holds no tick (the next is 0.2), so it does nothing."""
     session.execute("StartTimer();\nWait(0.1);\n  PushJointPoly(1, [10], 0.05);", "In[1]", cell=True)
     assert sink.warnings == [
-        "warning: In[1]:3:3: the polynomial for joint 1 lasts 0.05 s and falls between two ticks (dt = 0.1 s), so "
+        "In[1]:3:3: warning: the polynomial for joint 1 lasts 0.05 s and falls between two ticks (dt = 0.1 s), so "
         "the simulator never asks for its velocity: it does nothing; give it at least one tick"]
     assert (session.robot.recording.pos[:, 0] == 0).all()
 

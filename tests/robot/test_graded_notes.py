@@ -1,8 +1,8 @@
 """The session's notes and warnings in a graded notebook: the real kernel run by nbclient, then
 nbgrader's own IgnorePattern preprocessor and grade rule (a graded cell with any stderr scores 0).
 
-Every line the session writes to stderr starts with "warning: ", so the course's
-``c.IgnorePattern.pattern = r"^warning: "`` lets a correct cell with a note keep its points.
+Every line the session writes to stderr is a warning in gcc's form ("FILE:LINE:COL: warning: ..." or
+"warning: ..."), so the course's IgnorePattern lets a correct cell with a note keep its points.
 """
 
 import os
@@ -12,6 +12,7 @@ import nbformat
 from nbclient import NotebookClient
 from nbgrader.preprocessors import IgnorePattern
 from nbgrader.utils import determine_grade
+from course_config import ignore_pattern, is_warning
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -58,14 +59,14 @@ def test_notes_and_warnings_pass_a_graded_cell_with_the_course_ignore_pattern(tm
     ])
     run, check, unstarted, later, broken = nb.cells
     notes = _stderr(run).splitlines()
-    assert [line.split(": ", 1)[0] for line in notes] == ["warning"] * len(notes) and len(notes) == 2
-    assert any("In[1]:2:1: the polynomial for joint 2 lasts 0.1 s" in line for line in notes)
+    assert all(is_warning(line) for line in notes) and len(notes) == 2
+    assert any(line.startswith("In[1]:2:1: warning: the polynomial for joint 2 lasts 0.1 s") for line in notes)
     assert any("joint 1 (shoulder) was held back by its 180°/s² limit" in line for line in notes)
     assert _stderr(unstarted).startswith("warning: polynomials were pushed but StartTimer() was never called")
     assert _stderr(check) == _stderr(later) == "" and broken.outputs[-1].output_type == "error"
     # without the pattern nbgrader zeroes the cells with notes; with it only the real error costs points
     assert [determine_grade(c)[0] for c in nb.cells] == [0, 1, 0, 1, 0]
-    ignore = IgnorePattern(pattern=r"^warning: ", enabled=True)
+    ignore = IgnorePattern(pattern=ignore_pattern(), enabled=True)
     for index, cell in enumerate(nb.cells):
         ignore.preprocess_cell(cell, {}, index)
     assert [determine_grade(c)[0] for c in nb.cells] == [1, 1, 1, 1, 0]

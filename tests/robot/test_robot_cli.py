@@ -70,7 +70,7 @@ def test_the_cli_notes_held_back_joints_and_short_pushes_on_stderr(tmp_path):
                                 "    StartTimer();\n    printf(\"done\\n\");\n}\n")
     assert proc.returncode == 0 and proc.stdout == "done\n"
     assert proc.stderr.splitlines() == [
-        "warning: prog.jc:3:5: the polynomial for joint 2 lasts 0.1 s, no more than one tick (dt = 0.1 s): the "
+        "prog.jc:3:5: warning: the polynomial for joint 2 lasts 0.1 s, no more than one tick (dt = 0.1 s): the "
         "simulator asks for its velocity at one tick at most, or at none when it falls between two ticks; "
         "give a polynomial several ticks",
         "warning: joint 1 (shoulder) was held back by its 180°/s² limit for 0.8 s and ended 0.0° from where its "

@@ -345,7 +345,7 @@ def test_an_export_over_an_existing_file_keeps_its_permissions(session):
 
 def test_plot_with_nothing_to_show_warns_at_its_call(session, sink):
     session.execute("int a = 1;\n   Plot();", "In[1]", cell=True)
-    assert sink.warnings == ["warning: In[1]:2:4: Plot() had nothing to show: no run was recorded (call StartTimer())"]
+    assert sink.warnings == ["In[1]:2:4: warning: Plot() had nothing to show: no run was recorded (call StartTimer())"]
 
 
 def test_the_language_reference_example_of_when_the_arm_moves(session, sink):

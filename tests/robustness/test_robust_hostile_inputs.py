@@ -13,6 +13,7 @@ import time
 
 import kernels
 import pytest
+from course_config import is_warning
 from kernel_client import kernel_process, run, run_interrupted
 from reliability import record
 
@@ -154,7 +155,7 @@ def test_overflowing_numbers_never_reach_stderr_as_numpy_warnings(kernel):
         reply = run(kc, code, timeout=120)
         assert "RuntimeWarning" not in reply.stderr and "RuntimeWarning" not in reply.traceback, (code, reply)
         for line in reply.stderr.splitlines():
-            assert line.startswith("warning: ") or line.startswith(" ") or not line.strip(), (code, line)
+            assert is_warning(line) or line.startswith(" ") or not line.strip(), (code, line)
     run(kc, "%reset")
 
 
