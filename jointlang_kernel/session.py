@@ -30,6 +30,7 @@ from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.lang.interpreter import ExecResult, Interpreter, Limits
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.builtins import robot_builtins
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.robot.mfile import resolve_export_path, write_m
 from jointlang_kernel.robot.recording import Recording, held_back_note
 from jointlang_kernel.robot.robot import Robot
@@ -68,7 +69,7 @@ class _Request:
         self.kind, self.path, self.recording, self.site = kind, path, recording, site
 
 
-class Session:
+class Session(RobotObserver):
     """The interpreter and the robot, run together (one per kernel or CLI run)."""
 
     def __init__(

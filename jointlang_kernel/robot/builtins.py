@@ -19,7 +19,7 @@ from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.builtins import Builtin, Param
 from jointlang_kernel.lang.types import Type
 from jointlang_kernel.robot import vision
-from jointlang_kernel.robot.camera import camera_for, gray
+from jointlang_kernel.robot.camera import camera_of, gray, picture_now
 from jointlang_kernel.robot.controller import EPS
 from jointlang_kernel.robot.simulator import ticks_within
 from jointlang_kernel.robot.workspace import OBSTACLE_COLOR, color_rgb
@@ -214,10 +214,10 @@ def robot_builtins(robot: "Robot", host: ProgramHost) -> dict[str, Builtin]:
         return np.array(robot.workspace.get(_int_arg(ident, "the object id")).position).reshape(3, 1)
 
     def camera():
-        return camera_for(robot.workspace.camera, robot.arm)
+        return camera_of(robot.workspace, robot.arm)
 
     def camera_image(channel="gray"):
-        rgb = camera().render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+        rgb = picture_now(robot.workspace, robot.arm, robot.q)
         channels = {"red": 0, "green": 1, "blue": 2}
         if channel == "gray":
             return gray(rgb)

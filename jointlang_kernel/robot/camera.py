@@ -293,6 +293,16 @@ def camera_for(settings: CameraSettings, arm: Arm) -> Camera:
     return _camera(settings, reach(arm), float(arm.table_z))
 
 
+def camera_of(workspace: Workspace, arm: Arm) -> Camera:
+    """The workspace's camera over this arm (the one the picture, the 3D view and the page show)."""
+    return camera_for(workspace.camera, arm)
+
+
+def picture_now(workspace: Workspace, arm: Arm, q) -> np.ndarray:
+    """What the camera sees now: the table, the things and the arm at pose ``q``, (rows, cols, 3) uint8."""
+    return camera_of(workspace, arm).render(workspace, arm, arm.frames(q))
+
+
 @functools.lru_cache(maxsize=8)
 def _camera(settings: CameraSettings, r: float, table_z: float) -> Camera:
     return Camera(settings, r, table_z)

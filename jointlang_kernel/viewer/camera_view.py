@@ -16,9 +16,11 @@ from __future__ import annotations
 import base64
 import html
 import io
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from jointlang_kernel.robot.camera import picture_now
 
 STORED_CLASS = "jointlang-stored-camera"
 BESIDE_VIEW_CLASS = "jointlang-camera-beside-view"  # the live view's style hides these pictures
@@ -31,16 +33,23 @@ class CameraPicture:
     rgb: np.ndarray      # (rows, cols, 3) uint8, row 1 at the top
     caption: str
 
-    def png(self) -> bytes:
-        """The pixels themselves as PNG (one pixel per camera pixel; the same bytes every time)."""
-        from matplotlib.image import imsave
+    _encoded: dict = field(default_factory=dict, compare=False, repr=False)  # each PNG, made once
 
-        buffer = io.BytesIO()
-        imsave(buffer, self.rgb, format="png", metadata={"Software": None})
-        return buffer.getvalue()
+    def png(self) -> bytes:
+        """The pixels themselves as PNG (one pixel per camera pixel; the same bytes every time),
+        encoded once however many panes show it, without matplotlib."""
+        if "pixels" not in self._encoded:
+            from PIL import Image
+
+            buffer = io.BytesIO()
+            Image.fromarray(self.rgb, "RGB").save(buffer, format="png")
+            self._encoded["pixels"] = buffer.getvalue()
+        return self._encoded["pixels"]
 
     def figure_png(self) -> bytes:
-        """The picture on u/v axes (as ImShow shows an image), PNG bytes."""
+        """The picture on u/v axes (as ImShow shows an image), PNG bytes: the one matplotlib figure."""
+        if "figure" in self._encoded:
+            return self._encoded["figure"]
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         from jointlang_kernel.robot.vision import rgb_figure
@@ -49,15 +58,13 @@ class CameraPicture:
         FigureCanvasAgg(figure)
         buffer = io.BytesIO()
         figure.savefig(buffer, format="png", bbox_inches="tight", metadata={"Software": None})
-        return buffer.getvalue()
+        self._encoded["figure"] = buffer.getvalue()
+        return self._encoded["figure"]
 
 
 def take_picture(robot) -> CameraPicture:
     """The camera's picture of the table, the things and the arm as they are now."""
-    from jointlang_kernel.robot.camera import camera_for
-
-    camera = camera_for(robot.workspace.camera, robot.arm)
-    rgb = camera.render(robot.workspace, robot.arm, robot.arm.frames(robot.q))
+    rgb = picture_now(robot.workspace, robot.arm, robot.q)
     rows, cols = rgb.shape[:2]
     return CameraPicture(rgb, f"camera at t = {robot.time:g} s ({cols} \u00d7 {rows} px)")
 

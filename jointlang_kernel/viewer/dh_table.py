@@ -204,7 +204,7 @@ class DHEditor:
         """Show the session's current arm (discarding edits not applied)."""
         arm = self.session.robot.arm
         self.origin = arm
-        self.proposal = proposed_name(arm.name, getattr(self.session, "workdir", None))
+        self.proposal = proposed_name(arm.name, self.session.workdir)
         self.arm_name.value = self.proposal
         self.file_name.value = f"{self.proposal}.toml"
         self.cells = [self._row(j.name, j.type, j.theta, j.d, j.a, j.alpha, j.range[0], j.range[1], j.max_accel, j.home)
@@ -316,7 +316,7 @@ class DHEditor:
             return None
         if not name.endswith(".toml"):
             name += ".toml"
-        workdir = Path(getattr(self.session, "workdir", None) or Path.cwd())
+        workdir = self.session.workdir
         try:
             target = write_file(name, arm_to_toml(arm), workdir, what="%dh Save")
         except JointLangError as err:
@@ -339,9 +339,8 @@ class DHEditor:
 
 
 def set_arm(session, arm) -> None:
-    """Load an edited ``Arm`` object into the session (its observers rebuild)."""
-    load = getattr(session, "load_arm", None) or session.robot.load_arm
-    load(arm)
+    """Load an edited ``Arm`` object into the session's robot (its observers rebuild, the session's too)."""
+    session.robot.load_arm(arm)
 
 
 def dh_editor(session) -> W.Box:

@@ -24,6 +24,7 @@ from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_qua
 
 from ..errors import JointLangError
 from ..files import output_path, write_file
+from ..robot.camera import camera_of
 from ..resources import widgets_dir
 from .scene import ArmScene, SceneOptions, WorkspaceScene, frame_path, path_of, thing_transform
 from .trace import TraceLayer, dot_mask
@@ -63,10 +64,10 @@ def recorded_things(workspace, recording) -> list:
     The recording keeps positions, not shapes: a thing is drawn from the table as it is now, so
     after the table was cleared or refilled (its kinds no longer those recorded) only the
     agreeing first ones are.  Without a run: everything on the table."""
-    things = list(getattr(workspace, "things", None) or [])
+    things = list(workspace.things) if workspace is not None else []
     if recording is None or len(recording) == 0:
         return things
-    kinds = list(getattr(recording, "object_kinds", []))
+    kinds = list(recording.object_kinds)
     agreeing = []
     for thing, kind in zip(things, kinds):
         if thing.kind() != kind:
@@ -78,9 +79,7 @@ def recorded_things(workspace, recording) -> list:
 def _workspace_commands(arm_scene, workspace, things, positions=None) -> list:
     """The table, ``things`` (where they stand now, or at ``positions``: rows by id, NaN: not
     placed yet) and the camera."""
-    from jointlang_kernel.robot.camera import camera_for
-
-    scene = WorkspaceScene(arm_scene, _Things(things), camera_for(workspace.camera, arm_scene.arm))
+    scene = WorkspaceScene(arm_scene, _Things(things), camera_of(workspace, arm_scene.arm))
     commands = scene.commands()
     if positions is not None:
         commands += scene.pose_commands(positions)
@@ -295,7 +294,7 @@ def page(arm, recording, *, axes: bool = False, workspace=None) -> str:
 def export_html(session, path) -> Path:
     """Write the replay page of the session's last run to ``path`` inside its working directory
     (by the write rule of ``jointlang_kernel.files``: no path outside it, no symbolic link, atomic)."""
-    workdir = getattr(session, "workdir", None) or Path.cwd()
+    workdir = session.workdir
     output_path(path, workdir, "%export html")
     if PurePosixPath(str(path)).suffix.lower() not in (".html", ".htm"):
         raise JointLangError(
@@ -303,7 +302,7 @@ def export_html(session, path) -> Path:
             hint="name the page like 'demo.html'",
         )
     robot = session.robot
-    recording = getattr(robot, "recording", None)
+    recording = robot.recording
     if recording is not None and len(recording) and (
         recording.arm_name != robot.arm.name or recording.n_joints != robot.arm.n
     ):
@@ -311,5 +310,5 @@ def export_html(session, path) -> Path:
             f"the last run was recorded with the arm '{recording.arm_name}', not '{robot.arm.name}'",
             hint="run the program again on this arm, then export",
         )
-    text = page(robot.arm, recording, axes=False, workspace=getattr(robot, "workspace", None))
+    text = page(robot.arm, recording, axes=False, workspace=robot.workspace)
     return write_file(path, text, workdir, what="%export html", make_folders=True)

@@ -22,6 +22,7 @@ import ipywidgets as W
 
 from ..errors import JointLangError
 from ..pacing import Pacing
+from ..robot.events import RobotObserver
 from .view import WidgetView
 from .widget import ArmViewWidget
 
@@ -65,7 +66,7 @@ def _message_html(message: str, hint: str | None) -> str:
     return f"<div class='jointlang-panel-error' style='color:#b00020'>{text}</div>"
 
 
-class ViewPanel:
+class ViewPanel(RobotObserver):
     """The widgets of one ``%view`` and the robot observer that keeps them in step."""
 
     def __init__(self, session, *, pacing: Pacing | None = None, height: int = 440) -> None:
@@ -85,9 +86,9 @@ class ViewPanel:
         self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
         self.reset_button = W.Button(description="Reset", icon="refresh",
                                      tooltip="home, clear the trace and the limit message")
-        self.trace_box = W.Checkbox(value=bool(getattr(self.robot, "trace", False)), description="trace",
+        self.trace_box = W.Checkbox(value=self.robot.trace, description="trace",
                                     indent=False)
-        self.keep_box = W.Checkbox(value=bool(getattr(self.robot, "keep_traces", False)),
+        self.keep_box = W.Checkbox(value=self.robot.keep_traces,
                                    description="keep earlier traces", indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
         self.speeds = dict(SPEEDS)
@@ -142,7 +143,7 @@ class ViewPanel:
         sliders = []
         for i, (joint, value) in enumerate(zip(arm.joints, self.robot.q)):
             lo, hi = float(joint.range[0]), float(joint.range[1])
-            unit = joint.unit(arm.length_unit) if hasattr(joint, "unit") else ("deg" if joint.type == "revolute" else arm.length_unit)
+            unit = joint.unit(arm.length_unit)
             step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
             slider = W.FloatSlider(
                 value=float(min(max(value, lo), hi)), min=lo, max=hi, step=step,
@@ -173,9 +174,9 @@ class ViewPanel:
         )
 
     def _update_replay(self) -> None:
-        rec = getattr(self.robot, "recording", None)
+        rec = self.robot.recording
         n = len(rec) if rec is not None else 0
-        usable = n > 1 and getattr(rec, "n_joints", len(self.robot.arm.joints)) == len(self.robot.arm.joints)
+        usable = n > 1 and rec.n_joints == len(self.robot.arm.joints)
         with self._hold():
             self.replay.max = max(n - 1, 0)
             self.replay_play.max = max(n - 1, 0)
@@ -216,7 +217,7 @@ class ViewPanel:
 
     # -- widget callbacks -------------------------------------------------------------
     def _slider_moved(self, change) -> None:
-        if self._syncing or getattr(self.robot, "running", False):
+        if self._syncing or self.robot.running:
             return
         q = [float(s.value) for s in self.sliders]
         if self._is_echo(q):
@@ -350,8 +351,8 @@ class ViewPanel:
 
     def trace_changed(self, robot) -> None:
         with self._hold():
-            self.trace_box.value = bool(getattr(robot, "trace", self.trace_box.value))
-            self.keep_box.value = bool(getattr(robot, "keep_traces", self.keep_box.value))
+            self.trace_box.value = robot.trace
+            self.keep_box.value = robot.keep_traces
 
     def run_started(self, robot) -> None:
         self._readout_time = -1.0
@@ -372,12 +373,9 @@ class ViewPanel:
 
     def detach(self) -> None:
         """Stop following the robot (a newer panel took over)."""
-        views = getattr(self.session, "views", None)
         for observer in (self.view, self):
             if observer in self.robot.observers:
                 self.robot.observers.remove(observer)
-            if isinstance(views, list) and observer in views:
-                views.remove(observer)
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")

@@ -36,6 +36,8 @@ import uuid
 
 import numpy as np
 
+from ..robot.events import RobotObserver
+
 REPLAY_MIME = "application/vnd.jointlang.replay+json"
 WIDGET_VIEW_MIME = "application/vnd.jupyter.widget-view+json"
 PICTURE_SIZE = (7.2, 3.6)  # inches, for two views side by side
@@ -147,10 +149,10 @@ def stored_view_bundle(robot) -> dict:
 
     Every live view of a robot stores the same bundle at the end of a run, so the last one is kept."""
     global _last_bundle
-    recording = getattr(robot, "recording", None)
-    workspace = getattr(robot, "workspace", None)
+    recording = robot.recording
+    workspace = robot.workspace
     key = (id(robot), id(robot.arm), tuple(robot.q), id(recording), len(recording) if recording is not None else -1,
-           id(workspace), getattr(workspace, "version", 0))
+           id(workspace), workspace.version)
     if _last_bundle is None or _last_bundle[0] != key:
         _last_bundle = (key, _bundle_of(robot))
     return dict(_last_bundle[1])
@@ -160,15 +162,15 @@ def _bundle_of(robot) -> dict:
     from .export import replay_payload
 
     arm, q = robot.arm, robot.q
-    recording = getattr(robot, "recording", None)
+    recording = robot.recording
     if recording is not None and len(recording) and (
         recording.arm_name != arm.name or recording.n_joints != arm.n
     ):
         recording = None  # recorded on another arm: the picture shows the arm now
     text = caption(arm, q, recording)
-    data = replay_payload(arm, recording, workspace=getattr(robot, "workspace", None))
+    data = replay_payload(arm, recording, workspace=robot.workspace)
     data["caption"] = text
-    things = tuple(getattr(getattr(robot, "workspace", None), "things", ()) or ())
+    things = tuple(robot.workspace.things)
     png = base64.b64encode(picture_png(arm, q, recording, things)).decode("ascii")
     return {
         "text/html": stored_view_html(png, text),
@@ -196,7 +198,7 @@ def stored_view_html(png_base64: str, text: str) -> str:
             f"<style>{DEAD_PANEL_CSS}</style></figure>")
 
 
-class StoredView:
+class StoredView(RobotObserver):
     """The stored-view output of one ``%view`` panel, replaced at the end of every run."""
 
     def __init__(self, panel) -> None:

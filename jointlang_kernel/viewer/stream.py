@@ -57,6 +57,10 @@ class FrameClock:
     def start(self, t: float) -> None:
         self._last = t
 
+    def due_ticks(self, times, start: int, stop: int) -> list[int]:
+        """Of samples ``start`` to ``stop - 1`` (simulated times ``times``), those that become frames."""
+        return [k for k, t in enumerate(times[start:stop].tolist(), start) if self.due(t)]
+
     def due(self, t: float) -> bool:
         if self._last is None or t - self._last >= self.interval - self._eps:
             self._last = t

@@ -20,7 +20,7 @@ DOT_SIZE = 0.02  # meshcat units (the arm spans about one)
 
 def dot_mask(recording, start: int, stop: int) -> np.ndarray:
     """Which samples in [start, stop) leave a dot: traced ones, and on paper only the recording's ink."""
-    if getattr(recording, "paper", None) is None:
+    if recording.paper is None:
         return np.asarray(recording.traced[start:stop], dtype=bool)
     return recording.ink_between(start, stop)
 

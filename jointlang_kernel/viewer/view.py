@@ -10,6 +10,9 @@ limit-switch message over the arm until the arm is moved back into its range.
 
 from __future__ import annotations
 
+from jointlang_kernel.robot.camera import camera_of
+from jointlang_kernel.robot.events import RobotObserver
+
 from .scene import ArmScene, Delete, SceneOptions, WorkspaceScene, path_of
 from .stream import FrameClock, StreamStats
 from .trace import TraceLayer, dot_mask
@@ -21,7 +24,7 @@ from .window import MeshcatWindow, decode
 TRACE_FLUSH_INTERVAL = 0.25
 
 
-class ArmView:
+class ArmView(RobotObserver):
     """A robot observer drawing the robot's arm through a :class:`MeshcatWindow`."""
 
     def __init__(self, robot, window: MeshcatWindow, *, axes: bool = False) -> None:
@@ -37,7 +40,7 @@ class ArmView:
         self._dots_sent = 0
         self._dots_time = 0.0
         self._running = False
-        self._trace_on = bool(getattr(robot, "trace", False))
+        self._trace_on = robot.trace
         self._clear_pending = False
         self.frame_listeners: list = []  # called with (q, t) for every frame of a live run
         self.rebuild()
@@ -69,20 +72,14 @@ class ArmView:
         self.show_pose(rec.pos[k])
         self._send_things(rec, k)
 
-    def _workspace_scene(self):
-        workspace = getattr(self.robot, "workspace", None)
-        if workspace is None:
-            return None
-        from jointlang_kernel.robot.camera import camera_for
-
-        return WorkspaceScene(self.scene, workspace, camera_for(workspace.camera, self.robot.arm))
+    def _workspace_scene(self) -> WorkspaceScene:
+        workspace = self.robot.workspace
+        return WorkspaceScene(self.scene, workspace, camera_of(workspace, self.robot.arm))
 
     def _send_workspace(self, *, cleared: bool = False) -> None:
         """The table, things and camera, drawn only once something is on the table (an arm
         without a workspace keeps its plain scene); ``cleared``: remove them when nothing is."""
         scene = self._workspace_scene()
-        if scene is None:
-            return
         if scene.workspace.things:
             for command in scene.commands():
                 self.window.send(command)
@@ -92,9 +89,9 @@ class ArmView:
     def _send_things(self, rec=None, k: int | None = None, *, only: int = 0) -> None:
         """The things' transforms (``only``: that id's alone): at sample k of ``rec``, or where they are now."""
         scene = self._workspace_scene()
-        if scene is None or not scene.workspace.things:
+        if not scene.workspace.things:
             return
-        if rec is not None and k is not None and getattr(rec, "objects", None) is not None and rec.objects.shape[1]:
+        if rec is not None and k is not None and rec.objects.shape[1]:
             positions = rec.objects[k]
         else:
             positions = scene.workspace.positions()
@@ -152,15 +149,15 @@ class ArmView:
 
     def pose_changed(self, robot) -> None:
         self.show_pose(robot.q)
-        held = getattr(getattr(robot, "workspace", None), "held", 0)
+        held = robot.workspace.held
         if held:
             self._send_things(only=held)
-        if self.overlay_text and robot.in_range() and getattr(robot, "trip", None) is None:
+        if self.overlay_text and robot.in_range() and robot.trip is None:
             self.set_overlay("")   # back in range and (after a collision) clear of what it hit
 
     def trace_changed(self, robot) -> None:
-        on = bool(getattr(robot, "trace", False))
-        if on and not self._trace_on and not getattr(robot, "keep_traces", False):
+        on = robot.trace
+        if on and not self._trace_on and not robot.keep_traces:
             self.clear_trace()
         self._trace_on = on
 
@@ -169,8 +166,8 @@ class ArmView:
         self.set_overlay("")
         # each run draws a fresh trace unless the student keeps earlier ones; the old dots go
         # with the run's first frame, so the clearing costs no message of its own
-        self._clear_pending = self.trace.chunks > 0 and not getattr(robot, "keep_traces", False)
-        self._clock = FrameClock(robot.arm.dt, getattr(robot, "pace", None))
+        self._clear_pending = self.trace.chunks > 0 and not robot.keep_traces
+        self._clock = FrameClock(robot.arm.dt, robot.pace)
         self._dots_sent = 0
         self.stats = StreamStats()
         self._sent_before = (self.window.messages_sent, self.window.bytes_sent)
@@ -180,17 +177,17 @@ class ArmView:
             self._clock.start(float(rec.t[0]))
             self._dots_time = float(rec.t[0])
 
-    def ticked(self, robot, k: int) -> None:
+    def ticks(self, robot, start: int, stop: int) -> None:
+        """The block of ticks just recorded: a frame at each tick the stream's clock picks."""
         rec = robot.recording
-        if self._clock is None or rec is None or len(rec) == 0:
+        if self._clock is None:
             return
-        k = min(int(k), len(rec) - 1)
-        t = float(rec.t[k])
-        if self._clock.due(t):
+        held = robot.workspace.held
+        for k in self._clock.due_ticks(rec.t, start, stop):
+            t = float(rec.t[k])
             with self.window.batch():
                 self._send_pending_clear()
                 self._send_pose(rec.pos[k])
-                held = getattr(getattr(robot, "workspace", None), "held", 0)
                 if held:
                     self._send_things(rec, k, only=held)
                 if t - self._dots_time >= TRACE_FLUSH_INTERVAL - 1e-9:
@@ -217,7 +214,7 @@ class ArmView:
             self.last_stats = self.stats
         self._running = False
         self._clock = None
-        if rec is not None and getattr(rec, "end_reason", None) == "limit":
+        if rec is not None and rec.end_reason == "limit":
             self.set_overlay(limit_message(robot))
 
     @property
@@ -228,10 +225,10 @@ class ArmView:
 def limit_message(robot) -> str:
     """The sentence shown over the arm after a limit-switch trip."""
     rec = robot.recording
-    text = getattr(rec, "message", "") if rec is not None else ""
+    text = rec.message if rec is not None else ""
     if not text:
-        trip = getattr(robot, "trip", None)
-        text = getattr(trip, "message", None) or (str(trip) if trip is not None else "a joint hit its limit switch")
+        trip = robot.trip
+        text = trip.message if trip is not None else "a joint hit its limit switch"
     return text + " \u2014 move the arm back into its range to go on"
 
 

@@ -91,7 +91,6 @@ class ArmViewWidget(anywidget.AnyWidget):
         super().__init__(**kwargs)
         self.window = window if window is not None else MeshcatWindow()
         self.window.keyed_sink = self._send_commands
-        self.views_ready = 0
         # called when a view's refresh button asks for a fresh camera picture
         self.camera_requested: Callable[[], None] | None = None
         self.on_msg(self._on_front_end_message)
@@ -108,7 +107,6 @@ class ArmViewWidget(anywidget.AnyWidget):
     def _on_front_end_message(self, _widget, content, _buffers) -> None:
         kind = content.get("type") if isinstance(content, dict) else None
         if kind == "ready":
-            self.views_ready += 1
             self.replay()
         elif kind == "camera" and self.camera_requested is not None:
             self.camera_requested()

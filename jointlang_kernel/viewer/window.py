@@ -54,7 +54,6 @@ class MeshcatWindow:
         self.keyed_sink = keyed_sink
         self._state: dict[StateKey, bytes] = {}
         self._batch: list[tuple[bytes, StateKey | None]] | None = None
-        self._depth = 0
         self.messages_sent = 0
         self.bytes_sent = 0
 
@@ -77,11 +76,9 @@ class MeshcatWindow:
         outer = self._batch is None
         if outer:
             self._batch = []
-        self._depth += 1
         try:
             yield
         finally:
-            self._depth -= 1
             if outer:
                 pending, self._batch = self._batch, None
                 if pending:

@@ -8,6 +8,7 @@ import pytest
 from jointlang_kernel.errors import JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot import simulator as simulator_module
 from jointlang_kernel.robot.controller import Controller
+from jointlang_kernel.robot.events import EVENTS, RobotObserver
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.robot.simulator import Simulator, first_tick_at_or_after, ticks_for
@@ -331,12 +332,13 @@ def test_set_joint_only_without_a_run_and_inside_the_range():
 def test_keyboard_interrupt_is_an_emergency_stop_that_keeps_the_recording(make_arm):
     from jointlang_kernel.errors import EmergencyStop
 
-    class Interrupter:
-        def ticked(self, robot, k):
-            if k == 4:
+    class Interrupter(RobotObserver):
+        def ticks(self, robot, start, stop):
+            if stop - 1 == 4:
                 raise KeyboardInterrupt
 
     robot = Robot(make_arm(max_accel=FAST))
+    robot.pace = 1e-9   # paced: one tick per block
     robot.observers.append(Interrupter())
     robot.push(1, [10.0], 10.0)
     robot.start()
@@ -349,11 +351,11 @@ def test_keyboard_interrupt_is_an_emergency_stop_that_keeps_the_recording(make_a
 def test_observers_see_every_event_in_order(make_arm):
     events = []
 
-    class Log:
-        def __getattr__(self, name):
-            if name in {"arm_changed", "pose_changed", "run_started", "ticked", "run_ended", "trace_changed"}:
-                return lambda robot, *a: events.append((name, *a))
-            raise AttributeError(name)
+    class Log(RobotObserver):
+        pass
+
+    for name in EVENTS:
+        setattr(Log, name, lambda self, robot, *a, event=name: events.append((event, *a)))
 
     robot = Robot(make_arm(max_accel=FAST))
     robot.observers.append(Log())
@@ -363,14 +365,14 @@ def test_observers_see_every_event_in_order(make_arm):
     robot.start()
     robot.finish()
     assert events == [("pose_changed",), ("trace_changed",), ("run_started",),
-                      ("ticked", 1), ("ticked", 2), ("ticked", 3), ("run_ended",)]
+                      ("ticks", 1, 4), ("run_ended",)]
 
 
 def test_pace_sleeps_but_leaves_the_numbers_alone(monkeypatch, make_arm):
-    from jointlang_kernel.robot import robot as robot_module
+    from jointlang_kernel.robot import run as run_module
 
     slept = []
-    monkeypatch.setattr(robot_module._wallclock, "sleep", slept.append)
+    monkeypatch.setattr(run_module._wallclock, "sleep", slept.append)
     fast, paced = Robot(make_arm(max_accel=180)), Robot(make_arm(max_accel=180))
     paced.pace = 1.0
     for r in (fast, paced):
@@ -393,21 +395,22 @@ def test_set_pose_validates_each_joint_and_reset_clears_everything():
     assert robot.recording is None and not robot.controller.pending and robot.q.tolist() == [0.0, 180.0]
 
 
-def test_ticked_observers_see_the_state_of_their_own_tick(make_arm):
+def test_tick_observers_see_each_block_in_the_recording_and_the_state_of_its_last_tick(make_arm):
     seen = []
 
-    class Watch:
-        def ticked(self, robot, k):
-            seen.append((k, robot.k, float(robot.q[0]), len(robot.recording)))
+    class Watch(RobotObserver):
+        def ticks(self, robot, start, stop):
+            seen.append((start, stop, robot.k, float(robot.q[0]), robot.recording.pos[start:stop, 0].tolist(),
+                         len(robot.recording)))
 
     robot = Robot(make_arm(max_accel=FAST))
     robot.observers.append(Watch())
     robot.push(1, [10.0], 0.3)
     robot.start()
     robot.finish()
-    assert [(k, kk) for k, kk, _, _ in seen] == [(1, 1), (2, 2), (3, 3), (4, 4)]
-    np.testing.assert_allclose([q for _, _, q, _ in seen], [0.5, 1.5, 2.5, 3.0], atol=1e-9)
-    assert all(n >= k + 1 for k, _, _, n in seen)
+    assert [(start, stop, k) for start, stop, k, _, _, _ in seen] == [(1, 5, 4)]
+    np.testing.assert_allclose(seen[0][4], [0.5, 1.5, 2.5, 3.0], atol=1e-9)
+    assert seen[0][3] == 3.0 and seen[0][5] >= 5
 
 
 def test_a_runaway_polynomial_trips_a_switch_instead_of_going_nan(make_arm):

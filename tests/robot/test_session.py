@@ -10,6 +10,7 @@ from matplotlib.figure import Figure
 
 from jointlang_kernel.errors import JointLangError, LimitSwitchError
 from jointlang_kernel.lang.builtins import signature
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.session import Session
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -167,11 +168,12 @@ def test_load_arm_and_reset(session):
 def test_keyboard_interrupt_during_the_run_is_an_emergency_stop(session):
     from jointlang_kernel.errors import EmergencyStop
 
-    class Interrupter:
-        def ticked(self, robot, k):
-            if k == 3:
+    class Interrupter(RobotObserver):
+        def ticks(self, robot, start, stop):
+            if stop - 1 == 3:
                 raise KeyboardInterrupt
 
+    session.robot.pace = 1e-9   # paced: one tick per block
     session.robot.observers.append(Interrupter())
     with pytest.raises(EmergencyStop):
         session.execute("void main() { PushJointPoly(1, [10], 5.0); StartTimer(); Plot(); }")

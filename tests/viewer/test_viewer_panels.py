@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from jointlang_kernel.pacing import Pacing
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.robot.models import parse_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import HeadlessView, dh_editor, view_panel
@@ -52,8 +53,8 @@ def test_sliders_are_disabled_during_a_run_and_end_at_its_final_pose(session):
     panel = view_panel(session).panel
     seen = []
 
-    class Probe:
-        def ticked(self, robot, k):
+    class Probe(RobotObserver):
+        def ticks(self, robot, start, stop):
             seen.append(all(s.disabled for s in panel.sliders))
 
     session.robot.observers.append(Probe())
@@ -128,9 +129,9 @@ def test_the_browser_snapping_a_slider_to_its_step_does_not_move_the_arm(session
 def test_sliders_ignore_the_browser_during_a_run(session):
     panel = view_panel(session).panel
 
-    class Drag:
-        def ticked(self, robot, k):
-            if k == 3:
+    class Drag(RobotObserver):
+        def ticks(self, robot, start, stop):
+            if start <= 3 < stop:
                 panel.sliders[1].value = 20.0
 
     session.robot.observers.append(Drag())

@@ -24,7 +24,7 @@ def _paced(robot, pace, seconds=3.0, end=(90.0, 0.0)):
     before = len(view.messages)
     view.run_started(robot)
     for k in range(1, len(robot.recording)):
-        view.ticked(robot, k)
+        view.ticks(robot, k, k + 1)   # one tick per block, as a paced run tells them
     view.run_ended(robot)
     return view, view.messages[before:]
 
@@ -66,7 +66,7 @@ def test_fast_pace_is_throttled_to_the_wall_frame_rate():
     view.run_started(robot)
     for k in range(1001):
         rec.append([k * 0.01], robot.q[None], np.zeros((1, 2)), np.zeros((1, 2)), robot.arm.hands(robot.q[None]), [False])
-        view.ticked(robot, k)
+        view.ticks(robot, k, k + 1)
     view.run_ended(robot)
     sent = len(view.messages) - before
     assert 10.0 / interval - 1 <= sent <= 10.0 / interval + 2  # MAX_WALL_FPS frames per wall second

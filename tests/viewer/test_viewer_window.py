@@ -98,7 +98,6 @@ def test_widget_replays_state_to_each_view_that_reports_ready(robot):
     assert content["type"] == "commands" and content["replay"] is True
     assert buffers == widget.window.replay()
     assert content["keys"] == widget.window.replay_keyed()[0]
-    assert widget.views_ready == 1
 
 
 def test_every_widget_carries_the_compressed_bundle_of_the_installed_package():

@@ -13,10 +13,11 @@ import pytest
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.robot.collision import CollisionError
 from jointlang_kernel.robot.models import available_arms, parse_arm
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.robot.robot import Robot
 
 
-class PoseProbe:
+class PoseProbe(RobotObserver):
     def __init__(self):
         self.poses = 0
 
