@@ -9,7 +9,7 @@ and a paced program, and checks from screenshots taken during the run that the
 canvas shows the arm and moves.  The single-user server gets only what a user
 image would have: the installed packages and the ``jointlang`` kernelspec (here
 the worktree's code through ``PYTHONPATH`` and its ``share/jupyter``).  In CI
-(CI=true) a missing part fails the test; elsewhere it is skipped.
+(CI=true) a missing part fails the test; elsewhere it is skipped (tests/support/tools.py).
 """
 
 from __future__ import annotations
@@ -25,26 +25,21 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from artifacts import artifacts
+from tools import needed
 
-from lab_harness import REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group
+from lab_harness import (REPO, arm_pixels, changed_pixels, chromium_page, free_port, notebook_json, stop_process_group,
+                         wait_for_kernel)
 
-pytestmark = pytest.mark.timeout(420)
+pytestmark = [pytest.mark.timeout(420), pytest.mark.slow, pytest.mark.hub]
 
-ARTIFACTS = REPO / "artifacts" / "hub"
+ARTIFACTS = artifacts("hub")
 USER = "student"
 CELLS = [
     "%arm two_link_planar\n%speed 0.5\n%view",
     "Trace(1);\nmatrix c1 = [0; 60; -20];\nmatrix c2 = [0; -120; 40];\n"
     "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();",
 ]
-
-
-def _needed(name: str, found) -> str:
-    if not found:
-        if os.environ.get("CI", "").strip().lower() == "true":
-            pytest.fail(f"{name} is missing: the JupyterHub test must run in CI (.ci/run installs it)")
-        pytest.skip(f"{name} is missing (the JupyterHub test runs in CI)")
-    return found
 
 
 def _hub_config(tmp: Path, port: int, hub_port: int, api_port: int) -> str:
@@ -78,17 +73,6 @@ c.Spawner.http_timeout = 180
 """
 
 
-def _wait_for_kernel(page) -> None:
-    page.wait_for_function(
-        "window.jupyterapp && window.jupyterapp.shell.currentWidget"
-        " && window.jupyterapp.shell.currentWidget.sessionContext"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel"
-        " && window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'idle'",
-        timeout=120_000,
-    )
-
-
 def _run(page, index: int) -> None:
     page.evaluate(
         """(i) => { const panel = window.jupyterapp.shell.currentWidget;
@@ -99,9 +83,9 @@ def _run(page, index: int) -> None:
 
 
 def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
-    chromium = _needed("chromium", shutil.which("chromium"))
-    _needed("configurable-http-proxy (npm install -g configurable-http-proxy)", shutil.which("configurable-http-proxy"))
-    _needed("jupyterhub (pip install jupyterhub)", shutil.which("jupyterhub") or _module("jupyterhub"))
+    chromium = needed("chromium")
+    needed("configurable-http-proxy")
+    needed("jupyterhub", shutil.which("jupyterhub") or _module("jupyterhub"))
     started = time.monotonic()
     tmp = Path(tempfile.mkdtemp(prefix="jointlang-hub-"))
     port, hub_port, api_port = free_port(), free_port(), free_port()
@@ -143,14 +127,14 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             page.click("#login_submit")
             page.wait_for_url(f"{base}/user/{USER}/**", timeout=180_000)
             page.goto(f"{base}/user/{USER}/lab/tree/arm.ipynb")
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             assert page.evaluate(
                 "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.name") == "jointlang"
 
             _run(page, 0)
             page.wait_for_selector(".jointlang-arm-view canvas", timeout=90_000)
             page.wait_for_function("!document.querySelector('.jointlang-arm-view-status')", timeout=90_000)
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             _run(page, 1)
             page.wait_for_function(
                 "window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.status === 'busy'",
@@ -165,7 +149,7 @@ def test_a_student_on_jupyterhub_sees_the_arm_move(tmp_path_factory):
             assert page.url.startswith(f"{base}/user/{USER}/"), "the notebook was not served through the hub's proxy"
             assert all(arm_pixels(s) > 400 for s in shots), "the arm is missing from the canvas on the hub"
             assert all(changed_pixels(a, b) > 300 for a, b in zip(shots, shots[1:])), "no frames during the run"
-            _wait_for_kernel(page)
+            wait_for_kernel(page, idle=True, timeout=120)
             assert not errors, f"page errors: {errors}"
         print(f"JupyterHub test: {time.monotonic() - started:.1f} s")
     finally:

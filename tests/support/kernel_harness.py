@@ -23,8 +23,6 @@ from traitlets.config import Config
 
 from jointlang_kernel.pacing import Pacing
 
-os.environ["JOINTLANG_SPEED"] = "max"
-
 LOG = io.StringIO()
 
 
@@ -68,6 +66,12 @@ _KERNEL = None
 _REQUESTS = 0
 
 
+def ok(result: Result) -> Result:
+    """``result`` of a request that must have succeeded."""
+    assert result.reply["status"] == "ok", result.error_text
+    return result
+
+
 def get_kernel():
     """The process's kernel (ipykernel's comms talk to the ``Kernel.instance()`` singleton)."""
     global _KERNEL
@@ -90,7 +94,7 @@ def fresh_kernel():
     """The kernel with a new session and default settings."""
     kernel = get_kernel()
     kernel._session = None
-    kernel.pacing = Pacing({"JOINTLANG_SPEED": "max"})  # headless tests run at full speed
+    kernel.pacing = Pacing()  # JOINTLANG_SPEED=max (conftest.py): headless tests run at full speed
     kernel.iopub_socket.take()
     return kernel
 
