@@ -194,7 +194,7 @@ def _record(robot, block, carried=None) -> None:
     if len(robot.recording.object_kinds) < len(robot.workspace.things):
         robot.recording.object_kinds = [t.kind() for t in robot.workspace.things]
     robot.recording.append(block.t, block.pos, block.vel, block.acc, hands, np.full(len(block.k), robot.trace),
-                          cmd_vel=block.cmd_vel, cmd_pos=block.cmd_pos, held=block.held, objects=objects)
+                           cmd_vel=block.cmd_vel, cmd_pos=block.cmd_pos, held=block.held, objects=objects)
     if carried is not None:
         robot.workspace.move(robot.workspace.held, carried[0][-1], float(carried[1][-1]))
     robot.commanded_q = block.cmd_pos[-1].copy()
