@@ -14,13 +14,15 @@ it is the picture itself.
 from __future__ import annotations
 
 import base64
-import html
 import io
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from jointlang_kernel.robot.camera import picture_now
+
+from .live import live_panels
+from .markup import text
 
 STORED_CLASS = "jointlang-stored-camera"
 BESIDE_VIEW_CLASS = "jointlang-camera-beside-view"  # the live view's style hides these pictures
@@ -78,7 +80,7 @@ class StoredCamera:
 
     def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
         png = base64.b64encode(self.picture.figure_png()).decode("ascii")
-        label = html.escape(self.picture.caption, quote=True)
+        label = text(self.picture.caption)
         classes = STORED_CLASS + (f" {BESIDE_VIEW_CLASS}" if self.beside_view else "")
         return {
             "image/png": png,
@@ -87,3 +89,13 @@ class StoredCamera:
                           f'<figcaption style="font-size: 12px; opacity: 0.8">{label}</figcaption></figure>'),
             "text/plain": self.picture.caption,
         }
+
+
+def show_camera(session) -> StoredCamera:
+    """Take the picture, put it beside every live view of the session's robot, and return what
+    goes under the cell."""
+    picture = take_picture(session.robot)
+    panels = live_panels(session.robot)
+    for panel in panels:
+        panel.show_camera(picture)
+    return StoredCamera(picture, beside_view=bool(panels))

@@ -13,26 +13,30 @@ panel, never as a traceback.
 
 from __future__ import annotations
 
-import math
-import weakref
+import itertools
+import threading
+import time
 from contextlib import contextmanager
 from typing import Callable
 
 import ipywidgets as W
 
 from ..errors import JointLangError
-from ..pacing import Pacing
+from ..pacing import SPEED_CHOICES, Pacing
 from ..robot.events import RobotObserver
+from .browser_input import guard_messages
+from .camera_view import take_picture
+from .joint_sliders import JointSlider, JointSliders
+from .live import LIVE_PANELS_PER_SESSION, _panels, live_panels, register  # noqa: F401  (_panels: tests)
+from .markup import text
 from .view import WidgetView
 from .widget import ArmViewWidget
 
-SPEEDS: list[tuple[str, float | None]] = [
-    ("0.25x", 0.25), ("0.5x", 0.5), ("1x (real time)", 1.0), ("2x", 2.0), ("4x", 4.0), ("10x", 10.0), ("max", None),
-]
-LIVE_PANELS_PER_SESSION = 3
-READOUT_INTERVAL = 0.5  # simulated seconds between readout updates during a run
-
-_panels: "weakref.WeakKeyDictionary[object, list[ViewPanel]]" = weakref.WeakKeyDictionary()
+# Before t = 0 of a paced run, the wall-clock seconds to wait for a page to say it has a view of
+# the panel (none: no browser shows it, nothing to wait for), then for a view to draw.
+FRONT_END_WAIT = 0.5
+DRAWING_WAIT = 2.0
+_run_ids = itertools.count(1)
 
 
 def _fmt(x: float) -> str:
@@ -58,12 +62,10 @@ def guarded(status: W.HTML):
 
 
 def _message_html(message: str, hint: str | None) -> str:
-    import html
-
-    text = f"<b>{html.escape(message)}</b>"
+    body = f"<b>{text(message)}</b>"
     if hint:
-        text += f"<br><i>hint: {html.escape(hint)}</i>"
-    return f"<div class='jointlang-panel-error' style='color:#b00020'>{text}</div>"
+        body += f"<br><i>hint: {text(hint)}</i>"
+    return f"<div class='jointlang-panel-error' style='color:#b00020'>{body}</div>"
 
 
 class ViewPanel(RobotObserver):
@@ -75,12 +77,12 @@ class ViewPanel(RobotObserver):
         self.pacing = pacing if pacing is not None else Pacing(live_view=True)
         self.widget = ArmViewWidget(height=height)
         self.view = WidgetView(self.robot, self.widget)
-        self.status = W.HTML("")
+        self.status = W.HTML("", _dom_classes=("jointlang-panel-status",))
         self._guard = guarded(self.status)
         self._syncing = False
-        self._pushed: list[set[int]] = []  # per slider: the steps the kernel showed during the last run
-        self.sliders: list[W.FloatSlider] = []
-        self.joint_box = W.VBox()
+        self.joint_sliders = JointSliders(layout=W.Layout(width="100%"))
+        self.joint_sliders.dragged = self._guard(self._slider_dragged)
+        self.sliders: list[JointSlider] = []
         self.title = W.HTML()
         self.readout = W.HTML()
         self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
@@ -91,7 +93,7 @@ class ViewPanel(RobotObserver):
         self.keep_box = W.Checkbox(value=self.robot.keep_traces,
                                    description="keep earlier traces", indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
-        self.speeds = dict(SPEEDS)
+        self.speeds = dict(SPEED_CHOICES)
         current = self._speed_label(self.pacing.factor)  # may add the factor to the menu
         self.speed = W.Dropdown(options=list(self.speeds), value=current, description="speed",
                                 layout=W.Layout(width="220px"))
@@ -113,7 +115,7 @@ class ViewPanel(RobotObserver):
         controls = W.VBox(
             [
                 self.title,
-                self.joint_box,
+                self.joint_sliders,
                 W.HBox([self.home_button, self.reset_button]),
                 W.HBox([self.trace_box, self.keep_box]),
                 self.axes_box,
@@ -123,53 +125,69 @@ class ViewPanel(RobotObserver):
                 W.HBox([self.replay_play, self.replay], layout=W.Layout(width="100%")),
                 self.status,
             ],
-            layout=W.Layout(width="36%", min_width="280px", padding="0 0 0 10px"),
+            layout=W.Layout(flex="1 1 320px", min_width="280px", padding="0 0 0 10px"),
         )
-        self.widget.layout = W.Layout(width="64%")
-        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start"))
+        # Side by side while the output is wide enough for both (~900 px); narrower, the controls
+        # wrap under the canvas and take the whole width (sliders with long tracks).
+        self.widget.layout = W.Layout(flex="3 1 560px", min_width="0")
+        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start",
+                                                                     flex_flow="row wrap"))
         self.root.add_class("jointlang-view-panel")
-        self._readout_time = -1.0
         self.view.frame_listeners.append(self._frame_shown)
         self._build_sliders()
         self._update_readout(self.robot.q)
         self._update_replay()
         self.widget.camera_requested = self._guard(self._refresh_camera)
+        self._guard_browser_messages()
         self.robot.observers.extend((self.view, self))
+
+    def _refuse(self, err: JointLangError) -> None:
+        """A message from the browser that was refused: said in the panel."""
+        self.status.value = _message_html(err.message, err.hint)
+
+    def _guard_browser_messages(self) -> None:
+        """Every widget of the panel takes from the browser only what passes the checks."""
+        guard_messages(self.joint_sliders, self._refuse, accepts_updates=False)
+        guard_messages(self.widget, self._refuse, accepts_updates=False)
+        for widget in (self.home_button, self.reset_button, self.trace_box, self.keep_box, self.axes_box,
+                       self.speed, self.replay, self.replay_play):
+            guard_messages(widget, self._refuse)
 
     # -- building ---------------------------------------------------------------------
     def _build_sliders(self) -> None:
         arm = self.robot.arm
-        self.title.value = f"<b>{arm.name}</b> &nbsp; <span style='color:#666'>{len(arm.joints)} joints</span>"
-        sliders = []
-        for i, (joint, value) in enumerate(zip(arm.joints, self.robot.q)):
+        self.title.value = (f"<b>{text(arm.name)}</b> &nbsp; "
+                            f"<span style='color:#666'>{len(arm.joints)} joints</span>")
+        joints = []
+        for i, joint in enumerate(arm.joints):
             lo, hi = float(joint.range[0]), float(joint.range[1])
             unit = joint.unit(arm.length_unit)
             step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
-            slider = W.FloatSlider(
-                value=float(min(max(value, lo), hi)), min=lo, max=hi, step=step,
-                description=f"{i + 1} {joint.name}", readout_format=".1f",
-                continuous_update=True, style={"description_width": "90px"}, layout=W.Layout(width="100%"),
-                tooltip=f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]",
-            )
-            slider.add_class("jointlang-joint-slider")
-            slider.observe(self._guard(self._slider_moved), names="value")
-            sliders.append(slider)
-        self.sliders = sliders
-        self.joint_box.children = tuple(sliders)
+            joints.append({"label": f"{i + 1} {joint.name}", "unit": unit, "min": lo, "max": hi, "step": step,
+                           "tooltip": f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]"})
+        with self.joint_sliders.hold_sync():
+            self.joint_sliders.joints = joints
+            self.joint_sliders.values = self._clamped(self.robot.q)
+            self.joint_sliders.epoch += 1
+        self.sliders = [JointSlider(self.joint_sliders, i) for i in range(len(joints))]
+
+    def _clamped(self, q) -> list[float]:
+        """The pose as the sliders show it (each value inside its slider's range)."""
+        return [float(min(max(float(v), float(j.range[0])), float(j.range[1]))) for j, v in zip(self.robot.arm.joints, q)]
 
     def _update_readout(self, q, t: float | None = None) -> None:
         arm = self.robot.arm
         hand = arm.hand(q)
         rows = "".join(
-            f"<tr><td>{i + 1}</td><td>{j.name}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
-            f"<td>{'deg' if j.type == 'revolute' else arm.length_unit}</td></tr>"
+            f"<tr><td>{i + 1}</td><td>{text(j.name)}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
+            f"<td>{text(j.unit(arm.length_unit))}</td></tr>"
             for i, (j, v) in enumerate(zip(arm.joints, q))
         )
         self.readout.value = (
             "<table class='jointlang-readout' style='font-family:monospace;font-size:12px'>"
             f"{rows}</table>"
             f"<div style='font-family:monospace;font-size:12px'>hand = ({', '.join(_fmt(float(c)) for c in hand)})"
-            f" {arm.length_unit}</div>"
+            f" {text(arm.length_unit)}</div>"
             + (f"<div style='font-family:monospace;font-size:12px'>t = {t:.2f} s (running)</div>" if t is not None else "")
         )
 
@@ -206,59 +224,21 @@ class ViewPanel(RobotObserver):
         t = float(rec.t[min(max(k, 0), len(rec) - 1)])
         self.replay_label.value = f"replay: t = {t - start:.2f} s of {end - start:.2f} s"
 
-    def _set_sliders(self, q, *, remember: bool = False) -> None:
-        with self._hold():
-            for i, (slider, value) in enumerate(zip(self.sliders, q)):
-                shown = float(min(max(value, slider.min), slider.max))
-                slider.value = shown
-                if remember and i < len(self._pushed):
-                    steps = (shown - slider.min) / slider.step
-                    self._pushed[i].update((math.floor(steps), math.ceil(steps)))
+    def _set_sliders(self, q) -> None:
+        self.joint_sliders.values = self._clamped(q)
 
     # -- widget callbacks -------------------------------------------------------------
-    def _slider_moved(self, change) -> None:
-        if self._syncing or self.robot.running:
+    def _slider_dragged(self, i: int, value: float) -> None:
+        """The user dragged slider ``i`` to ``value`` (already checked: finite, in the joint's range)."""
+        if self.robot.running:
             return
-        q = [float(s.value) for s in self.sliders]
-        if self._is_echo(q):
-            return
-        moved = change.get("owner")
-        if moved in self.sliders and self._is_late_echo(self.sliders.index(moved), float(change["new"])):
-            self._set_sliders(self.robot.q)  # a frame of the last run came back: show where the arm is
-            return
-        self._pushed = []  # the student has taken over: the run's echoes came before this
+        q = [float(v) for v in self.robot.q]
+        q[i] = value
         try:
             self.robot.set_pose(q)
         except JointLangError:
             self._set_sliders(self.robot.q)  # refused (a collision): the sliders show where the arm stayed
             raise
-
-    def _is_late_echo(self, i: int, value: float) -> bool:
-        """Whether ``value`` is slider ``i`` sent back at a step the kernel showed during the last run.
-
-        The browser's messages wait until the cell's run is over, so a frame's value snapped to
-        the slider's step arrives after the run; taken as a drag it would pull the arm back.
-        """
-        if i >= len(self._pushed):
-            return False
-        slider = self.sliders[i]
-        step = round((value - slider.min) / slider.step)
-        if step not in self._pushed[i]:
-            return False
-        self._pushed[i].discard(step)  # each frame comes back at most once
-        return True
-
-    def _is_echo(self, values) -> bool:
-        """Whether slider values are only the robot's pose snapped to the sliders' steps.
-
-        The browser rounds a value the kernel sets (say 89.93) to the slider's step (90.0)
-        and sends it back; taking that as a drag would move the arm by itself.
-        """
-        for slider, value, q in zip(self.sliders, values, self.robot.q):
-            shown = min(max(float(q), slider.min), slider.max)
-            if abs(value - shown) > 0.5 * slider.step + 1e-9:
-                return False
-        return True
 
     def _home(self) -> None:
         self.robot.set_pose(list(self.robot.arm.home()))
@@ -311,12 +291,10 @@ class ViewPanel(RobotObserver):
             self._show_replay_clock(int(change["new"]))
 
     def _frame_shown(self, q, t: float) -> None:
-        """Follow a live run: the sliders at every frame the view sends (the stream's throttle),
-        the readout twice per simulated second (its table is larger)."""
-        self._set_sliders(q, remember=True)
-        if t - self._readout_time >= READOUT_INTERVAL - 1e-9:
-            self._readout_time = t
-            self._update_readout(q, t)
+        """Follow a live run: the sliders and the readout together, at every frame the view sends
+        (the stream's throttle)."""
+        self._set_sliders(q)
+        self._update_readout(q, t)
 
     # -- the camera pane ----------------------------------------------------------------
     def show_camera(self, picture) -> None:
@@ -326,8 +304,6 @@ class ViewPanel(RobotObserver):
             self.widget.camera_caption = picture.caption
 
     def _refresh_camera(self) -> None:
-        from .camera_view import take_picture
-
         self.show_camera(take_picture(self.robot))
 
     def _keep_camera_current(self) -> None:
@@ -355,13 +331,45 @@ class ViewPanel(RobotObserver):
             self.keep_box.value = robot.keep_traces
 
     def run_started(self, robot) -> None:
-        self._readout_time = -1.0
-        self._pushed = [set() for _ in self.sliders]
-        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play):
+        with self.joint_sliders.hold_sync():
+            self.joint_sliders.disabled = True
+            self.joint_sliders.epoch += 1  # a drag made before the run is not applied after it
+        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
+        live = live_panels(robot)
+        if robot.pace and live and live[-1] is self:
+            self._wait_for_a_drawing_view([p.widget for p in live])
+
+    def _wait_for_a_drawing_view(self, widgets) -> None:
+        """Hold a paced run before t = 0 until a view of it draws (a fresh page may still be
+        loading the viewer), at most DRAWING_WAIT seconds; then it runs anyway and says so.
+        Only wall time passes: the run's simulated time starts at 0 whenever it starts."""
+        widgets = [w for w in widgets if w.has_lane]
+        if not widgets:
+            return
+        drawing = threading.Event()
+        run_id = next(_run_ids)
+        for widget in widgets:
+            widget.ask_drawing(run_id, drawing)
+        start = time.monotonic()
+        while not any(w.front_end_seen.is_set() for w in widgets):
+            if drawing.wait(0.02):
+                return
+            if time.monotonic() - start >= FRONT_END_WAIT:
+                return  # no page has this view: nobody to wait for
+        if drawing.wait(max(0.0, DRAWING_WAIT - (time.monotonic() - start))):
+            return
+        note = (f"warning: the 3D view was not drawing after {DRAWING_WAIT:g} s; the run started without it, "
+                "so its first moments may not be shown (the replay slider shows them)")
+        warn = getattr(self.session, "warn", None)
+        if callable(warn):
+            warn(note)
+        else:
+            self.status.value = _message_html(note, None)
 
     def run_ended(self, robot) -> None:
-        for widget in (*self.sliders, self.home_button, self.reset_button):
+        self.joint_sliders.disabled = False
+        for widget in (self.home_button, self.reset_button):
             widget.disabled = False
         self._set_sliders(robot.q)
         self._update_readout(robot.q)
@@ -379,35 +387,21 @@ class ViewPanel(RobotObserver):
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
+        self.title.value += (
+            "<div class='jointlang-panel-retired' style='color:#8a4b00;font-size:12px'>"
+            f"no longer live: only the {LIVE_PANELS_PER_SESSION} newest %view panels follow the arm, "
+            "and newer ones were shown since; use the newest, or run %view again</div>")
         self.widget.camera_requested = None  # its camera pane keeps the last picture it was given
-        for widget in (*self.sliders, self.home_button, self.reset_button, self.replay, self.replay_play,
+        self.joint_sliders.disabled = True
+        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play,
                        self.trace_box, self.keep_box, self.axes_box, self.speed):
             widget.disabled = True
-
-
-def live_panels(robot) -> list[ViewPanel]:
-    """The robot's panels that still follow it (the newest last)."""
-    return list(_panels.get(robot, []))
-
-
-def show_camera(session):
-    """Take the picture, put it beside every live view of the session's robot, and return what
-    goes under the cell (a :class:`.camera_view.StoredCamera`)."""
-    from .camera_view import StoredCamera, take_picture
-
-    picture = take_picture(session.robot)
-    panels = live_panels(session.robot)
-    for panel in panels:
-        panel.show_camera(picture)
-    return StoredCamera(picture, beside_view=bool(panels))
 
 
 def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:
     """The ``%view`` panel for ``session``; its speed control changes ``pacing`` (the kernel's, or its own)."""
     panel = ViewPanel(session, pacing=pacing)
-    live = _panels.setdefault(session.robot, [])
-    live.append(panel)
-    while len(live) > LIVE_PANELS_PER_SESSION:
-        live.pop(0).detach()
+    for retired in register(session.robot, panel):
+        retired.detach()
     panel.root.panel = panel  # reachable from the returned widget (tests, the kernel)
     return panel.root

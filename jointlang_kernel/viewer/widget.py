@@ -13,12 +13,17 @@ without asking the kernel.  A view of a model the page restored from the kernel
 kernel then replays its window's state when it is next idle.
 
 Messages from the browser: ``{"type": "ready"}`` (a view with no history of the
-scene) and ``{"type": "camera"}`` (the camera pane's refresh button).
+scene), ``{"type": "camera"}`` (the camera pane's refresh button), ``{"type":
+"model"}`` (a page made the model) and ``{"type": "drawing", "id": n}`` (a view of
+it draws, in answer to the kernel's ``{"type": "run", "id": n}`` before a paced
+run; these two go by :mod:`.side_lane`, heard while a cell runs); any other is
+refused (:mod:`.browser_input` says so in the panel).
 """
 
 from __future__ import annotations
 
 import gzip
+import threading
 import uuid
 from functools import lru_cache
 from pathlib import Path
@@ -28,7 +33,16 @@ import anywidget
 import traitlets
 
 from ..resources import widgets_dir
+from . import side_lane
+from .browser_input import BrowserInputError
 from .window import MeshcatWindow
+
+LANE_MESSAGES = ("model", "drawing")
+
+
+def _by_the_lane(data) -> bool:
+    content = data.get("content") if isinstance(data, dict) and data.get("method") == "custom" else None
+    return isinstance(content, dict) and content.get("type") in LANE_MESSAGES
 
 
 def _dist() -> Path:
@@ -93,7 +107,14 @@ class ArmViewWidget(anywidget.AnyWidget):
         self.window.keyed_sink = self._send_commands
         # called when a view's refresh button asks for a fresh camera picture
         self.camera_requested: Callable[[], None] | None = None
-        self.on_msg(self._on_front_end_message)
+        self.front_end_seen = threading.Event()  # a page made this model (heard even while a cell runs)
+        self._drawing: tuple[int, threading.Event] | None = None
+        self.has_lane = side_lane.route(self, _by_the_lane)
+
+    def ask_drawing(self, run_id: int, drawing: threading.Event) -> None:
+        """Ask the pages whether a view of this model draws; ``drawing`` is set when one answers."""
+        self._drawing = (run_id, drawing)
+        self.send({"type": "run", "id": run_id})
 
     def _send_commands(self, packed: list[bytes], keys: list) -> None:
         self.send({"type": "commands", "keys": keys}, buffers=packed)
@@ -104,9 +125,23 @@ class ArmViewWidget(anywidget.AnyWidget):
         if state:
             self.send({"type": "commands", "keys": keys, "replay": True}, buffers=state)
 
+    def _handle_custom_msg(self, content, buffers) -> None:
+        self._on_front_end_message(self, content, buffers)
+
     def _on_front_end_message(self, _widget, content, _buffers) -> None:
+        """A message of the view in the browser (a refusal raises, for the panel to show)."""
         kind = content.get("type") if isinstance(content, dict) else None
         if kind == "ready":
             self.replay()
-        elif kind == "camera" and self.camera_requested is not None:
-            self.camera_requested()
+        elif kind == "model":
+            self.front_end_seen.set()
+        elif kind == "drawing":
+            self.front_end_seen.set()
+            asked = self._drawing
+            if asked is not None and content.get("id") == asked[0]:
+                asked[1].set()
+        elif kind == "camera":
+            if self.camera_requested is not None:
+                self.camera_requested()
+        else:
+            raise BrowserInputError(f"the 3D view got a message it does not understand: type {kind!r}")
