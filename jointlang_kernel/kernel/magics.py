@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from jointlang_kernel.errors import JointLangError, Span
-from jointlang_kernel.pacing import ENV_VAR, FULL_SPEED, SPEED_USAGE, Pacing, parse_speed
+from jointlang_kernel.pacing import ENV_VAR, FULL_SPEED, MAX_SPEED, MIN_SPEED, SPEED_USAGE, Pacing, parse_speed
 
 __all__ = ["Magic", "MagicHost", "MAGICS", "run_magic", "lsmagic_text", "help_text", "queues_text"]
 
@@ -143,8 +143,8 @@ def _trace(host: MagicHost, args: str) -> None:
     robot.set_trace(choice != "off")  # the views and panels hear of both settings
 
 
-@magic(SPEED_USAGE, f"Pace runs shown in a live view at FACTOR times real time, or as fast as possible ({FULL_SPEED}).",
-       choices=(FULL_SPEED,))
+@magic(SPEED_USAGE, f"Pace runs shown in a live view at FACTOR times real time ({MIN_SPEED:g} to "
+                   f"{MAX_SPEED:g}), or as fast as possible ({FULL_SPEED}).", choices=(FULL_SPEED,))
 def _speed(host: MagicHost, args: str) -> None:
     words = _words("speed", args)
     pacing = host.pacing

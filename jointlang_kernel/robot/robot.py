@@ -34,7 +34,7 @@ from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.camera import reach
 from jointlang_kernel.robot import run
 from jointlang_kernel.robot.collision import TABLE, can_collide, first_hit, touching
-from jointlang_kernel.robot.controller import Controller
+from jointlang_kernel.robot.controller import MAX_QUEUED, Controller
 from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.robot.models import load_arm
 from jointlang_kernel.robot.recording import Recording
@@ -234,6 +234,11 @@ class Robot:
         duration = float(duration)
         if not np.isfinite(duration) or duration <= 0:
             raise JointLangRuntimeError(f"the duration of a polynomial must be positive, got {_fmt(duration)}")
+        if len(self.controller.queues[i]) >= MAX_QUEUED:
+            raise JointLangRuntimeError(
+                f"joint {joint} already has {MAX_QUEUED} polynomials queued, the most one joint can hold",
+                hint="a polynomial can last many seconds: push fewer, longer ones (or let a run use some up "
+                     "with Wait() before pushing more)")
         return self.controller.push(i, c.ravel(), duration, self.time if self.running else 0.0)
 
     # ---- the run (robot/run.py) ---------------------------------------------------------------
@@ -256,6 +261,10 @@ class Robot:
     def emergency_stop(self) -> EmergencyStop:
         """Stop the arm where it is (the recording is kept) and return the error to raise."""
         return run.emergency_stop(self)
+
+    def abort(self) -> None:
+        """End a run that cannot go on (an internal error) where the arm is; a no-op with no run."""
+        run.abort(self)
 
     def _notify(self, event: Callable[[RobotObserver], None]) -> None:
         """Tell every observer, in order, of one event (``event(observer)`` calls its method)."""

@@ -142,6 +142,15 @@ def _run(robot, target: int | None, until_done: bool) -> None:
                 _end(robot, block.reason)
     except KeyboardInterrupt:
         raise emergency_stop(robot) from None
+    except Exception:
+        abort(robot)    # whatever failed, no run stays "in progress" behind it
+        raise
+
+
+def abort(robot) -> None:
+    """End a run that cannot go on (an internal error) where the arm is; a no-op with no run."""
+    if robot.running:
+        _end(robot, "error", message=f"the run stopped at t = {fmt(robot.time)} s on an internal error")
 
 
 def _collide(robot, block: Block):
