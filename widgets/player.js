@@ -47,6 +47,7 @@
         action.paused = true;
       }
       animator.seek(t);
+      animator.display_progress(t); // meshcat's seek leaves the animator's clock where it was
     };
     const resume = () => {
       for (const action of animator.actions) action.paused = false;
@@ -62,7 +63,10 @@
     play.addEventListener("click", () => {
       if (animator.playing) {
         following = false;
-        seek(Math.min(duration, animator.time || 0));
+        const t = Math.min(duration, animator.time || 0);
+        seek(t);
+        scrub.value = String(t);
+        show(t);
       } else {
         seek(Number(scrub.value) >= duration - 1e-9 ? 0 : Number(scrub.value));
         resume();
@@ -70,7 +74,11 @@
       label();
     });
     scrub.addEventListener("input", () => {
+      // a jump while playing plays on from there; the clock follows the animation, not the old play
+      const playing = animator.playing;
+      following = false;
       seek(Number(scrub.value));
+      if (playing) resume();
       show(Number(scrub.value));
       label();
     });
