@@ -19,12 +19,13 @@ from lark import Token, Transformer
 from jointlang_kernel.errors import JointLangSyntaxError, Span
 from jointlang_kernel.lang import nodes as N
 from jointlang_kernel.lang.keywords import KEYWORDS
-from jointlang_kernel.lang.source import Positions, unescape
+from jointlang_kernel.lang.source import EscapeError, Positions, unescape
 from jointlang_kernel.lang.types import TYPE_NAMES
 
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, "<=": 4, ">": 4, ">=": 4,
-               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6, ".*": 6, "./": 6}
+               "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "\\": 6, ".*": 6, "./": 6,
+               ":": 4.5}      # MATLAB's range a:b binds looser than + and tighter than <
 
 
 def _prefix(cls, op: str, *flags):
@@ -98,18 +99,45 @@ class Builder(Transformer):
     def funcdef(self, children):
         tok, name = children[0], children[1]
         self._not_keyword(name)
-        params = children[3] if len(children) == 6 else []
+        params = (children[3] if len(children) == 6 else []) or []
+        for k, p in enumerate(params, 1):
+            if p.name is None and self.first_problem is None:
+                self.first_problem = JointLangSyntaxError(
+                    f"parameter {k} of '{name}' needs a name (only a prototype may leave it out)", p.span,
+                    hint=f"write e.g. '{p.type} x'")
         body, _, end = children[-1]
         return (N.FuncDef(self._range(tok.start_pos, end), TYPE_NAMES[tok], str(name), self._tok(name), params, body),
                 tok.start_pos, end)
 
     def params(self, children):
-        return children[::2]
+        """The parameters; C's ``f(void)`` (one nameless void) is none."""
+        out = children[::2]
+        if len(out) == 1 and out[0].type is TYPE_NAMES["void"] and out[0].name is None and not out[0].const:
+            return []
+        return out
 
     def param(self, children):
-        tok, name = children
+        const = children[0] if children[0].type == "CONST" else None
+        rest = children[1:] if const is not None else children
+        tok, name = rest[0], (rest[1] if len(rest) > 1 else None)
+        first = const if const is not None else tok
+        if name is not None:
+            self._not_keyword(name)
+        last = name if name is not None else tok
+        return N.Param(self._range(first.start_pos, last.end_pos), TYPE_NAMES[tok], None if name is None else str(name),
+                       const=const is not None)
+
+    def prototype(self, children):
+        tok, name = children[0], children[1]
         self._not_keyword(name)
-        return N.Param(self._range(tok.start_pos, name.end_pos), TYPE_NAMES[tok], str(name))
+        params = children[3] if len(children) == 6 else []
+        semi = children[-1]
+        return (N.Prototype(self._range(tok.start_pos, semi.end_pos), TYPE_NAMES[tok], str(name), self._tok(name),
+                            params), tok.start_pos, semi.end_pos)
+
+    def do_stmt(self, children):
+        tok, (body, _, _), semi = children[0], children[1], children[-1]
+        return N.DoWhile(self._range(tok.start_pos, semi.end_pos), body, children[4][0]), tok.start_pos, semi.end_pos
 
     def type_(self, children):
         return children[0]
@@ -119,10 +147,14 @@ class Builder(Transformer):
         return decl[0], decl[1], semi.end_pos
 
     def decl(self, children):
+        const = children[0] if type(children[0]) is not tuple and children[0].type == "CONST" else None
+        if const is not None:
+            children = children[1:]
         tok = children[0]
         end = children[-1][2]
-        return (N.VarDecl(self._range(tok.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
-                          [c[0] for c in children[1::2]]), tok.start_pos, end)
+        first = const if const is not None else tok
+        return (N.VarDecl(self._range(first.start_pos, end), TYPE_NAMES[tok], self._tok(tok),
+                          [c[0] for c in children[1::2]], const is not None), first.start_pos, end)
 
     def declarator(self, children):
         name = children[0]
@@ -199,14 +231,46 @@ class Builder(Transformer):
         return N.Cast(self._range(lp.start_pos, e), TYPE_NAMES[tok], self._tok(tok), operand), lp.start_pos, e
 
     def binop_chain(self, children):
-        """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative."""
-        operands, ops = children[0::2], [(str(tok), self._tok(tok)) for tok in children[1::2]]
+        """``a OP b OP c ...`` -> nested Binary nodes by C's precedence, each level left-associative;
+        C's ``c ? a : b`` (the lowest, split first) and MATLAB's ranges ``a:b``, ``a:s:b``."""
+        return self._chain(children[0::2], list(children[1::2]))
+
+    def _chain(self, operands, toks):
+        if "?" in toks:
+            q = toks.index("?")
+            depth = 0
+            for j in range(q + 1, len(toks)):
+                if toks[j] == "?":
+                    depth += 1
+                elif toks[j] == ":":
+                    if depth == 0:
+                        break
+                    depth -= 1
+            else:
+                self._problem("'?' needs its ':' (C's cond ? a : b)", toks[q], "write cond ? a : b")
+                return self._chain(operands[:q + 1], toks[:q])      # the tree is not used
+            cond, s, _ = self._chain(operands[:q + 1], toks[:q])
+            then = self._chain(operands[q + 1:j + 1], toks[q + 1:j])[0]
+            orelse, _, e = self._chain(operands[j + 1:], toks[j + 1:])
+            return N.Ternary(self._range(s, e), cond, then, orelse), s, e
+        if len(toks) == 0:
+            return operands[0]
+        ops = [(str(tok), self._tok(tok)) for tok in toks]
         out, pending = [operands[0]], []
+        ranges = set()          # the ranges made here (a parenthesised (a:b) is not a:b's start)
 
         def combine():
             op, opspan = pending.pop()
             right, _, e = out.pop()
             left, s, _ = out.pop()
+            if op == ":":
+                if type(left) is N.Range and id(left) in ranges and left.step is None:
+                    node = N.Range(self._range(s, e), left.start, left.stop, right)
+                else:
+                    node = N.Range(self._range(s, e), left, None, right)
+                ranges.add(id(node))
+                out.append((node, s, e))
+                return
             out.append((N.Binary(self._range(s, e), op, left, right, opspan), s, e))
 
         for (op, opspan), operand in zip(ops, operands[1:]):
@@ -235,6 +299,8 @@ class Builder(Transformer):
         if tok[:2] in ("0x", "0X"):          # C's hexadecimal int, 0x1F is 31
             return N.Num(self._tok(tok), int(tok, 16)), tok.start_pos, tok.end_pos
         value: int | float = float(tok) if ("." in tok or "e" in tok or "E" in tok) else int(tok)
+        if type(value) is int and self._positions.source[tok.end_pos:tok.end_pos + 1] == ".":
+            value = float(value)     # '5.*c', '9/5./2': C reads the number 5., MATLAB 5 .* c; both a double
         if type(value) is int and tok[0] == "0" and len(tok) > 1:
             self._leading_zero(tok, value)
         return N.Num(self._tok(tok), value), tok.start_pos, tok.end_pos
@@ -250,13 +316,16 @@ class Builder(Transformer):
             self._problem(f"'{tok}' has a leading zero, which makes it an (invalid) octal number in C", tok,
                           f"write {value} without the leading zero")
 
-    def void_params(self, children):
-        """C's ``f(void)``: no parameters."""
-        return []
-
     def string(self, children):
         tok = children[0]
-        return N.Str(self._tok(tok), unescape(tok[1:-1])), tok.start_pos, tok.end_pos
+        try:
+            value = unescape(tok[1:-1])
+        except EscapeError as err:
+            if self.first_problem is None:
+                start = tok.start_pos + 1 + err.offset
+                self.first_problem = JointLangSyntaxError(str(err), self._range(start, start + 2), hint=err.hint)
+            value = ""
+        return N.Str(self._tok(tok), value), tok.start_pos, tok.end_pos
 
     def name(self, children):
         tok = children[0]
@@ -282,7 +351,12 @@ class Builder(Transformer):
     def args(self, children):
         return [c[0] for c in children[::2]]
 
-    row = args
+    def row(self, children):
+        return [c[0] for c in children[::2]]
+
+    def colon(self, children):
+        tok = children[0]
+        return N.Colon(self._tok(tok)), tok.start_pos, tok.end_pos
 
 
 class _Final:

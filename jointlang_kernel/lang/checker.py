@@ -13,7 +13,7 @@ from typing import Mapping
 
 from jointlang_kernel.errors import JointLangCompileError, Span
 from jointlang_kernel.lang import nodes as N
-from jointlang_kernel.lang.builtins import CONSTANTS, SPECIAL_FORMS, Builtin, Param, format_signature
+from jointlang_kernel.lang.builtins import CONSTANTS, MAY_BE_VARIABLES, SPECIAL_FORMS, Builtin, Param, format_signature
 from jointlang_kernel.lang.keywords import KEYWORDS, MATLAB_WORDS
 from jointlang_kernel.lang.printf import FormatError, count_message, parse_format, type_problem
 from jointlang_kernel.lang.runtime import JointLangWarning
@@ -98,8 +98,12 @@ class Unit:
 
 
 _COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
-_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false; compare elements, e.g. A[1,1] > 0, sizes with rows(A) "
-                     "and cols(A), or two matrices with norm(A - B) < 1e-9")
+_MATRIX_TEST_HINT = ("only a 1x1 matrix is true or false, and a comparison of matrices is element by element; "
+                     "test all(all(A == B)) or any(v > 0), compare elements, e.g. A[1,1] > 0, or two matrices "
+                     "with norm(A - B) < 1e-9")
+
+
+_INT_MAX = 2**31 - 1
 
 
 def _numeric(t: Type) -> bool:
@@ -119,6 +123,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         self.source_globals: dict[str, int] = {}    # declared anywhere in this source -> line
         self.declared_here: set[str] = set()
         self._statement: N.Expr | None = None       # the expression of the statement being checked
+        self._indexing = 0                           # how deep inside A[...] (where 'end' is A's last index)
+        self._consts: set[str] = set()               # Python names of the const variables checked so far
         self.warnings: list[JointLangWarning] = []  # legal but almost surely not meant; shown before the run
 
     # ---- errors ----------------------------------------------------------------------------
@@ -126,6 +132,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return JointLangCompileError(message, span, hint=hint, source=self.source, filename=self.filename)
 
     def warning(self, message: str, span: Span, hint: str | None = None) -> None:
+        if any(w.span == span and w.message == message for w in self.warnings):
+            return      # an argument checked for two forms of a built-in (sin(x) and sin(A))
         self.warnings.append(JointLangWarning(message, span, hint=hint, source=self.source, filename=self.filename))
 
     # ---- entry -----------------------------------------------------------------------------
@@ -183,6 +191,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
 
     # ---- declarations ----------------------------------------------------------------------
     def _check_new_name(self, name: str, span: Span, what: str) -> None:
+        if name in MAY_BE_VARIABLES and what != "function":
+            return
         if name in self.builtins or name in SPECIAL_FORMS:
             raise self.error(f"'{name}' is a built-in function and cannot be used as a {what} name", span,
                              hint=f"choose another name, e.g. 'my_{name}'")
@@ -235,6 +245,10 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 self._expr(d.init)
                 d.init = self._assignable(decl.type, d.init, f"'{d.name}'")
             g = GlobalVar(d.name, decl.type, "jg_" + d.name, d.span.line)
+            if decl.const:
+                self._consts.add(g.py)
+            else:
+                self._consts.discard(g.py)
             self.env.globals[d.name] = g
             self.declared_here.add(d.name)
             d.py, d.scope = g.py, "global"
@@ -260,6 +274,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 k += 1
                 py = f"jv_{d.name}_{k}"
             self.ctx.used.add(py)
+            if decl.const:
+                self._consts.add(py)
             scope[d.name] = Var(decl.type, py, "local", d.span.line)
             d.py, d.scope = py, "local"
 
@@ -272,6 +288,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self._check_new_name(p.name, p.span, "parameter")
             p.py = "jv_" + p.name
             self.ctx.used.add(p.py)
+            if p.const:
+                self._consts.add(p.py)
             params[p.name] = Var(p.type, p.py, "local", p.span.line)
         self.ctx.scopes.append(params)
         self._block(f.body)
@@ -342,6 +360,26 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         s.cond = self._cond(s.cond, "while")
         self._empty_body(s.body, "while")
         self._loop_body(s.body)
+
+    def visit_DoWhile(self, s: N.DoWhile) -> None:
+        self._loop_body(s.body)
+        s.cond = self._cond(s.cond, "do ... while")
+
+    def visit_Prototype(self, s: N.Prototype) -> None:
+        """A C prototype: JointLang needs none (functions may come in any order), but one that is
+        written must agree with the definition, as gcc requires."""
+        sig = self.env.functions.get(s.name)
+        if sig is None:
+            raise self.error(f"'{s.name}' is declared here but never defined", s.name_span,
+                             hint="define the function with its body; JointLang needs no prototypes "
+                                  "(functions may be defined in any order)")
+        mine = [p.type for p in s.params]
+        theirs = [t for t, _ in sig.params]
+        if s.returns is not sig.returns or mine != theirs:
+            shown = ", ".join(str(t) for t in mine) or "void"
+            raise self.error(f"conflicting types for '{s.name}': declared {s.returns} {s.name}({shown}), "
+                             f"defined {sig.signature}", s.name_span,
+                             hint="make the prototype agree with the definition, or remove it")
 
     def visit_For(self, s: N.For) -> None:
         self.ctx.scopes.append({})
@@ -435,9 +473,37 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                              s.value.span)
 
     # ---- expressions -----------------------------------------------------------------------
+    def _int_division_as_double(self, e: N.Expr) -> None:
+        """Warn at each int / int inside an int expression whose value becomes a double: C truncates
+        (1/2 is 0), where a MATLAB habit expects 0.5.  The rule stays C's; the warning says so."""
+        todo = [e]
+        while todo:
+            x = todo.pop()
+            if x.ty is not I:
+                continue
+            cls = type(x)
+            if cls is N.Binary and x.op in ("+", "-", "*", "/", "%"):
+                if x.op == "/":
+                    text = self._text(x.span)
+                    self.warning(f"'{text}' divides two ints, which truncates as in C ({_truncated(x)}), and the "
+                                 "result is used as a double here", x.op_span or x.span,
+                                 hint="write a double on one side for the division MATLAB does, e.g. 1.0/2, 1./k "
+                                      "or (double) a / b")
+                todo.extend((x.left, x.right))
+            elif cls is N.Unary and x.op in "+-":
+                todo.append(x.operand)
+
+    def _text(self, span: Span) -> str:
+        """The source text of a one-line span (else a shortened form)."""
+        if span.end_line not in (None, span.line):
+            return "..."
+        return self.source.split("\n")[span.line - 1][span.col - 1:(span.end_col or span.col + 1) - 1]
+
     def _assignable(self, target: Type, value: N.Expr, what: str) -> N.Expr:
         """value as stored in a place of type target (a matrix in a number: MATLAB's 1x1 rule)."""
         t = value.ty
+        if t is I and target in (D, M):
+            self._int_division_as_double(value)
         if t is target or (_numeric(t) and _numeric(target)):
             return value
         if _numeric(target) and t is M:
@@ -483,7 +549,11 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             hint = f"did you mean '{close[0]}'?"
         else:
             hint = f"declare it first, e.g. '{as_type or 'double'} {name};'"
-        return self.error(f"'{name}' is not declared", span, hint=hint)
+        err = self.error(f"'{name}' is not declared", span, hint=hint)
+        if self.cell and name not in MATLAB_WORDS:
+            err.notes = (f"in a notebook, a variable another cell declares exists only once that cell has run: "
+                         f"if a cell declares '{name}', run it first",)
+        return err
 
     def _var(self, e: N.Name, as_type: Type | None = None) -> Var:
         v = self._lookup(e.name)
@@ -509,7 +579,12 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         return t
 
     def visit_Num(self, e: N.Num) -> Type:
-        return I if isinstance(e.value, int) else D
+        if isinstance(e.value, int):
+            if e.value > _INT_MAX:
+                raise self.error(f"{e.value} does not fit in an int: C's int holds -2147483648 to 2147483647",
+                                 e.span, hint=f"write {e.value}.0 for a double")
+            return I
+        return D
 
     def visit_Str(self, e: N.Str) -> Type:
         return S
@@ -519,6 +594,9 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         if v is not None:
             e.py, e.scope = v.py, v.scope
             return v.type
+        if e.name == "end" and self._indexing:
+            e.scope = "end"         # MATLAB's last index of the matrix being indexed
+            return I
         if e.name in CONSTANTS:
             e.scope = "const"
             return CONSTANTS[e.name].type
@@ -532,9 +610,14 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 t = self._expr(x)
                 if t is S:
                     raise self.error("a matrix holds numbers; a string cannot be an element", x.span)
+                if t is I:
+                    self._int_division_as_double(x)
         return M
 
     def visit_Unary(self, e: N.Unary) -> Type:
+        if e.op == "-" and type(e.operand) is N.Num and e.operand.value == _INT_MAX + 1:
+            e.operand.ty = I            # -2147483648, C's INT_MIN
+            return I
         t = self._expr(e.operand)
         if e.op == "!":
             e.operand = self._number(e.operand, "'!'")
@@ -581,13 +664,20 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         """An assignable place: a variable or an element of a matrix variable."""
         if isinstance(target, N.Name):
             v = self._var(target, as_type)
+            if v.py in self._consts:
+                raise self.error(f"assignment of read-only variable '{target.name}' (it is const)", target.span,
+                                 hint=f"remove 'const' from the declaration of '{target.name}' at line {v.line} "
+                                      "to change it")
             self._note_assigned(v)
             return v.type
         if isinstance(target, N.Index) and isinstance(target.target, N.Name):
             v = self._var(target.target)
+            if v.py in self._consts:
+                raise self.error(f"assignment to an element of read-only '{target.target.name}' (it is const)",
+                                 target.span, hint=f"remove 'const' from the declaration of '{target.target.name}'")
             self._note_assigned(v)
-            self.visit_Index(target)
-            return D
+            target.ty = self.visit_Index(target)
+            return target.ty            # D for one element, M for a part (A[1:2, :] = ...)
         raise self.error("only a variable or a matrix element A[i,j] can be assigned to", target.span)
 
     def visit_Assign(self, e: N.Assign) -> Type:
@@ -597,6 +687,16 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             e.value = self._number(e.value, f"'{e.op}'")
             vt = D
         what = f"'{e.target.name}'" if isinstance(e.target, N.Name) else "a matrix element"
+        if isinstance(e.target, N.Index) and t is M:
+            if e.op != "=":
+                raise self.error(f"'{e.op}' on a part of a matrix is not in JointLang", e.span,
+                                 hint="write it out: A[1:2, :] = A[1:2, :] + x;")
+            if not (_numeric(vt) or vt is M):
+                raise self.error(f"a part of a matrix takes numbers, not {article(vt)}", e.value.span)
+            if e is not self._statement:
+                raise self.error("an element assignment cannot be used inside an expression", e.span,
+                                 hint="write it as a statement of its own: A[i,j] = x;")
+            return t
         if e.op == "=":
             if isinstance(e.target, N.Index) and not _numeric(vt):
                 if vt is not M:
@@ -606,6 +706,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         else:
             fake = N.Binary(e.span, e.op[0], e.target, e.value, e.span)
             e.op_ty = self._binary_types(fake, t, vt)
+            if vt is I and t is not I:
+                self._int_division_as_double(e.value)
             if not (e.op_ty is t or (_numeric(e.op_ty) and _numeric(t))):
                 raise self.error(f"'{e.op}' would make {what} {article(e.op_ty)}, but it is {article(t)}", e.span)
         if isinstance(e.target, N.Index) and e is not self._statement:
@@ -619,25 +721,68 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error(f"only a matrix can be indexed; this is {article(t)}", e.target.span)
         if len(e.args) not in (1, 2):
             raise self.error(f"a matrix takes one index v[k] or two A[i,j], not {len(e.args)}", e.span)
-        for k, a in enumerate(e.args):
-            self._expr(a)
-            a = e.args[k] = self._number(a, "an index")
-            at = a.ty
-            if not _numeric(at):
-                raise self.error(f"an index must be a number, not {article(at)}", a.span)
-        return D
+        one = True
+        self._indexing += 1
+        try:
+            for a in e.args:
+                at = self._expr(a)
+                if at is M:
+                    one = False     # a range, a vector of indices, ':' or a mask: a part of the matrix
+                elif not _numeric(at):
+                    raise self.error(f"an index must be a number, not {article(at)}", a.span)
+        finally:
+            self._indexing -= 1
+        return D if one else M
+
+    def visit_Range(self, e: N.Range) -> Type:
+        for name in ("start", "step", "stop"):
+            part = getattr(e, name)
+            if part is None:
+                continue
+            self._expr(part)
+            part = self._number(part, "a range's " + name)
+            setattr(e, name, part)
+            if not _numeric(part.ty):
+                raise self.error(f"a range a:b needs numbers, not {article(part.ty)}", part.span)
+        return M
+
+    def visit_Colon(self, e: N.Colon) -> Type:
+        if not self._indexing:
+            raise self.error("':' alone stands for a whole row or column, so only inside an index: A[:, j]", e.span)
+        return M
+
+    def visit_End(self, e: N.End) -> Type:
+        return I
+
+    def visit_Ternary(self, e: N.Ternary) -> Type:
+        e.cond = self._cond(e.cond, "?:")
+        a, b = self._expr(e.then), self._expr(e.orelse)
+        if a is b:
+            return a
+        if _numeric(a) and _numeric(b):
+            return D
+        raise self.error(f"the two results of '?:' must have one type, not {article(a)} and {article(b)}", e.span)
 
     def visit_Binary(self, e: N.Binary) -> Type:
         lt = self._expr(e.left)
         rt = self._expr(e.right)
+        if e.op in _COMPARISONS and M in (lt, rt) and S not in (lt, rt) and V not in (lt, rt):
+            return M        # MATLAB's element-wise comparison: a matrix of 0 and 1 (a mask, v[v > 0])
         if S not in (lt, rt):
-            if e.op in _COMPARISONS or e.op in ("&&", "||"):   # a 1x1 matrix compares as its number
+            if e.op in ("&&", "||"):   # a 1x1 matrix is true or false as its number
                 e.left = self._number(e.left, f"the left side of '{e.op}'", _MATRIX_TEST_HINT)
                 e.right = self._number(e.right, f"the right side of '{e.op}'", _MATRIX_TEST_HINT)
+            elif e.op == "/" and lt is M and rt is M:
+                return M        # MATLAB's A / B, the solution X of X*B = A
             elif e.op in ("/", "^"):
                 e.right = self._number(e.right, "the divisor of '/'" if e.op == "/" else "the exponent of '^'")
             lt, rt = e.left.ty, e.right.ty
-        return self._binary_types(e, lt, rt)
+        t = self._binary_types(e, lt, rt)
+        if t is not I and e.op not in _COMPARISONS and e.op not in ("&&", "||"):
+            for side in (e.left, e.right):
+                if side.ty is I:
+                    self._int_division_as_double(side)
+        return t
 
     def _binary_types(self, e: N.Binary, lt: Type, rt: Type) -> Type:
         op = e.op
@@ -675,8 +820,8 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             return M if M in (inverted, rt) else D
         if op == "/":
             if rt is M:
-                raise self.error("'/' cannot divide by a matrix", where,
-                                 hint="to solve A x = b write A^-1 * b; to divide a matrix by a number write A / s")
+                raise self.error("'/=' cannot divide by a matrix", where,
+                                 hint="write A = A / B for MATLAB's right division, or A / s to divide by a number")
             if lt is M:
                 return M
             return I if lt is I and rt is I else D
@@ -748,9 +893,13 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
         elif name in self.builtins:
             b = self.builtins[name]
             e.kind = "builtin"
+            if b.on_matrix is not None and self._matrix_form(e, b):
+                return M
             params = [(p.type, p.name) for p in b.params]
             lo, hi = b.min_args, len(params)
             returns, signature = b.returns, b.signature
+            if b.returns_with_all is not None and len(e.args) == hi:
+                returns = b.returns_with_all
         else:
             close = _close_match(name, sorted(set(self.env.functions) | set(self.builtins) | SPECIAL_FORMS))
             hint = f"did you mean '{close[0]}'?" if close else "define the function in your program, or check its spelling"
@@ -764,11 +913,30 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             self._expr(a)
             if _numeric(pt):
                 a = e.args[k - 1] = self._number(a, f"argument {k} of '{name}' ({pn})")
+                if pt is D and a.ty is I:
+                    self._int_division_as_double(a)
             at = a.ty
             if not (at is pt or (_numeric(at) and _numeric(pt))):
                 raise self.error(f"argument {k} of '{name}' ({pn}) must be {article(pt)}, but this is {article(at)}",
                                  a.span, hint=f"'{name}' is {signature}")
         return returns
+
+    def _matrix_form(self, e: N.Call, b) -> bool:
+        """A built-in with a matrix form (sin(t), max(v), mod(A, 2)) called with a matrix argument:
+        that form, whose result is a matrix.  False (nothing visited) when no argument is a matrix."""
+        if M not in [self._expr(a) for a in e.args]:
+            for a in e.args:        # visited again by the scalar form's checks
+                a.ty = None
+            return False
+        if not b.matrix_required <= len(e.args) <= len(b.params):
+            want = f"{b.matrix_required} to {len(b.params)}" if b.matrix_required < len(b.params) else f"{len(b.params)}"
+            raise self.error(f"'{e.name}' takes {want} arguments, but {len(e.args)} were given", e.span,
+                             hint=f"'{e.name}' is {b.signature}, and takes matrices too")
+        for k, a in enumerate(e.args, 1):
+            if not _numeric(a.ty) and a.ty is not M:
+                raise self.error(f"argument {k} of '{e.name}' must be a number or a matrix, not {article(a.ty)}", a.span)
+        e.kind = "builtin_matrix"
+        return True
 
     def _printf(self, e: N.Call) -> Type:
         e.kind = "printf"
@@ -776,14 +944,13 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
             raise self.error("printf needs a format string", e.span, hint='printf("x = %f\\n", x);')
         for a in e.args:
             self._expr(a)
+        if M in [a.ty for a in e.args[1:]]:
+            return self._printf_cycling(e)
         e.args[1:] = [self._number(a, f"argument {k} of printf") for k, a in enumerate(e.args[1:], 2)]
         types = [a.ty for a in e.args]
         if types[0] is not S:
             raise self.error(f"the first argument of printf must be a format string, not {article(types[0])}",
                              e.args[0].span, hint='printf("%f\\n", x);')
-        for a, t in zip(e.args[1:], types[1:]):
-            if t is M:
-                raise self.error("printf cannot print a matrix", a.span, hint="use disp(A), or print elements A[i,j]")
         fmt = e.args[0]
         if isinstance(fmt, N.Str):
             try:
@@ -799,6 +966,33 @@ class Checker(N.NodeVisitor, covers=(N.Stmt, N.Expr)):
                 if problem:
                     raise self.error(problem, a.span)
         return V
+
+
+    def _printf_cycling(self, e: N.Call) -> Type:
+        """printf with a matrix argument, as Octave's: the elements (column by column) and the other
+        values in one list, the format used again and again until the list is used up."""
+        e.kind = "printf_matrix"
+        if e.args[0].ty is not S:
+            raise self.error(f"the first argument of printf must be a format string, not {article(e.args[0].ty)}",
+                             e.args[0].span, hint='printf("%f\\n", x);')
+        if isinstance(e.args[0], N.Str):
+            try:
+                parse_format(e.args[0].value)
+            except FormatError as exc:
+                raise self.error(str(exc), e.args[0].span) from None
+        for a in e.args[1:]:
+            if a.ty is V:
+                raise self.error("printf cannot print nothing (void)", a.span)
+        return V
+
+
+def _truncated(e: N.Binary) -> str:
+    """'1/2 is 0' for two literals, else 'the fraction is dropped'."""
+    if type(e.left) is N.Num and type(e.right) is N.Num and e.right.value != 0:
+        a, b = e.left.value, e.right.value
+        q = abs(a) // abs(b) * (1 if (a < 0) == (b < 0) else -1)
+        return f"{a}/{b} is {q}"
+    return "the fraction is dropped"
 
 
 def _close_match(name: str, names: list[str]) -> list[str]:

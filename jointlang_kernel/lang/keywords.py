@@ -14,16 +14,22 @@ CONTROL_KEYWORD_DOCS = {
     "if": "if (condition) { ... } else { ... }: run a block when the condition is non-zero.",
     "else": "else: the block an 'if' runs when its condition is zero.",
     "while": "while (condition) { ... }: repeat the block while the condition is non-zero.",
+    "do": "do { ... } while (condition);: run the block once, then again while the condition is non-zero.",
     "for": "for (init; condition; step) { ... }: C's counting loop.",
     "break": "break: leave the innermost loop.",
     "continue": "continue: go on with the next iteration of the innermost loop.",
     "return": "return value;: leave the function, giving its result.",
 }
-KEYWORD_DOCS = {**TYPE_KEYWORD_DOCS, **CONTROL_KEYWORD_DOCS}
+#: The qualifiers.
+QUALIFIER_KEYWORD_DOCS = {
+    "const": "const: a variable or parameter that cannot be assigned after its declaration, e.g. 'const double g = 9.81;'.",
+}
+KEYWORD_DOCS = {**TYPE_KEYWORD_DOCS, **CONTROL_KEYWORD_DOCS, **QUALIFIER_KEYWORD_DOCS}
 
 TYPE_KEYWORDS = frozenset(TYPE_KEYWORD_DOCS)
 CONTROL_KEYWORDS = frozenset(CONTROL_KEYWORD_DOCS)
-KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS
+QUALIFIER_KEYWORDS = frozenset(QUALIFIER_KEYWORD_DOCS)
+KEYWORDS = TYPE_KEYWORDS | CONTROL_KEYWORDS | QUALIFIER_KEYWORDS
 
 # C words a student may reach for; they are not part of JointLang, and messages say what to use.
 C_ONLY_WORDS = {
@@ -34,7 +40,6 @@ C_ONLY_WORDS = {
     "short": "use 'int'",
     "unsigned": "use 'int'",
     "switch": "use 'if' / 'else if' / 'else'",
-    "do": "use a 'while' loop",
 }
 
 # MATLAB words a student may reach for (not reserved: 'end' can still name a variable); a

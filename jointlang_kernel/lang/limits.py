@@ -60,7 +60,7 @@ class Limits:
     allocation (all the matrices a session holds, a recursion's included)."""
 
     max_elements: int = 10_000_000
-    max_depth: int = 800
+    max_depth: int = 10_000
     memory_mb: int = field(default_factory=default_memory_mb)
 
 

@@ -101,13 +101,24 @@ def as_matrix(x) -> np.ndarray:
 
 # ---- C integer semantics -----------------------------------------------------------------
 
+INT_MIN, INT_MAX = -2**31, 2**31 - 1       # C's 32-bit int
+_INT_HINT = "C's int holds -2147483648 to 2147483647; use a double for larger numbers"
+
+
+def int_overflow(v: int) -> int:
+    """An int result outside C's 32 bits: C's signed overflow is undefined, so JointLang stops."""
+    raise JointLangRuntimeError(f"int overflow: the result {v} does not fit in C's 32-bit int", hint=_INT_HINT)
+
+
 def idiv(a: int, b: int) -> int:
-    """C's int / int: truncates toward zero."""
+    """C's int / int: truncates toward zero; INT_MIN / -1 overflows."""
     if b == 0:
         raise JointLangRuntimeError("integer division by zero")
     q = a // b
     if q < 0 and q * b != a:
         q += 1
+    if q > INT_MAX:
+        int_overflow(q)
     return q
 
 
@@ -118,24 +129,25 @@ def imod(a: int, b: int) -> int:
     return a - idiv(a, b) * b
 
 
-MAX_INT_BITS = 100_000  # about 30,000 digits; repeated squaring would otherwise fill the memory
-
-
 def imul(a: int, b: int) -> int:
-    """int * int, refused before it is computed when the result would pass MAX_INT_BITS."""
-    if a.bit_length() + b.bit_length() > MAX_INT_BITS + 1:
-        raise JointLangRuntimeError(f"an int became too large (more than {MAX_INT_BITS} bits, about 30000 digits)",
-                                    hint="use a double for very large numbers")
-    return a * b
+    """int * int, an error when C's 32-bit product would overflow (13! does)."""
+    p = a * b
+    if INT_MIN <= p <= INT_MAX:
+        return p
+    int_overflow(p)
 
 
 def to_int(x) -> int:
-    """Assigning a double to an int truncates toward zero, as C does."""
+    """Assigning a double to an int truncates toward zero, as C does; outside C's int it is an error
+    (C leaves that undefined)."""
     try:
-        return int(x)
+        v = int(x)
     except (OverflowError, ValueError):
         raise JointLangRuntimeError(f"cannot store {x} in an int",
                                     hint="an int can only hold a finite whole number") from None
+    if INT_MIN <= v <= INT_MAX:
+        return v
+    raise JointLangRuntimeError(f"cannot store {x} in an int: it is outside C's 32-bit int", hint=_INT_HINT)
 
 
 def spow(a, b) -> float:
@@ -148,6 +160,15 @@ def spow(a, b) -> float:
         raise JointLangRuntimeError(f"{a}^{b} has no real result (a negative number raised to a fractional power)") from None
     except OverflowError:
         raise JointLangRuntimeError(f"{a}^{b} is too large for a double") from None
+
+
+def ldiv(a, b) -> float:
+    """MATLAB's scalar ``a \\ b``: b / a, one division (5 \\ 3 is 0.6, not 5^-1 * 3)."""
+    if a == 0:
+        raise JointLangRuntimeError("division by zero ('\\' with 0 on the left)")
+    if b.__class__ is np.ndarray:
+        return np.divide(b, a, dtype=np.float64)
+    return b / float(a)
 
 
 # ---- matrix arithmetic -------------------------------------------------------------------
@@ -454,3 +475,153 @@ def set2(a: np.ndarray, i, j, value) -> np.ndarray:
     a[i - 1, j - 1] = value
     return a
 
+
+
+# ---- MATLAB's ranges, 'end', ':', masks and parts of a matrix -----------------------------
+
+class Mask:
+    """A 0/1 matrix meant as MATLAB's logical index (v[v > 0]): its non-zero places are taken."""
+
+    __slots__ = ("places",)
+
+    def __init__(self, a: np.ndarray) -> None:
+        self.places = a != 0
+
+
+def mask(a: np.ndarray) -> Mask:
+    return Mask(a)
+
+
+def end(a: np.ndarray, k: int, n: int) -> int:
+    """MATLAB's 'end' as index k of n: the number of elements (one index), rows or columns."""
+    return int(a.size if n == 1 else a.shape[k])
+
+
+def span(start, step, stop) -> np.ndarray:
+    """a:step:b as Octave makes it: start + k*step for k = 0, 1, ... while within stop (a tolerance of
+    a few eps for steps like 0.1), as a row; empty when it runs the other way."""
+    if step == 0 or (stop - start) * step < 0 or not all(map(math.isfinite, (start, step, stop))):
+        if step == 0 or (stop - start) * step < 0:
+            return np.zeros((1, 0))
+        raise JointLangRuntimeError("a range needs finite numbers")
+    n = int(math.floor((stop - start) / step * (1 + 4 * _EPS))) + 1
+    check_elements(1, n)
+    out = start + np.arange(n) * float(step)
+    if n and (out[-1] - stop) * step > 0:
+        out[-1] = stop
+    return out.reshape(1, -1)
+
+
+def _places(i, extent: int, what: str) -> np.ndarray:
+    """One index of A[...] as 0-based positions: ':' all, a mask its places, else whole numbers >= 1."""
+    if i is None:
+        return np.arange(extent)
+    if i.__class__ is Mask:
+        places = i.places.T.ravel()
+        if places.size > extent and places[extent:].any():
+            raise JointLangRuntimeError(f"the mask has a 1 at place {int(np.flatnonzero(places)[-1]) + 1}, "
+                                        f"beyond the {extent} {what}")
+        return np.flatnonzero(places)
+    values = np.asarray(i, dtype=np.float64).T.ravel() if i.__class__ is np.ndarray else np.array([float(i)])
+    if values.size and not (np.all(values == np.floor(values)) and values.min() >= 1):
+        bad = next(v for v in values.tolist() if v != math.floor(v) or v < 1)
+        raise JointLangRuntimeError(f"index {_show(bad)} is not a whole number of 1 or more",
+                                    hint="indices start at 1; a 0/1 matrix indexes as a mask only when it is a "
+                                         "comparison written in the index (v[v > 0])")
+    return values.astype(np.intp) - 1
+
+
+def _show(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else repr(x)
+
+
+def index(a: np.ndarray, args: tuple) -> np.ndarray:
+    """A part of a matrix: v[2:4], A[2:end, :], v[v > 0], A[:, [1 3]] (MATLAB's shapes)."""
+    r, c = a.shape
+    if len(args) == 1:
+        places = _places(args[0], a.size, "elements")
+        if places.size and places.max() >= a.size:
+            raise JointLangRuntimeError(f"index {int(places.max()) + 1} is out of range for a {size(a)} matrix "
+                                        f"(valid: 1 to {a.size})")
+        flat = a.T.ravel()[places]
+        i = args[0]
+        if i is None or i.__class__ is Mask and r != 1 and c != 1:
+            return flat.reshape(-1, 1)           # A[:] and a mask of a matrix: a column
+        if r == 1 or (c == 1 and i.__class__ is not Mask and (i.__class__ is not np.ndarray or 1 in i.shape)):
+            return flat.reshape(1, -1) if r == 1 else flat.reshape(-1, 1)   # a vector keeps its direction
+        if i.__class__ is Mask:
+            return flat.reshape(-1, 1)
+        return flat.reshape(i.shape) if i.__class__ is np.ndarray else flat.reshape(1, 1)
+    rows = _places(args[0], r, "rows")
+    cols = _places(args[1], c, "columns")
+    for places, extent, what in ((rows, r, "row"), (cols, c, "column")):
+        if places.size and places.max() >= extent:
+            raise JointLangRuntimeError(f"{what} {int(places.max()) + 1} is out of range for a {size(a)} matrix")
+    return a[np.ix_(rows, cols)]
+
+
+def index_set(a: np.ndarray, args: tuple, value) -> np.ndarray:
+    """A[part] = value: value one number (every place gets it) or as many numbers as places; the
+    matrix grows as in MATLAB when an index passes its end; returns the matrix to keep."""
+    r, c = a.shape
+    if len(args) == 1:
+        places = _places(args[0], a.size, "elements")
+        need = int(places.max()) + 1 if places.size else 0
+        if need > a.size:
+            if r > 1 and c > 1:
+                raise JointLangRuntimeError(f"index {need} is out of range for a {size(a)} matrix",
+                                            hint="only a row or column vector grows through a single index")
+            a = _grow(a, need, 1) if c == 1 and r > 1 else _grow(a, 1, need)
+            r, c = a.shape
+        flat = a.T.copy().ravel()
+        flat[places] = _values_for(value, places.size)
+        return flat.reshape(c, r).T.copy()
+    rows = _places(args[0], r, "rows")
+    cols = _places(args[1], c, "columns")
+    need_r = max(r, int(rows.max()) + 1 if rows.size else 0)
+    need_c = max(c, int(cols.max()) + 1 if cols.size else 0)
+    if (need_r, need_c) != (r, c):
+        a = _grow(a, need_r, need_c)
+    if value.__class__ is np.ndarray and value.shape != (1, 1):
+        if value.shape != (rows.size, cols.size) and value.size != rows.size * cols.size:
+            raise JointLangRuntimeError(f"cannot put a {size(value)} matrix into a {rows.size}x{cols.size} part",
+                                        hint="the part and the value need the same size, or the value one number")
+        value = value.reshape(cols.size, rows.size).T if value.shape != (rows.size, cols.size) else value
+    elif value.__class__ is np.ndarray:
+        value = float(value[0, 0])
+    a[np.ix_(rows, cols)] = value
+    return a
+
+
+def _values_for(value, count: int):
+    if value.__class__ is not np.ndarray:
+        return float(value)
+    if value.size == 1:
+        return float(value.ravel()[0])
+    if value.size != count:
+        raise JointLangRuntimeError(f"cannot put {value.size} numbers ({size(value)}) into {count} places",
+                                    hint="the part and the value need the same number of elements, or the value one number")
+    return value.T.ravel()
+
+
+# ---- MATLAB's A \ B and A / B --------------------------------------------------------------
+
+def left_divide(a: np.ndarray, b) -> np.ndarray:
+    """A \\ B: for a square A the solve of A^-1 * B; for any other A the least-squares solution
+    (minimum norm), as Octave computes it (LAPACK's gelsd)."""
+    if a.shape[0] == a.shape[1] or b.__class__ is not np.ndarray:
+        return solve(a, b)
+    if a.shape[0] != b.shape[0]:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '\\': {size(a)} and {size(b)}",
+                                    hint="A \\ b needs as many rows in A as in b")
+    return np.linalg.lstsq(a, b, rcond=None)[0]
+
+
+def right_divide(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A / B, MATLAB's solution X of X*B = A: (B' \\ A')'."""
+    if b.shape == (1, 1):
+        return mdiv(a, float(b[0, 0]))
+    if a.shape[1] != b.shape[1]:
+        raise JointLangRuntimeError(f"matrix sizes do not match for '/': {size(a)} and {size(b)}",
+                                    hint="A / B needs as many columns in A as in B")
+    return left_divide(b.T.copy(), a.T.copy()).T.copy()

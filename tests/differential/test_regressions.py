@@ -37,13 +37,13 @@ def error_of(source: str, **kwargs) -> JointLangError:
 # ---- printf: no C output exists, so a clear error -------------------------------------------
 
 @pytest.mark.parametrize("source, words", [
-    ('printf("%u\\n", 3000000000);', ["'%u'", "-2147483648 to 2147483647", "3000000000", "%lu"]),
-    ('printf("%x\\n", -2147483649);', ["'%x'", "-2147483649"]),
-    ('printf("%o\\n", 2147483648);', ["'%o'", "2147483648"]),
-    ('printf("%hhd\\n", 2147483648);', ["'%hhd'", "char"]),
-    ('int big = 1; for (int i = 0; i < 64; i++) big = big * 2; printf("%lx\\n", big);', ["'%lx'", "64-bit"]),
+    ('printf("%u\\n", 3000000000);', ["3000000000 does not fit in an int", "3000000000.0"]),
+    ('printf("%x\\n", -2147483649);', ["2147483649 does not fit in an int"]),
+    ('printf("%o\\n", 2147483648);', ["2147483648 does not fit in an int"]),
+    ('printf("%hhd\\n", 2147483648);', ["2147483648 does not fit in an int"]),
+    ('int big = 1; for (int i = 0; i < 64; i++) big = big * 2; printf("%lx\\n", big);', ["int overflow", "2147483648"]),
 ])
-def test_unsigned_and_narrowed_conversions_outside_cs_int_range_are_errors(source, words):
+def test_a_value_outside_cs_int_never_reaches_printf(source, words):
     err = error_of(source)
     text = err.render()
     assert err.span is not None and all(w in text for w in words), text
@@ -65,9 +65,32 @@ def test_c_of_a_code_beyond_ascii_is_an_error():
     assert "'%c' prints an ASCII character code between 0 and 127, not 233" in err.message, err.render()
 
 
-def test_a_plain_d_still_prints_any_int_exactly():
-    out, _ = run('int big = 1; for (int i = 0; i < 40; i++) big = big * 2; printf("%d\\n", big);')
-    assert out == f"{2**40}\n"
+# ---- int is C's 32-bit int: a result C leaves undefined is an error at its line ------------------
+
+@pytest.mark.parametrize("source, line, col, words", [
+    ("int f = 1;\nfor (int i = 1; i <= 13; i++)\n    f = f * i;", 3, 9, ["int overflow", "6227020800"]),
+    ("int b = 3000000000;", 1, 9, ["3000000000 does not fit in an int", "3000000000.0"]),
+    ("int m = INT_MIN;\nint k = -m;", 2, 9, ["int overflow", "2147483648"]),
+    ("int m = INT_MIN;\nprintf(\"%d\\n\", m / -1);", 2, 16, ["int overflow", "2147483648"]),
+    ("int i = 1e10;", 1, 9, ["cannot store 10000000000.0 in an int", "32-bit"]),
+    ("int seed = 42;\nseed = seed * 1103515245 + 12345;", 2, 8, ["int overflow"]),
+    ("int x = INT_MAX;\nx++;", 2, 1, ["int overflow", "2147483648"]),
+    ("int x = INT_MAX;\nx += 1;", 2, 1, ["int overflow"]),
+    ("int x = 2000000000;\nif (x + x > 0) printf(\"big\");", 2, 5, ["int overflow", "4000000000"]),
+    ("int x = 2000000000;\ndouble d = x + x;", 2, 12, ["int overflow"]),
+    ("int twice(int a) { return a + a; }\nprintf(\"%d\", twice(2000000000));", 2, 14, ["int overflow"]),
+    ("int fact(int n) { if (n <= 1) return 1; return n * fact(n - 1); }\nint f = fact(13);", 1, 48, ["int overflow"]),
+])
+def test_an_int_result_outside_cs_32_bits_is_an_error_at_its_line(source, line, col, words):
+    err = error_of(source)
+    assert (err.span.line, err.span.col) == (line, col), err.render()
+    for w in words:
+        assert w in err.render(), err.render()
+
+
+def test_an_int_range_check_adds_no_helper_call_to_a_counting_loop():
+    out, _ = run("int n = 0; int i = 0; while (i < 100000) { n += i % 7; i++; } printf(\"%d\\n\", n);")
+    assert out == f"{sum(i % 7 for i in range(100000))}\n"
 
 
 # ---- degree trigonometry ------------------------------------------------------------------------
@@ -212,3 +235,60 @@ def test_the_vector_growth_benchmark_agrees_with_its_python_twin():
     with redirect_stdout(buf):
         exec(compile((bench / "vector_growth.py").read_text(), "vector_growth.py", "exec"), {"__name__": "__main__"})
     assert out == buf.getvalue() == "50000.000000\n"
+
+
+# ---- strings: C's char arrays of UTF-8 bytes -------------------------------------------------
+
+@pytest.mark.parametrize("literal, col, words", [
+    (r'"a\x"', 10, ["\\x used with no following hex digits"]),
+    (r'"\x41BC"', 9, ["out of range", "\\x41\\x42\\x43"]),
+    (r'"\400"', 9, ["octal escape", "out of range"]),
+    (r'"\xff"', 9, ["not UTF-8 text", "0xff"]),
+])
+def test_an_escape_c_refuses_or_bytes_that_are_not_text_are_located_errors(literal, col, words):
+    err = error_of(f"printf({literal});")
+    assert err.span.line == 1 and err.span.col == col, err.render()
+    for w in words:
+        assert w in err.render()
+
+
+def test_a_precision_that_cuts_a_character_is_an_error():
+    err = error_of('printf("%.1s", "°C");')
+    assert "inside a character" in err.render()
+
+
+# ---- int / int in MATLAB-style code: C's rule, with a warning at the '/' -------------------------
+
+def test_int_division_in_a_matrix_literal_keeps_cs_rule_and_warns_at_each_slash():
+    out, warnings = run("matrix H = [1 1/2; 1/2 1/3];\ndisp(H);")
+    assert out == "   1   0\n   0   0\n"
+    heads = [w.lstrip("\n").split("\n", 1)[0] for w in warnings]
+    assert [h.split(": ")[0] for h in heads] == ["warning"] * 3
+    assert ["prog.jc:1:16", "prog.jc:1:21", "prog.jc:1:25"] == [h.split(": ")[1] for h in heads], heads
+
+
+def test_int_division_kept_an_int_does_not_warn():
+    _, warnings = run("int n = 7; int q = n / 2; int r = (n / 2) * 3; printf(\"%d %d\\n\", q, r);")
+    assert warnings == []
+
+
+def test_printf_of_a_matrix_with_a_fraction_for_d_is_an_error_not_octaves_silent_switch():
+    err = error_of('printf("%d\\n", [1 2.5]);')
+    assert "value 2 to print is 2.5" in err.render() and "'%g'" in err.render()
+
+
+# ---- a run-time error inside a function names the calls that led there -------------------------
+
+def test_a_run_time_error_in_a_function_names_each_call_with_its_arguments():
+    err = error_of("double step(double x, double y) {\n    return sqrt(x - y);\n}\n"
+                   "void move_to(double x, double y, int n) {\n    double s = 0;\n"
+                   "    for (int i = 0; i < n; i++) s += step(x, y + i);\n}\nmove_to(30, 29, 5);\n")
+    assert (err.span.line, err.span.col) == (2, 12)
+    assert err.notes == ("in step(30, 31), called from prog.jc:6:38", "in move_to(30, 29, 5), called from prog.jc:8:1")
+    assert err.render().endswith("note: in move_to(30, 29, 5), called from prog.jc:8:1")
+
+
+def test_a_deep_recursion_error_shortens_its_chain():
+    err = error_of("int down(int n) { return n == 0 ? 1 / n : down(n - 1); }\ndown(50);")
+    assert len(err.notes) == 6 and "more calls" in err.notes[4]
+    assert err.notes[0] == "in down(0), called from prog.jc:1:43" and err.notes[-1].endswith("prog.jc:2:1")
