@@ -23,6 +23,7 @@ import ipywidgets as W
 
 from ..errors import JointLangError
 from ..pacing import SPEED_CHOICES, Pacing
+from ..robot.events import RobotObserver
 from .browser_input import guard_messages
 from .camera_view import take_picture
 from .joint_sliders import JointSlider, JointSliders
@@ -67,7 +68,7 @@ def _message_html(message: str, hint: str | None) -> str:
     return f"<div class='jointlang-panel-error' style='color:#b00020'>{body}</div>"
 
 
-class ViewPanel:
+class ViewPanel(RobotObserver):
     """The widgets of one ``%view`` and the robot observer that keeps them in step."""
 
     def __init__(self, session, *, pacing: Pacing | None = None, height: int = 440) -> None:
@@ -87,9 +88,9 @@ class ViewPanel:
         self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
         self.reset_button = W.Button(description="Reset", icon="refresh",
                                      tooltip="home, clear the trace and the limit message")
-        self.trace_box = W.Checkbox(value=bool(getattr(self.robot, "trace", False)), description="trace",
+        self.trace_box = W.Checkbox(value=self.robot.trace, description="trace",
                                     indent=False)
-        self.keep_box = W.Checkbox(value=bool(getattr(self.robot, "keep_traces", False)),
+        self.keep_box = W.Checkbox(value=self.robot.keep_traces,
                                    description="keep earlier traces", indent=False)
         self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
         self.speeds = dict(SPEED_CHOICES)
@@ -160,7 +161,7 @@ class ViewPanel:
         joints = []
         for i, joint in enumerate(arm.joints):
             lo, hi = float(joint.range[0]), float(joint.range[1])
-            unit = self._unit(joint)
+            unit = joint.unit(arm.length_unit)
             step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
             joints.append({"label": f"{i + 1} {joint.name}", "unit": unit, "min": lo, "max": hi, "step": step,
                            "tooltip": f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]"})
@@ -169,11 +170,6 @@ class ViewPanel:
             self.joint_sliders.values = self._clamped(self.robot.q)
             self.joint_sliders.epoch += 1
         self.sliders = [JointSlider(self.joint_sliders, i) for i in range(len(joints))]
-
-    def _unit(self, joint) -> str:
-        arm = self.robot.arm
-        return joint.unit(arm.length_unit) if hasattr(joint, "unit") else (
-            "deg" if joint.type == "revolute" else arm.length_unit)
 
     def _clamped(self, q) -> list[float]:
         """The pose as the sliders show it (each value inside its slider's range)."""
@@ -184,7 +180,7 @@ class ViewPanel:
         hand = arm.hand(q)
         rows = "".join(
             f"<tr><td>{i + 1}</td><td>{text(j.name)}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
-            f"<td>{text(self._unit(j))}</td></tr>"
+            f"<td>{text(j.unit(arm.length_unit))}</td></tr>"
             for i, (j, v) in enumerate(zip(arm.joints, q))
         )
         self.readout.value = (
@@ -196,9 +192,9 @@ class ViewPanel:
         )
 
     def _update_replay(self) -> None:
-        rec = getattr(self.robot, "recording", None)
+        rec = self.robot.recording
         n = len(rec) if rec is not None else 0
-        usable = n > 1 and getattr(rec, "n_joints", len(self.robot.arm.joints)) == len(self.robot.arm.joints)
+        usable = n > 1 and rec.n_joints == len(self.robot.arm.joints)
         with self._hold():
             self.replay.max = max(n - 1, 0)
             self.replay_play.max = max(n - 1, 0)
@@ -234,7 +230,7 @@ class ViewPanel:
     # -- widget callbacks -------------------------------------------------------------
     def _slider_dragged(self, i: int, value: float) -> None:
         """The user dragged slider ``i`` to ``value`` (already checked: finite, in the joint's range)."""
-        if getattr(self.robot, "running", False):
+        if self.robot.running:
             return
         q = [float(v) for v in self.robot.q]
         q[i] = value
@@ -331,8 +327,8 @@ class ViewPanel:
 
     def trace_changed(self, robot) -> None:
         with self._hold():
-            self.trace_box.value = bool(getattr(robot, "trace", self.trace_box.value))
-            self.keep_box.value = bool(getattr(robot, "keep_traces", self.keep_box.value))
+            self.trace_box.value = robot.trace
+            self.keep_box.value = robot.keep_traces
 
     def run_started(self, robot) -> None:
         with self.joint_sliders.hold_sync():
@@ -341,7 +337,7 @@ class ViewPanel:
         for widget in (self.home_button, self.reset_button, self.replay, self.replay_play):
             widget.disabled = True
         live = live_panels(robot)
-        if getattr(robot, "pace", None) and live and live[-1] is self:
+        if robot.pace and live and live[-1] is self:
             self._wait_for_a_drawing_view([p.widget for p in live])
 
     def _wait_for_a_drawing_view(self, widgets) -> None:
@@ -385,12 +381,9 @@ class ViewPanel:
 
     def detach(self) -> None:
         """Stop following the robot (a newer panel took over)."""
-        views = getattr(self.session, "views", None)
         for observer in (self.view, self):
             if observer in self.robot.observers:
                 self.robot.observers.remove(observer)
-            if isinstance(views, list) and observer in views:
-                views.remove(observer)
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")

@@ -105,7 +105,6 @@ class ArmViewWidget(anywidget.AnyWidget):
         super().__init__(**kwargs)
         self.window = window if window is not None else MeshcatWindow()
         self.window.keyed_sink = self._send_commands
-        self.views_ready = 0
         # called when a view's refresh button asks for a fresh camera picture
         self.camera_requested: Callable[[], None] | None = None
         self.front_end_seen = threading.Event()  # a page made this model (heard even while a cell runs)
@@ -133,7 +132,6 @@ class ArmViewWidget(anywidget.AnyWidget):
         """A message of the view in the browser (a refusal raises, for the panel to show)."""
         kind = content.get("type") if isinstance(content, dict) else None
         if kind == "ready":
-            self.views_ready += 1
             self.replay()
         elif kind == "model":
             self.front_end_seen.set()

@@ -17,20 +17,21 @@ from jointlang_kernel.kernel.output import ThrottledWriter
 from jointlang_kernel.kernel.runner import CellRunner
 from jointlang_kernel.lang.builtins import STANDARD_BUILTINS
 from jointlang_kernel.robot import vision
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.session import limits_from_env
 
 norm = STANDARD_BUILTINS["norm"].func
 
 
-class _Breaks:
-    """A robot observer with a bug: it fails on the fifth tick of a run."""
+class _Breaks(RobotObserver):
+    """A robot observer with a bug: it fails on the block that holds the fifth tick of a run."""
 
     def __init__(self) -> None:
-        self.ticks = 0
+        self.seen = 0
 
-    def ticked(self, robot, k) -> None:
-        self.ticks += 1
-        if self.ticks == 5:
+    def ticks(self, robot, start, stop) -> None:
+        before, self.seen = self.seen, self.seen + stop - start
+        if before < 5 <= self.seen:
             raise ValueError("an observer's own bug")
 
 

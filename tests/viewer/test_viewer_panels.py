@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from jointlang_kernel.pacing import Pacing
+from jointlang_kernel.robot.events import RobotObserver
 from jointlang_kernel.robot.models import parse_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import HeadlessView, dh_editor, view_panel
@@ -52,8 +53,8 @@ def test_sliders_are_disabled_during_a_run_and_end_at_its_final_pose(session):
     panel = view_panel(session).panel
     seen = []
 
-    class Probe:
-        def ticked(self, robot, k):
+    class Probe(RobotObserver):
+        def ticks(self, robot, start, stop):
             seen.append(all(s.disabled for s in panel.sliders))
 
     session.robot.observers.append(Probe())
@@ -127,9 +128,9 @@ def test_readout_and_sliders_follow_a_live_run_together(session):
 def test_sliders_ignore_drags_during_a_run(session):
     panel = view_panel(session).panel
 
-    class Drag:
-        def ticked(self, robot, k):
-            if k == 3:
+    class Drag(RobotObserver):
+        def ticks(self, robot, start, stop):
+            if start <= 3 < stop:
                 drag(panel, 1, 20.0)
 
     session.robot.observers.append(Drag())
