@@ -14,12 +14,14 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import timing  # noqa: E402  (benchmarks/timing.py)
 
 from jointlang_kernel.lang.builtins import STANDARD_BUILTINS  # noqa: E402
 
@@ -28,12 +30,7 @@ norm = STANDARD_BUILTINS["norm"].func
 
 
 def best(func, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return timing.best(func, repeat)
 
 
 def main() -> int:

@@ -15,12 +15,14 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import timing  # noqa: E402  (benchmarks/timing.py)
 
 from jointlang_kernel.robot import vision  # noqa: E402
 
@@ -35,12 +37,7 @@ QUICK = ROWS[:3]
 
 
 def best(func, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return timing.best(func, repeat)
 
 
 def octave_times(pairs: list[tuple[Path, Path, Path]]) -> list[float]:

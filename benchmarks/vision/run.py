@@ -22,6 +22,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import timing  # noqa: E402  (benchmarks/timing.py)
 
 from jointlang_kernel.robot import vision  # noqa: E402
 from jointlang_kernel.robot.camera import camera_for, gray  # noqa: E402
@@ -33,12 +36,7 @@ RENDER_TARGET_MS = 20.0
 
 
 def best(func, repeat: int = 7) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return timing.best(func, repeat)
 
 
 def scene_robot() -> Robot:
