@@ -38,7 +38,8 @@ def _module_summary(path: Path) -> str:
 def module_map() -> str:
     """Every module of the package with the first paragraph of its docstring, floor by floor."""
     package = ROOT / "jointlang_kernel"
-    paths = sorted(p for p in package.rglob("*.py") if p.name != "__main__.py" and "templates" not in p.parts)
+    paths = sorted(p for p in package.rglob("*.py")
+                   if p.name not in ("__main__.py", "_version.py") and "templates" not in p.parts)   # _version.py: written by the build
     rows = [(p.relative_to(package).as_posix(), _module_summary(p)) for p in paths]
     lines = ["| module | what it is for |", "|---|---|"]
     lines += [f"| `{_cell(name)}` | {_cell(doc)} |" for name, doc in rows]

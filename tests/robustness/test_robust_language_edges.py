@@ -43,26 +43,17 @@ def test_math_builtins_on_non_finite_values_answer_clearly(call):
         assert call.split("(")[0] in text or "number" in text or "singular" in text, text
 
 
-def test_printing_an_int_with_five_thousand_digits():
-    kind, text = outcome(BIG + ' printf("%d\\n", big);')
-    if kind == "ok":
-        assert text == "1" + "0" * 5000 + "\n"
-    else:
-        assert kind == "JointLangRuntimeError" and "digits" in text, text
+@pytest.mark.parametrize("use", [' printf("%d\\n", big);', " disp(big);"])
+def test_an_int_growing_past_cs_32_bits_stops_at_the_overflowing_line(use):
+    """C's int is 32 bits: 10^10 in an int is an error at the product, never a wider int."""
+    kind, text = outcome(BIG + use)
+    assert kind == "JointLangRuntimeError" and "10000000000 does not fit in C's 32-bit int" in text, text
 
 
-def test_disp_of_an_int_with_five_thousand_digits():
-    kind, text = outcome(BIG + " disp(big);")
-    if kind == "ok":
-        assert text.strip() in ("1" + "0" * 5000, "1.0000e+5000"), text[:100]
-    else:
-        assert kind == "JointLangRuntimeError" and "digits" in text, text
-
-
-def test_a_cell_result_with_five_thousand_digits_can_be_shown():
-    result = Interpreter(write=lambda s: None).execute(BIG + " big", cell=True)
-    text = format_value(result.value, result.type)
-    assert isinstance(text, str) and text
+def test_a_cell_result_past_cs_32_bits_is_a_located_error():
+    with pytest.raises(JointLangRuntimeError) as caught:
+        Interpreter(write=lambda s: None).execute(BIG + " big", cell=True)
+    assert "32-bit int" in caught.value.message and caught.value.span is not None
 
 
 @pytest.mark.parametrize("fmt", ["%1000000000d", "%.1000000000f", "%999999999s", "%-100000000e"])
@@ -92,9 +83,10 @@ def test_an_outer_product_past_the_element_limit_is_refused_before_allocating():
         it.execute("matrix a = ones(5000, 1); matrix b = a * a';")
 
 
-def test_ints_keep_working_far_past_64_bits():
-    assert outcome('int x = 2147483647; x = x * x * x * x; printf("%d", x % 1000007);') == (
-        "ok", str((2147483647 ** 4) % 1000007))
+def test_int_arithmetic_near_cs_limits_is_exact_and_past_them_an_error():
+    assert outcome('int x = 2147483647; x = x % 1000007 * 2; printf("%d", x);') == ("ok", str(2147483647 % 1000007 * 2))
+    kind, text = outcome('int x = 2147483647; x = x * x; printf("%d", x);')
+    assert kind == "JointLangRuntimeError" and "32-bit int" in text, text
 
 
 @pytest.mark.parametrize("program", [

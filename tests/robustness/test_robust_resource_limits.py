@@ -45,8 +45,8 @@ BOMBS = {
                                  ("completed", "JointLangCompileError"), ("1", "nested too deeply")),
     "deeply nested blocks": ("void main() " + "{" * 5000 + "}" * 5000, 10, "JointLangCompileError",
                              "nested too deeply"),
-    "10^7-iteration loop": ("int s = 0; int i; for (i = 0; i < 10000000; i++) { s += i; } s", 40, "completed",
-                            "49999995000000"),
+    "10^7-iteration loop": ("int s = 0; int i; for (i = 0; i < 10000000; i++) { s = (s + i) % 1000007; } s", 40,
+                            "completed", "2485"),
     "10^7-iteration while loop": ("int n = 0; while (n < 10000000) { n = n + 1; } n", 40, "completed", "10000000"),
     "huge printf output": ('int i; for (i = 0; i < 300000; i++) { printf("line %d of the output\\n", i); }', 20,
                            "completed", "line 299999 of the output"),
@@ -57,7 +57,7 @@ BOMBS = {
     "string concatenation": ('string s = "ab"; int i; for (i = 0; i < 64; i++) { s = s + s; }', 5,
                              "JointLangCompileError", "cannot be used with a string"),
     "int squaring": ("int x = 3; int i; for (i = 0; i < 64; i++) { x = x * x; }", 10, "JointLangRuntimeError",
-                     "too large"),
+                     "does not fit in C's 32-bit int"),
     "printing a 5000-digit int": ('int x = 1; int i; for (i = 0; i < 5000; i++) { x = x * 10; } printf("%d", x);',
                                   10, None, None),
 }
@@ -114,13 +114,10 @@ def test_bomb_gives_a_clear_error_or_completes(reports, name):
         assert r["error"].startswith("bomb.jc:"), r["error"]   # located in the program
 
 
-def test_printing_a_huge_int_prints_its_digits_or_says_why_not(reports):
+def test_an_int_growing_to_5000_digits_stops_where_it_leaves_cs_32_bits(reports):
     r = reports["by_name"]["printing a 5000-digit int"]
-    if r["outcome"] == "completed":
-        assert r["printed"] == 5001 and r["tail"].endswith("0" * 200)
-    else:
-        assert r["outcome"] == "JointLangRuntimeError", r
-        assert "problem in JointLang itself" not in r["error"] and "digits" in r["error"], r["error"]
+    assert r["outcome"] == "JointLangRuntimeError", r
+    assert "problem in JointLang itself" not in r["error"] and "32-bit int" in r["error"], r["error"]
 
 
 @pytest.mark.parametrize("name", list(BOMBS))
