@@ -9,7 +9,6 @@ line, a caret under the construct, and a hint where one exists.
 
 from __future__ import annotations
 
-import traceback
 from typing import NamedTuple
 
 
@@ -145,7 +144,13 @@ def release(exc: BaseException | None) -> None:
     seen: set[int] = set()
     while exc is not None and id(exc) not in seen:
         seen.add(id(exc))
-        traceback.clear_frames(exc.__traceback__)   # frames still running are left as they are
+        tb = exc.__traceback__
+        while tb is not None:           # traceback.clear_frames, without importing traceback at start-up
+            try:
+                tb.tb_frame.clear()
+            except RuntimeError:        # a frame still running is left as it is
+                pass
+            tb = tb.tb_next
         exc.__traceback__ = None
         earlier = exc.__cause__ or exc.__context__
         exc.__cause__ = exc.__context__ = None

@@ -20,7 +20,6 @@ from __future__ import annotations
 import errno
 import os
 import re
-import secrets
 import stat
 import tomllib
 from pathlib import Path, PurePosixPath
@@ -166,7 +165,7 @@ def _put(folder: int, leaf: str, data: bytes, what: str, shown: str) -> None:
     except OSError as exc:
         if exc.errno not in (errno.EOPNOTSUPP, errno.EISDIR, errno.EINVAL, errno.ENOENT):
             raise
-        temp = f".jointlang-{os.getpid()}-{secrets.token_hex(6)}.tmp"
+        temp = f".jointlang-{os.getpid()}-{os.urandom(6).hex()}.tmp"
         fd = os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600, dir_fd=folder)
     try:
         try:
@@ -178,7 +177,7 @@ def _put(folder: int, leaf: str, data: bytes, what: str, shown: str) -> None:
             if temp is None:
                 if st is None and _link(fd, folder, leaf):
                     return
-                temp = f".jointlang-{os.getpid()}-{secrets.token_hex(6)}.tmp"
+                temp = f".jointlang-{os.getpid()}-{os.urandom(6).hex()}.tmp"
                 _link(fd, folder, temp, must=True)
         finally:
             os.close(fd)
