@@ -5,7 +5,7 @@ copy of the course (its config and sources), with the ``jointlang`` kernel.
 Assignment 03 (11 points): the solution; the untouched release; a *teleport* (the program cell sets
 the end pose by hand and runs nothing); a *copycat* (A, b, c pasted, derivative and cubic_velocity
 returning constants, plus the teleport); a *chatty* solution (derivative prints a hundred 800-character
-lines per call); a *warned* one (derivative has a construct the checker warns about); a *dos* (a Conv2 far past the cell time
+lines per call); a *warned* one (derivative has a construct the checker warns about); a *dos* (matrix products far past the cell time
 limit in Task 1's cell); a solution whose graded cell was deleted (nbgrader puts it back after the nbgrader cell before it); a teleport
 whose motion check was edited to pass (nbgrader puts the original back); a solution whose kernel was
 switched to python3. Assignment 05 (10 points): the solution; Task 1 without the zero polynomials of the idle joints; Task 1
@@ -52,7 +52,9 @@ matrix cubic_velocity(double start, double finish, double tf) { return [0; 60; -
 CHATTY_LINES = "    for (int i = 0; i < 100; i++) { printf(\"%800d\\n\", i); }\n"
 # legal, and warned about where it is written ("In[7]:7:5: warning: the ';' right after 'for (...)' ...")
 WARNED_LINES = "    int k;\n    for (k = 0; k < 1; k++);\n"
-DOS = "matrix big = Conv2(ones(400, 400), ones(400, 400));\n"
+# products of 1500x1500 matrices, each a BLAS call of about 0.3 s: far past the cell time limit, and
+# interrupted inside a product (a Conv2 of two 400x400 images, once the example, now takes milliseconds)
+DOS = "matrix big = ones(1500, 1500); for (int k = 0; k < 1000; k++) { big = big * big / 1500; }\n"
 ORACLE_TASK1 = "matrix found = GetObjectPosition(block);\ndouble seen_yaw = block_yaw;"
 COLLIDING_LAST_MOVE = "move_to(0, 35, 3, 0, 2);"      # the held block pushed into the bin and the table
 
