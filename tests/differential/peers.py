@@ -67,7 +67,7 @@ def run_jointlang(case: Case) -> str:
         out.append("\nJOINTLANG ERROR: " + err.render() + "\n")
     expected = list(case.warnings)
     for w in warned:
-        first = w.lstrip("\n").split("\n", 1)[0]
+        first = w.lstrip("\n").split("\n", 1)[0].replace(": warning: ", ": ", 1)   # FILE:LINE:COL: MESSAGE
         match = next((e for e in expected if e in first), None)
         if match is None:
             out.append("\nJOINTLANG WARNING: " + w + "\n")
