@@ -85,8 +85,10 @@ def test_an_interrupt_stops_a_long_norm(kernel):
     loop, baseline = run_interrupted(km, kc, "int n = 0; while (1) { n = n + 1; }", after=1.5)
     assert loop.ename == "Interrupted"
     record(SUITE, "interrupt latency during a loop (the peer)", baseline, "s")
-    reply, latency = run_interrupted(km, kc, 'printf("%g\\n", norm(ones(3100, 3100) + eye(3100)));', after=1.5,
-                                     timeout=300)
+    # norms of 3100x3100 matrices one after the other (one takes about a second on an idle machine):
+    # the interrupt comes while one is being computed
+    reply, latency = run_interrupted(km, kc, 'double s = 0; for (int k = 1; k < 1000; k++) { s += norm(ones(3100, 3100) + k * eye(3100)); }\nprintf("%g\\n", s);',
+                                     after=1.5, timeout=300)
     record(SUITE, "interrupt latency during norm(3100x3100)", latency, "s")
     assert reply.status == "error" and reply.ename == "Interrupted", reply
     assert run(kc, 'printf("after\\n");').stdout == "after\n"
