@@ -19,11 +19,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from jointlang_kernel.robot.events import RobotObserver  # noqa: E402
 from jointlang_kernel.robot.models import load_arm  # noqa: E402
-from jointlang_kernel.robot.robot import Robot  # noqa: E402
 from jointlang_kernel.viewer.view import HeadlessView  # noqa: E402
+from run import swinging_robot, timed_run  # noqa: E402  (this folder's simulator benchmark)
 
 SECONDS = 3600.0
-SEGMENT = 10.0
 
 
 class TickCounter(RobotObserver):
@@ -38,21 +37,12 @@ def run(arm, watcher) -> tuple[float, object]:
     """CPU seconds of one full-speed run watched by ``watcher(robot)`` (None: nobody), best of three."""
     best, last = float("inf"), None
     for _ in range(3):
-        robot = Robot(arm)
+        robot = swinging_robot(arm, SECONDS)
         if watcher is not None:
             last = watcher(robot)
             robot.observers.append(last)
-        for j in range(1, arm.n + 1):
-            for i in range(int(SECONDS / SEGMENT)):
-                sign = 1.0 if i % 2 == 0 else -1.0
-                robot.push(j, [0.0, 2.0 * sign, -0.2 * sign], SEGMENT)
         robot.set_trace(True)
-        robot.stop_at(SECONDS)
-        start = time.process_time()
-        robot.start()
-        robot.finish()
-        best = min(best, time.process_time() - start)
-        assert robot.recording.end_reason == "stopped", robot.recording.end_reason
+        best = min(best, timed_run(robot, clock=time.process_time))
     return best, last
 
 

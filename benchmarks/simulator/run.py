@@ -30,21 +30,34 @@ def chain(n: int):
     return arm_from_dict({"name": f"chain{n}", "length_unit": "m", "joints": joints}, filename=f"chain{n}")
 
 
+def swinging_robot(arm, seconds: float) -> Robot:
+    """A robot whose every joint has ``seconds`` of ten-second velocity polynomials queued, of
+    alternating sign (v = 0.2 tau (10 - tau)), so the arm swings inside its range; stops at ``seconds``."""
+    robot = Robot(arm)
+    for j in range(1, arm.n + 1):
+        for i in range(int(seconds / SEGMENT)):
+            sign = 1.0 if i % 2 == 0 else -1.0
+            robot.push(j, [0.0, 2.0 * sign, -0.2 * sign], SEGMENT)
+    robot.stop_at(seconds)
+    return robot
+
+
+def timed_run(robot, clock=time.perf_counter) -> float:
+    """``clock`` seconds of the run as a program sees it: StartTimer to the end of its queues."""
+    start = clock()
+    robot.start()
+    robot.finish()
+    elapsed = clock() - start
+    assert robot.recording.end_reason == "stopped", robot.recording.end_reason
+    return elapsed
+
+
 def run(arm, seconds: float) -> float:
     """Wall time of one run of ``seconds`` simulated seconds (best of three)."""
     best = float("inf")
     for _ in range(3):
-        robot = Robot(arm)
-        for j in range(1, arm.n + 1):
-            for i in range(int(seconds / SEGMENT)):
-                sign = 1.0 if i % 2 == 0 else -1.0
-                robot.push(j, [0.0, 2.0 * sign, -0.2 * sign], SEGMENT)  # v = 0.2 tau (10 - tau)
-        robot.stop_at(seconds)
-        start = time.perf_counter()
-        robot.start()
-        robot.finish()
-        best = min(best, time.perf_counter() - start)
-        assert robot.recording.end_reason == "stopped", robot.recording.end_reason
+        robot = swinging_robot(arm, seconds)
+        best = min(best, timed_run(robot))
         assert len(robot.recording) == round(seconds / arm.dt) + 1
     return best
 

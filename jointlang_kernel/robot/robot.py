@@ -74,7 +74,7 @@ class Robot:
             raise JointLangRuntimeError("cannot change the arm while a run is in progress")
         self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)
         self._seat_on_table()
-        self._notify(lambda o: o.arm_changed(self))
+        self.notify(lambda o: o.arm_changed(self))
         return self.arm
 
     def _seat_on_table(self) -> None:
@@ -89,7 +89,7 @@ class Robot:
         self._set_arm(self.arm)
         self.workspace.clear()
         self.trace = False
-        self._notify(lambda o: o.arm_changed(self))
+        self.notify(lambda o: o.arm_changed(self))
 
     @property
     def time(self) -> float:
@@ -147,16 +147,17 @@ class Robot:
         self.q = q.copy()
         self.v = np.zeros(self.arm.n)
         self.workspace.follow(self.arm.frames(self.q)[-1])
-        if self.trip is not None and self._outside() is None and self.collision_now() is None:
+        if self.trip is not None and self.first_joint_out_of_range() is None and self.collision_now() is None:
             self.trip = None
-        self._notify(lambda o: o.pose_changed(self))
+        self.notify(lambda o: o.pose_changed(self))
 
     def in_range(self) -> bool:
         """Whether every joint is inside its range (within the simulator's tolerance)."""
-        return self._outside() is None
+        return self.first_joint_out_of_range() is None
 
-    def _outside(self) -> int | None:
-        # the simulator's tolerance: a run that ended without a trip can always start again
+    def first_joint_out_of_range(self) -> int | None:
+        """The index of the first joint outside its range, None when all are inside (within the
+        simulator's tolerance, so a run that ended without a trip can always start again)."""
         lo, hi = self.arm.lower() - LIMIT_TOLERANCE, self.arm.upper() + LIMIT_TOLERANCE
         bad = np.flatnonzero((self.q < lo) | (self.q > hi))
         return int(bad[0]) if bad.size else None
@@ -168,7 +169,7 @@ class Robot:
     def place(self, shape: str, x: float, y: float, size, yaw: float, color, movable: bool) -> int:
         """Put an object (movable) or an obstacle on the table; its id."""
         ident = self.workspace.place(shape, x, y, size, yaw, color, movable, self.arm.table_z)
-        self._notify(lambda o: o.scene_changed(self))
+        self.notify(lambda o: o.scene_changed(self))
         return ident
 
     def load_scene(self, path, shown: str | None = None) -> None:
@@ -177,12 +178,12 @@ class Robot:
         if self.running:
             raise JointLangRuntimeError("the scene cannot be changed while a run is in progress")
         self.workspace.load_scene(path, self.arm.table_z, shown)
-        self._notify(lambda o: o.scene_changed(self))
+        self.notify(lambda o: o.scene_changed(self))
 
     def grip(self, close: bool) -> None:
         """Grip(1) takes hold of the object within grip tolerance of the hand; Grip(0) sets it down."""
         self.workspace.grip(close, self.arm.frames(self.q)[-1], self.arm.grip_tolerance, self.arm.table_z)
-        self._notify(lambda o: o.scene_changed(self))
+        self.notify(lambda o: o.scene_changed(self))
 
     def collision_now(self):
         """What the arm at its current pose (or its held object) touches, as a collision Hit, or None."""
@@ -216,7 +217,7 @@ class Robot:
 
     def set_trace(self, on: bool) -> None:
         self.trace = bool(on)
-        self._notify(lambda o: o.trace_changed(self))
+        self.notify(lambda o: o.trace_changed(self))
 
     # ---- the program interface ---------------------------------------------------------------
     def push(self, joint: int, coeffs, duration: float):
@@ -266,7 +267,7 @@ class Robot:
         """End a run that cannot go on (an internal error) where the arm is; a no-op with no run."""
         run.abort(self)
 
-    def _notify(self, event: Callable[[RobotObserver], None]) -> None:
+    def notify(self, event: Callable[[RobotObserver], None]) -> None:
         """Tell every observer, in order, of one event (``event(observer)`` calls its method)."""
         for observer in list(self.observers):
             event(observer)

@@ -31,7 +31,7 @@ def start(robot) -> None:
     if robot.running:
         raise JointLangRuntimeError("StartTimer() was already called: the timer is running",
                                     hint="call StartTimer() once per run")
-    bad = robot._outside()
+    bad = robot.first_joint_out_of_range()
     if bad is not None:
         j = robot.arm.joints[bad]
         unit = j.unit(robot.arm.length_unit)
@@ -56,7 +56,7 @@ def start(robot) -> None:
     robot.v = np.zeros(robot.arm.n)
     robot.commanded_q = robot.q.copy()
     robot.recording = rec
-    robot._notify(lambda o: o.run_started(robot))
+    robot.notify(lambda o: o.run_started(robot))
 
 
 def stop_at(robot, t: float) -> None:
@@ -211,7 +211,7 @@ def _record(robot, block, carried=None) -> None:
     robot.v = block.vel[-1].copy()
     robot.k = int(block.k[-1])
     start, stop = int(block.k[0]), int(block.k[-1]) + 1   # sample k is tick k
-    robot._notify(lambda o: o.ticks(robot, start, stop))
+    robot.notify(lambda o: o.ticks(robot, start, stop))
 
 
 def _trip(robot, i: int) -> None:
@@ -238,5 +238,5 @@ def _end(robot, reason: str, message: str = "") -> None:
     if robot.recording is not None:
         robot.recording.end_reason = reason
         robot.recording.message = message
-    robot._notify(lambda o: o.run_ended(robot))
+    robot.notify(lambda o: o.run_ended(robot))
 

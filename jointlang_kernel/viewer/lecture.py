@@ -144,7 +144,28 @@ def _named_in_full(resources) -> None:
         resources["output_extension"] = ""
 
 
-class ReplayHTMLExporter(HTMLExporter):
+class _LecturePage(HTMLExporter):
+    """What both lecture exporters share: the project's templates, and the scripts added to the
+    page (math, the replay player) after nbconvert wrote it."""
+
+    slides = False  # the notebook prepared for reveal.js (one slide per cell group)
+
+    @default("template_extension")
+    def _template_extension_default(self):
+        return ".html.j2"
+
+    @default("extra_template_basedirs")
+    def _default_extra_template_basedirs(self):
+        return [str(TEMPLATES), *super()._default_extra_template_basedirs()]
+
+    def from_notebook_node(self, nb, resources=None, **kw):
+        nb = lecture_notebook(nb, slides=self.slides)
+        body, resources = super().from_notebook_node(nb, resources=resources, **kw)
+        _named_in_full(resources)
+        return _with_scripts(body, _page_scripts(nb)), resources
+
+
+class ReplayHTMLExporter(_LecturePage):
     """One self-contained HTML page of a notebook whose views replay their recorded runs."""
 
     export_from_notebook = "JointLang lecture page (HTML, views replay)"
@@ -153,53 +174,26 @@ class ReplayHTMLExporter(HTMLExporter):
     def _file_extension_default(self):
         return ".replay.html"
 
-    @default("template_extension")
-    def _template_extension_default(self):
-        return ".html.j2"
-
     @default("template_name")
     def _template_name_default(self):
         return "jointlang_html"
 
-    @default("extra_template_basedirs")
-    def _default_extra_template_basedirs(self):
-        return [str(TEMPLATES), *super()._default_extra_template_basedirs()]
 
-    def from_notebook_node(self, nb, resources=None, **kw):
-        nb = lecture_notebook(nb)
-        body, resources = super().from_notebook_node(nb, resources=resources, **kw)
-        _named_in_full(resources)
-        return _with_scripts(body, _page_scripts(nb)), resources
-
-
-class ReplaySlidesExporter(SlidesExporter):
+class ReplaySlidesExporter(_LecturePage, SlidesExporter):
     """reveal.js slides of a notebook, its views replaying, its math typeset, nothing fetched."""
 
     export_from_notebook = "JointLang slides (reveal.js, views replay)"
+    slides = True
 
     @default("file_extension")
     def _file_extension_default(self):
         return ".slides.html"
 
-    @default("template_extension")
-    def _template_extension_default(self):
-        return ".html.j2"
-
     @default("template_name")
     def _template_name_default(self):
         return "jointlang_slides"
-
-    @default("extra_template_basedirs")
-    def _default_extra_template_basedirs(self):
-        return [str(TEMPLATES), *super()._default_extra_template_basedirs()]
 
     def _init_resources(self, resources):
         resources = super()._init_resources(resources)
         resources["jointlang"] = reveal_resources()
         return resources
-
-    def from_notebook_node(self, nb, resources=None, **kw):
-        nb = lecture_notebook(nb, slides=True)
-        body, resources = super().from_notebook_node(nb, resources=resources, **kw)
-        _named_in_full(resources)
-        return _with_scripts(body, _page_scripts(nb)), resources
