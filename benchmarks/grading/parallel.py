@@ -18,7 +18,8 @@ Prints wall time, speed-up against the serial run, failed commands, locked-datab
 whether every score equals the serial run's, and the slowest cell that finished (nbclient's
 timings in the autograded notebooks) with the longest a timed-out cell took: the figures to choose
 the per-cell timeout from. Run from the repository root:
-``python benchmarks/grading/parallel.py [--assignment 03_simple_trajectory] [--submissions 8] [--workers 1 2] [--shares]``.
+``python benchmarks/grading/parallel.py [--assignment 03_simple_trajectory] [--submissions 8] [--workers 1 2]
+[--modes student share] [--endless-every 5]``.
 """
 
 from __future__ import annotations
@@ -41,14 +42,15 @@ from run import REPO, build, nbgrader  # noqa: E402  (the course tooling and the
 ENDLESS = "while (1) {\n}"
 
 
-def submissions(name: str, count: int) -> dict[str, tuple[set[str], dict[str, str]]]:
-    """student -> (solution cells filled in, cells replaced): full, empty, each prefix of the tasks,
-    and one whose first task never ends."""
+def submissions(name: str, count: int, endless_every: int) -> dict[str, tuple[set[str], dict[str, str]]]:
+    """student -> (solution cells filled in, cells replaced): in turn full, empty and each prefix of
+    the tasks; every ``endless_every``-th submission's first task never ends instead."""
     tasks = [c.metadata["nbgrader"]["grade_id"] for c in nbformat.read(build.source_path(name), as_version=4).cells
              if c.metadata.get("nbgrader", {}).get("solution")]
-    kinds = [(set(tasks), {}), (set(), {}), (set(), {tasks[0]: ENDLESS})]
-    kinds += [(set(tasks[:k]), {}) for k in range(1, len(tasks))]
-    return {f"s{k:03d}": kinds[k % len(kinds)] for k in range(count)}
+    kinds = [(set(tasks), {}), (set(), {})] + [(set(tasks[:k]), {}) for k in range(1, len(tasks))]
+    endless = (set(), {tasks[0]: ENDLESS})
+    return {f"s{k:03d}": endless if k % endless_every == endless_every - 1 else kinds[k % len(kinds)]
+            for k in range(count)}
 
 
 def course_with(name: str, into: Path, subs: dict) -> Path:
@@ -122,11 +124,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--assignment", default="03_simple_trajectory")
     parser.add_argument("--submissions", type=int, default=8)
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
-    parser.add_argument("--shares", action="store_true",
-                        help="also grade with one command per worker over its share of the students")
+    parser.add_argument("--modes", nargs="+", choices=("student", "share"), default=["student"],
+                        help="student: one command per student; share: one command per worker over its share")
+    parser.add_argument("--endless-every", type=int, default=5,
+                        help="every N-th submission's first task is an endless loop (the per-cell timeout ends it)")
     args = parser.parse_args(argv)
     name = args.assignment
-    subs = submissions(name, args.submissions)
+    subs = submissions(name, args.submissions, max(args.endless_every, 1))
     students = sorted(subs)
     rows = []
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
@@ -136,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
         reference = scores(course, name, students)
         slowest, stopped = cell_times(course, name, students)
         rows.append(("serial: one autograde command", serial_wall, [], 0, True, slowest, stopped))
-        for shares in (False, True) if args.shares else (False,):
+        for shares in [mode == "share" for mode in args.modes]:
             for workers in args.workers:
                 course = course_with(name, Path(scratch) / f"w{workers}{'s' if shares else ''}", subs)
                 got = graded_by_workers(course, name, students, workers, shares)
