@@ -45,6 +45,20 @@ def index(value: object, what: str, count: int) -> int:
     return value
 
 
+def flag(value: object, what: str) -> bool:
+    """``value`` as a bool (a checkbox's state): ``true`` or ``false``, nothing else."""
+    if not isinstance(value, bool):
+        raise BrowserInputError(f"{what} from the browser is not true or false: {_short(value)}")
+    return value
+
+
+def choice(value: object, what: str, options) -> str:
+    """``value`` as one of ``options`` (a menu's labels)."""
+    if not isinstance(value, str) or value not in options:
+        raise BrowserInputError(f"{what} from the browser is not one of {', '.join(options)}: {_short(value)}")
+    return value
+
+
 def _finite_everywhere(value: object) -> bool:
     if isinstance(value, float):
         return math.isfinite(value)

@@ -7,6 +7,9 @@ axes, the %speed factor, a readout of the joint values and the hand position,
 and -- after a run -- a replay slider with a play button and a clock to scrub
 through the recorded motion.  ``%camera`` puts the camera's picture in a pane
 beside the canvas (see :mod:`.camera_view`).
+The panel is a few comm models only: a Box holding the 3D view and one widget
+for all the controls (:mod:`.controls`), the three sharing one Layout (their
+flex styling is in ``widgets/view_controls.css``).
 Everything a student can do wrong here ends as a one-line message in the
 panel, never as a traceback.
 """
@@ -16,7 +19,6 @@ from __future__ import annotations
 import itertools
 import threading
 import time
-from contextlib import contextmanager
 from typing import Callable
 
 import ipywidgets as W
@@ -26,9 +28,8 @@ from ..pacing import SPEED_CHOICES, Pacing
 from ..robot.events import RobotObserver
 from .browser_input import guard_messages
 from .camera_view import take_picture
-from .joint_sliders import JointSlider, JointSliders
+from .controls import JointSlider, ViewControls
 from .live import LIVE_PANELS_PER_SESSION, _panels, live_panels, register  # noqa: F401  (_panels: tests)
-from .markup import text
 from .view import WidgetView
 from .widget import ArmViewWidget
 
@@ -43,29 +44,28 @@ def _fmt(x: float) -> str:
     return f"{x:.2f}".rstrip("0").rstrip(".") if abs(x) < 1e6 else f"{x:.4g}"
 
 
-def guarded(status: W.HTML):
-    """Wrap a widget callback so a student's mistake shows in ``status`` instead of a traceback."""
+def guarded(controls: ViewControls):
+    """Wrap a callback so a student's mistake shows in the controls' status line instead of a traceback."""
 
     def wrap(func: Callable) -> Callable:
         def run(*args, **kwargs):
             try:
-                status.value = ""
+                with controls.hold_sync():
+                    controls.status, controls.hint = "", ""
                 return func(*args, **kwargs)
             except JointLangError as err:
-                status.value = _message_html(err.message, err.hint)
+                _say(controls, err.message, err.hint)
             except Exception as exc:  # a bug in the package; still no traceback for the student
-                status.value = _message_html(f"internal error: {type(exc).__name__}: {exc}",
-                                             "this is a bug in JointLang, not in your code")
+                _say(controls, f"internal error: {type(exc).__name__}: {exc}",
+                     "this is a bug in JointLang, not in your code")
         return run
 
     return wrap
 
 
-def _message_html(message: str, hint: str | None) -> str:
-    body = f"<b>{text(message)}</b>"
-    if hint:
-        body += f"<br><i>hint: {text(hint)}</i>"
-    return f"<div class='jointlang-panel-error' style='color:#b00020'>{body}</div>"
+def _say(controls: ViewControls, message: str, hint: str | None) -> None:
+    with controls.hold_sync():
+        controls.status, controls.hint = message, hint or ""
 
 
 class ViewPanel(RobotObserver):
@@ -75,89 +75,46 @@ class ViewPanel(RobotObserver):
         self.session = session
         self.robot = session.robot
         self.pacing = pacing if pacing is not None else Pacing(live_view=True)
-        self.widget = ArmViewWidget(height=height)
+        # One Layout model for the root and both children: the flex styling is in view_controls.css.
+        layout = W.Layout()
+        self.widget = ArmViewWidget(height=height, layout=layout)
+        self.widget.add_class("jointlang-panel-view")
         self.view = WidgetView(self.robot, self.widget)
-        self.status = W.HTML("", _dom_classes=("jointlang-panel-status",))
-        self._guard = guarded(self.status)
-        self._syncing = False
-        self.joint_sliders = JointSliders(layout=W.Layout(width="100%"))
-        self.joint_sliders.dragged = self._guard(self._slider_dragged)
+        self.controls = ViewControls(layout=layout, trace=self.robot.trace, keep=self.robot.keep_traces)
+        self.controls.add_class("jointlang-panel-controls")
+        self._guard = guarded(self.controls)
+        self.controls.acted = self._guard(self._acted)
         self.sliders: list[JointSlider] = []
-        self.title = W.HTML()
-        self.readout = W.HTML()
-        self.home_button = W.Button(description="Home", icon="home", tooltip="move every joint to its home value")
-        self.reset_button = W.Button(description="Reset", icon="refresh",
-                                     tooltip="home, clear the trace and the limit message")
-        self.trace_box = W.Checkbox(value=self.robot.trace, description="trace",
-                                    indent=False)
-        self.keep_box = W.Checkbox(value=self.robot.keep_traces,
-                                   description="keep earlier traces", indent=False)
-        self.axes_box = W.Checkbox(value=False, description="frame axes", indent=False)
         self.speeds = dict(SPEED_CHOICES)
-        current = self._speed_label(self.pacing.factor)  # may add the factor to the menu
-        self.speed = W.Dropdown(options=list(self.speeds), value=current, description="speed",
-                                layout=W.Layout(width="220px"))
+        with self.controls.hold_sync():
+            self.controls.speed = self._speed_label(self.pacing.factor)  # may add the factor to the menu
+            self.controls.speeds = list(self.speeds)
         self.pacing.listeners.append(self._pacing_changed)
-        self.replay = W.IntSlider(value=0, min=0, max=0, description="replay", disabled=True,
-                                  continuous_update=True, readout=False, layout=W.Layout(width="95%"))
-        self.replay_play = W.Play(value=0, min=0, max=0, interval=100, disabled=True, show_repeat=False)
-        W.jslink((self.replay_play, "value"), (self.replay, "value"))
-        self.replay_label = W.HTML("<i>replay: run a program first</i>")
-
-        self.home_button.on_click(self._guard(lambda _b: self._home()))
-        self.reset_button.on_click(self._guard(lambda _b: self._reset()))
-        self.trace_box.observe(self._guard(self._trace_toggled), names="value")
-        self.keep_box.observe(self._guard(self._keep_toggled), names="value")
-        self.axes_box.observe(self._guard(lambda ch: self.view.set_axes(ch["new"])), names="value")
-        self.speed.observe(self._guard(self._speed_changed), names="value")
-        self.replay.observe(self._guard(self._replay_moved), names="value")
-
-        controls = W.VBox(
-            [
-                self.title,
-                self.joint_sliders,
-                W.HBox([self.home_button, self.reset_button]),
-                W.HBox([self.trace_box, self.keep_box]),
-                self.axes_box,
-                self.speed,
-                self.readout,
-                self.replay_label,
-                W.HBox([self.replay_play, self.replay], layout=W.Layout(width="100%")),
-                self.status,
-            ],
-            layout=W.Layout(flex="1 1 320px", min_width="280px", padding="0 0 0 10px"),
-        )
         # Side by side while the output is wide enough for both (~900 px); narrower, the controls
         # wrap under the canvas and take the whole width (sliders with long tracks).
-        self.widget.layout = W.Layout(flex="3 1 560px", min_width="0")
-        self.root = W.HBox([self.widget, controls], layout=W.Layout(width="100%", align_items="flex-start",
-                                                                     flex_flow="row wrap"))
+        self.root = W.Box([self.widget, self.controls], layout=layout)
         self.root.add_class("jointlang-view-panel")
         self.view.frame_listeners.append(self._frame_shown)
-        self._build_sliders()
-        self._update_readout(self.robot.q)
-        self._update_replay()
+        with self.controls.hold_sync():  # the whole first state in one message
+            self._build_sliders()
+            self._update_readout(self.robot.q)
+            self._update_replay()
         self.widget.camera_requested = self._guard(self._refresh_camera)
         self._guard_browser_messages()
         self.robot.observers.extend((self.view, self))
 
     def _refuse(self, err: JointLangError) -> None:
         """A message from the browser that was refused: said in the panel."""
-        self.status.value = _message_html(err.message, err.hint)
+        _say(self.controls, err.message, err.hint)
 
     def _guard_browser_messages(self) -> None:
         """Every widget of the panel takes from the browser only what passes the checks."""
-        guard_messages(self.joint_sliders, self._refuse, accepts_updates=False)
+        guard_messages(self.controls, self._refuse, accepts_updates=False)
         guard_messages(self.widget, self._refuse, accepts_updates=False)
-        for widget in (self.home_button, self.reset_button, self.trace_box, self.keep_box, self.axes_box,
-                       self.speed, self.replay, self.replay_play):
-            guard_messages(widget, self._refuse)
 
     # -- building ---------------------------------------------------------------------
     def _build_sliders(self) -> None:
         arm = self.robot.arm
-        self.title.value = (f"<b>{text(arm.name)}</b> &nbsp; "
-                            f"<span style='color:#666'>{len(arm.joints)} joints</span>")
         joints = []
         for i, joint in enumerate(arm.joints):
             lo, hi = float(joint.range[0]), float(joint.range[1])
@@ -165,11 +122,12 @@ class ViewPanel(RobotObserver):
             step = 0.5 if joint.type == "revolute" else max((hi - lo) / 400.0, 1e-4)
             joints.append({"label": f"{i + 1} {joint.name}", "unit": unit, "min": lo, "max": hi, "step": step,
                            "tooltip": f"joint {i + 1} ({unit}), range [{_fmt(lo)}, {_fmt(hi)}]"})
-        with self.joint_sliders.hold_sync():
-            self.joint_sliders.joints = joints
-            self.joint_sliders.values = self._clamped(self.robot.q)
-            self.joint_sliders.epoch += 1
-        self.sliders = [JointSlider(self.joint_sliders, i) for i in range(len(joints))]
+        with self.controls.hold_sync():
+            self.controls.arm = arm.name
+            self.controls.joints = joints
+            self.controls.values = self._clamped(self.robot.q)
+            self.controls.epoch += 1
+        self.sliders = [JointSlider(self.controls, i) for i in range(len(joints))]
 
     def _clamped(self, q) -> list[float]:
         """The pose as the sliders show it (each value inside its slider's range)."""
@@ -178,60 +136,43 @@ class ViewPanel(RobotObserver):
     def _update_readout(self, q, t: float | None = None) -> None:
         arm = self.robot.arm
         hand = arm.hand(q)
-        rows = "".join(
-            f"<tr><td>{i + 1}</td><td>{text(j.name)}</td><td style='text-align:right'>{_fmt(float(v))}</td>"
-            f"<td>{text(j.unit(arm.length_unit))}</td></tr>"
-            for i, (j, v) in enumerate(zip(arm.joints, q))
-        )
-        self.readout.value = (
-            "<table class='jointlang-readout' style='font-family:monospace;font-size:12px'>"
-            f"{rows}</table>"
-            f"<div style='font-family:monospace;font-size:12px'>hand = ({', '.join(_fmt(float(c)) for c in hand)})"
-            f" {text(arm.length_unit)}</div>"
-            + (f"<div style='font-family:monospace;font-size:12px'>t = {t:.2f} s (running)</div>" if t is not None else "")
-        )
+        self.controls.readout = {
+            "rows": [[str(i + 1), j.name, _fmt(float(v)), j.unit(arm.length_unit)]
+                     for i, (j, v) in enumerate(zip(arm.joints, q))],
+            "hand": f"hand = ({', '.join(_fmt(float(c)) for c in hand)}) {arm.length_unit}",
+            "clock": f"t = {t:.2f} s (running)" if t is not None else "",
+        }
 
     def _update_replay(self) -> None:
         rec = self.robot.recording
         n = len(rec) if rec is not None else 0
         usable = n > 1 and rec.n_joints == len(self.robot.arm.joints)
-        with self._hold():
-            self.replay.max = max(n - 1, 0)
-            self.replay_play.max = max(n - 1, 0)
-            self.replay.value = max(n - 1, 0)
-            self.replay_play.value = max(n - 1, 0)
-        self.replay.disabled = not usable
-        self.replay_play.disabled = not usable
-        if usable:
-            self.replay_play.interval = max(10, int(round(1000 * float(rec.dt))))
-            self._show_replay_clock(n - 1)
-        else:
-            self.replay_label.value = "<i>replay: run a program first</i>"
-
-    @contextmanager
-    def _hold(self):
-        """Change widget values from the robot's side without echoing them back to the robot."""
-        self._syncing = True
-        try:
-            yield
-        finally:
-            self._syncing = False
+        with self.controls.hold_sync():
+            self.controls.replay_frames = n if usable else 0
+            self.controls.replay_frame = max(n - 1, 0) if usable else 0
+            if usable:
+                self.controls.replay_interval = max(10, int(round(1000 * float(rec.dt))))
+                self._show_replay_clock(n - 1)
+            else:
+                self.controls.replay_label = "replay: run a program first"
 
     def _show_replay_clock(self, k: int) -> None:
         """The replay's clock: the time of sample ``k`` since the run began (the run's end time at the end)."""
         rec = self.robot.recording
         start, end = float(rec.t[0]), float(rec.t[-1])
         t = float(rec.t[min(max(k, 0), len(rec) - 1)])
-        self.replay_label.value = f"replay: t = {t - start:.2f} s of {end - start:.2f} s"
+        self.controls.replay_label = f"replay: t = {t - start:.2f} s of {end - start:.2f} s"
 
     def _set_sliders(self, q) -> None:
-        self.joint_sliders.values = self._clamped(q)
+        self.controls.values = self._clamped(q)
 
-    # -- widget callbacks -------------------------------------------------------------
-    def _slider_dragged(self, i: int, value: float) -> None:
+    # -- the user's actions (checked by ViewControls) ----------------------------------
+    def _acted(self, kind: str, value) -> None:
+        getattr(self, f"_on_{kind}")(value)
+
+    def _on_drag(self, joint_value) -> None:
         """The user dragged slider ``i`` to ``value`` (already checked: finite, in the joint's range)."""
-        if self.robot.running:
-            return
+        i, value = joint_value
         q = [float(v) for v in self.robot.q]
         q[i] = value
         try:
@@ -240,24 +181,35 @@ class ViewPanel(RobotObserver):
             self._set_sliders(self.robot.q)  # refused (a collision): the sliders show where the arm stayed
             raise
 
-    def _home(self) -> None:
+    def _on_home(self, _value) -> None:
         self.robot.set_pose(list(self.robot.arm.home()))
 
-    def _reset(self) -> None:
+    def _on_reset(self, _value) -> None:
         self.robot.set_pose(list(self.robot.arm.home()))
         self.view.clear_trace()
         self.view.set_overlay("")
 
-    def _trace_toggled(self, change) -> None:
-        if self._syncing:
-            return
-        self.robot.set_trace(bool(change["new"]))
+    def _on_trace(self, on: bool) -> None:
+        self.robot.set_trace(on)  # every view and panel hears of it (trace_changed)
 
-    def _keep_toggled(self, change) -> None:
-        if self._syncing:
-            return
-        self.robot.keep_traces = bool(change["new"])
+    def _on_keep(self, on: bool) -> None:
+        self.robot.keep_traces = on
         self.robot.set_trace(self.robot.trace)  # every view and panel hears of it
+
+    def _on_axes(self, on: bool) -> None:
+        self.view.set_axes(on)
+        self.controls.axes = on
+
+    def _on_speed(self, label: str) -> None:
+        self.pacing.set_factor(self.speeds[label], self.robot)  # the listeners show it (_pacing_changed)
+
+    def _on_replay(self, k: int) -> None:
+        if self.view.running:
+            return
+        self.view.show_sample(k)
+        with self.controls.hold_sync():
+            self.controls.replay_frame = k
+            self._show_replay_clock(k)
 
     def _speed_label(self, factor: float | None) -> str:
         """The menu entry of ``factor``, added to the menu when %speed set one it lacks."""
@@ -266,35 +218,21 @@ class ViewPanel(RobotObserver):
             label = f"{factor:g}x"
             self.speeds = dict(sorted([*self.speeds.items(), (label, factor)],
                                       key=lambda kv: float("inf") if kv[1] is None else kv[1]))
-            if hasattr(self, "speed"):
-                with self._hold():
-                    self.speed.options = list(self.speeds)
         return label
-
-    def _speed_changed(self, change) -> None:
-        if self._syncing:
-            return
-        self.pacing.set_factor(self.speeds[change["new"]], self.robot)
 
     def _pacing_changed(self) -> None:
         """%speed (or another view's control) changed the factor: show it."""
         label = self._speed_label(self.pacing.factor)
-        if self.speed.value != label:
-            with self._hold():
-                self.speed.value = label
-
-    def _replay_moved(self, change) -> None:
-        if self._syncing or self.view.running:
-            return
-        self.view.show_sample(int(change["new"]))
-        if self.robot.recording is not None and len(self.robot.recording):
-            self._show_replay_clock(int(change["new"]))
+        with self.controls.hold_sync():
+            self.controls.speeds = list(self.speeds)
+            self.controls.speed = label
 
     def _frame_shown(self, q, t: float) -> None:
-        """Follow a live run: the sliders and the readout together, at every frame the view sends
-        (the stream's throttle)."""
-        self._set_sliders(q)
-        self._update_readout(q, t)
+        """Follow a live run: the sliders and the readout together, in one message at every frame
+        the view sends (the stream's throttle)."""
+        with self.controls.hold_sync():
+            self._set_sliders(q)
+            self._update_readout(q, t)
 
     # -- the camera pane ----------------------------------------------------------------
     def show_camera(self, picture) -> None:
@@ -317,25 +255,25 @@ class ViewPanel(RobotObserver):
         with self.widget.hold_sync():  # a picture of the old arm would mislead
             self.widget.camera_png = b""
             self.widget.camera_caption = ""
-        self._build_sliders()
-        self._update_readout(robot.q)
-        self._update_replay()
+        with self.controls.hold_sync():
+            self._build_sliders()
+            self._update_readout(robot.q)
+            self._update_replay()
 
     def pose_changed(self, robot) -> None:
-        self._set_sliders(robot.q)
-        self._update_readout(robot.q)
+        with self.controls.hold_sync():
+            self._set_sliders(robot.q)
+            self._update_readout(robot.q)
 
     def trace_changed(self, robot) -> None:
-        with self._hold():
-            self.trace_box.value = robot.trace
-            self.keep_box.value = robot.keep_traces
+        with self.controls.hold_sync():
+            self.controls.trace = robot.trace
+            self.controls.keep = robot.keep_traces
 
     def run_started(self, robot) -> None:
-        with self.joint_sliders.hold_sync():
-            self.joint_sliders.disabled = True
-            self.joint_sliders.epoch += 1  # a drag made before the run is not applied after it
-        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play):
-            widget.disabled = True
+        with self.controls.hold_sync():
+            self.controls.running = True
+            self.controls.epoch += 1  # a drag or replay frame made before the run is not applied after it
         live = live_panels(robot)
         if robot.pace and live and live[-1] is self:
             self._wait_for_a_drawing_view([p.widget for p in live])
@@ -365,37 +303,30 @@ class ViewPanel(RobotObserver):
         if callable(warn):
             warn(note)
         else:
-            self.status.value = _message_html(note, None)
+            _say(self.controls, note, None)
 
     def run_ended(self, robot) -> None:
-        self.joint_sliders.disabled = False
-        for widget in (self.home_button, self.reset_button):
-            widget.disabled = False
-        self._set_sliders(robot.q)
-        self._update_readout(robot.q)
-        self._update_replay()
+        with self.controls.hold_sync():
+            self.controls.running = False
+            self._set_sliders(robot.q)
+            self._update_readout(robot.q)
+            self._update_replay()
         self._keep_camera_current()
 
     def scene_changed(self, robot) -> None:
         self._keep_camera_current()
 
     def detach(self) -> None:
-        """Stop following the robot (a newer panel took over)."""
+        """Stop following the robot (a newer panel took over); every control is disabled."""
         for observer in (self.view, self):
             if observer in self.robot.observers:
                 self.robot.observers.remove(observer)
         if self._pacing_changed in self.pacing.listeners:
             self.pacing.listeners.remove(self._pacing_changed)
         self.view.set_overlay("this view is no longer live: a newer %view shows the arm")
-        self.title.value += (
-            "<div class='jointlang-panel-retired' style='color:#8a4b00;font-size:12px'>"
-            f"no longer live: only the {LIVE_PANELS_PER_SESSION} newest %view panels follow the arm, "
-            "and newer ones were shown since; use the newest, or run %view again</div>")
+        self.controls.retired = (f"no longer live: only the {LIVE_PANELS_PER_SESSION} newest %view panels follow "
+                                 "the arm, and newer ones were shown since; use the newest, or run %view again")
         self.widget.camera_requested = None  # its camera pane keeps the last picture it was given
-        self.joint_sliders.disabled = True
-        for widget in (self.home_button, self.reset_button, self.replay, self.replay_play,
-                       self.trace_box, self.keep_box, self.axes_box, self.speed):
-            widget.disabled = True
 
 
 def view_panel(session, *, pacing: Pacing | None = None) -> W.Box:

@@ -148,13 +148,15 @@ def test_the_view_speed_control_and_percent_speed_are_one_setting(kernel):
     from jointlang_kernel.viewer.panel import _panels
 
     panel = _panels[kernel.jl_session.robot][-1]
-    assert panel.speed.value == "3x"
-    panel.speed.value = "0.5x"          # as the browser would set it
+    assert panel.controls.speed == "3x"
+    content = {"type": "speed", "label": "0.5x"}  # as the browser sends the menu's choice
+    panel.controls.comm.handle_msg({"content": {"data": {"method": "custom", "content": content}}, "buffers": []})
     kernel.iopub_socket.take()          # the widget's own update, outside any request
+    assert panel.controls.speed == "0.5x" and panel.controls.status == ""
     assert kernel.jl_session.robot.pace == 2.0
     assert ok(execute(kernel, "%speed")).stdout == "speed: 0.5x\n"
     ok(execute(kernel, "%speed 4"))
-    assert panel.speed.value == "4x" and kernel.jl_session.robot.pace == 0.25
+    assert panel.controls.speed == "4x" and kernel.jl_session.robot.pace == 0.25
 
 
 def test_queues_lists_what_is_pending_per_joint_and_clear_empties_it(kernel):

@@ -13,10 +13,10 @@ from jointlang_kernel.robot.models import parse_arm
 from jointlang_kernel.robot.robot import Robot
 from jointlang_kernel.viewer import HeadlessView, dh_editor, view_panel
 from jointlang_kernel.viewer.dh_table import BAD_CLASS
-from jointlang_kernel.viewer.scene import frame_path
+from jointlang_kernel.viewer.scene import frame_path, path_of
 from jointlang_kernel.viewer.trace import TraceLayer
 
-from viewer_helpers import browser_sends, browser_sets, drag, move, session_for
+from viewer_helpers import act, browser_sends, browser_sets, drag, move, session_for
 
 
 @pytest.fixture
@@ -46,7 +46,7 @@ def test_dragging_a_slider_moves_the_arm_and_the_view(session):
     drag(panel, 0, 60.0)
     assert session.robot.q[0] == 60.0
     np.testing.assert_allclose(_last_transform(panel, 2), session.robot.arm.frames([60.0, 180.0])[2], atol=1e-4)
-    assert "60" in panel.readout.value
+    assert panel.controls.readout["rows"][0][2] == "60"
 
 
 def test_sliders_are_disabled_during_a_run_and_end_at_its_final_pose(session):
@@ -80,7 +80,7 @@ def test_sliders_follow_the_arm_at_every_frame_of_a_run(session):
 def test_sliders_follow_a_full_speed_run_only_at_its_few_frames(session):
     panel = view_panel(session).panel
     changes = []
-    panel.joint_sliders.observe(lambda change: changes.append(change["new"][0]), names="values")
+    panel.controls.observe(lambda change: changes.append(change["new"][0]), names="values")
     session.robot.pace = None  # full speed: the stream's frame every simulated second
     move(session.robot, [90.0, 0.0], 3.0)
     assert len(changes) == 3  # t = 1, 2 and 3 s; the final pose is the last frame's
@@ -93,36 +93,36 @@ def test_the_browser_writing_slider_values_back_never_moves_the_arm(session):
     move(session.robot, [90.0, 0.0], 3.0)
     after = session.robot.q.copy()
     assert after[0] != round(after[0] / 0.5) * 0.5  # the run ended between two slider steps
-    browser_sets(panel.joint_sliders, {"values": [round(after[0] / 0.5) * 0.5, 0.5]})  # snapped, sent back
+    browser_sets(panel.controls, {"values": [round(after[0] / 0.5) * 0.5, 0.5]})  # snapped, sent back
     np.testing.assert_array_equal(session.robot.q, after)
     assert panel.sliders[0].value == pytest.approx(after[0])
-    assert "only the kernel sets" in panel.status.value
+    assert "only the kernel sets" in panel.controls.status
     drag(panel, 0, 10.0)  # then a real drag
     assert session.robot.q[0] == 10.0 and session.robot.q[1] == after[1]
 
 
 def test_a_drag_made_before_a_run_is_not_applied_after_it(session):
     panel = view_panel(session).panel
-    epoch = panel.joint_sliders.epoch
+    epoch = panel.controls.epoch
     move(session.robot, [90.0, 0.0], 3.0)
     after = session.robot.q.copy()
-    browser_sends(panel.joint_sliders, {"type": "drag", "joint": 1, "value": 20.0, "epoch": epoch})
+    browser_sends(panel.controls, {"type": "drag", "joint": 1, "value": 20.0, "epoch": epoch})
     np.testing.assert_array_equal(session.robot.q, after)
-    assert panel.joint_sliders.stale_drags == 1
+    assert panel.controls.stale == 1 and panel.controls.status == ""
 
 
 def test_readout_and_sliders_follow_a_live_run_together(session):
     panel = view_panel(session).panel
     values, sliders = [], []
-    panel.readout.observe(lambda change: values.append(change["new"]), names="value")
-    panel.joint_sliders.observe(lambda change: sliders.append(change["new"]), names="values")
+    panel.controls.observe(lambda change: values.append(change["new"]), names="readout")
+    panel.controls.observe(lambda change: sliders.append(change["new"]), names="values")
     session.robot.pace = None  # full speed: a frame every simulated second
     move(session.robot, [90.0, 0.0], 3.0)
-    running = [v for v in values if "running" in v]
-    assert len(running) == len(sliders) == 3 and "t = 1.00 s" in running[0]
-    for html, q in zip(running, sliders):
-        assert f">{float(q[0]):.2f}".rstrip("0").rstrip(".") in html
-    assert "running" not in values[-1]
+    running = [v for v in values if "running" in v["clock"]]
+    assert len(running) == len(sliders) == 3 and running[0]["clock"] == "t = 1.00 s (running)"
+    for readout, q in zip(running, sliders):
+        assert readout["rows"][0][2] == f"{float(q[0]):.2f}".rstrip("0").rstrip(".")
+    assert values[-1]["clock"] == ""
 
 
 def test_sliders_ignore_drags_during_a_run(session):
@@ -135,7 +135,7 @@ def test_sliders_ignore_drags_during_a_run(session):
 
     session.robot.observers.append(Drag())
     move(session.robot, [90.0, 0.0], 3.0)
-    assert panel.status.value == ""
+    assert panel.controls.status == ""
     assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5)
 
 
@@ -148,7 +148,7 @@ def test_a_bad_slider_value_from_the_browser_is_refused_in_the_panel(session, va
     before = session.robot.q.copy()
     drag(panel, 1, value)
     np.testing.assert_array_equal(session.robot.q, before)
-    assert says in panel.status.value and "slider 2 elbow" in panel.status.value
+    assert says in panel.controls.status and "slider 2 elbow" in panel.controls.status
     assert [s.value for s in panel.sliders] == list(before)
 
 
@@ -162,9 +162,34 @@ def test_a_bad_slider_value_from_the_browser_is_refused_in_the_panel(session, va
 def test_a_malformed_slider_message_is_refused_in_the_panel(session, content, says):
     panel = view_panel(session).panel
     before = session.robot.q.copy()
-    browser_sends(panel.joint_sliders, content)
+    browser_sends(panel.controls, content)
     np.testing.assert_array_equal(session.robot.q, before)
-    assert says in panel.status.value
+    assert says in panel.controls.status
+
+
+@pytest.mark.parametrize("content, says", [
+    ({"type": "trace", "value": "yes please"}, "the trace checkbox from the browser is not true or false"),
+    ({"type": "keep", "value": 1}, "the keep-traces checkbox from the browser is not true or false"),
+    ({"type": "axes"}, "the frame-axes checkbox from the browser is not true or false: None"),
+    ({"type": "speed", "label": "11x"}, "the speed from the browser is not one of 0.25x, 0.5x"),
+    ({"type": "speed", "label": 2}, "the speed from the browser is not one of"),
+    ({"type": "replay", "frame": float("nan"), "epoch": None}, "the replay frame from the browser is not one of 0..21"),
+    ({"type": "replay", "frame": 22}, "the replay frame from the browser is not one of 0..21: 22"),
+    ({"type": "replay", "frame": 3, "epoch": "2"}, "a replay frame from the browser without its epoch"),
+    ({"type": "explode"}, "the view's controls got a message they do not understand: type 'explode'"),
+])
+def test_a_malformed_control_message_is_refused_in_the_panel(session, content, says):
+    panel = view_panel(session).panel
+    move(session.robot, [90.0, 0.0], 2.0)  # 22 samples to replay (t = 0 to 2.1 s)
+    before, trace, pace = session.robot.q.copy(), session.robot.trace, session.robot.pace
+    if content["type"] == "replay":
+        content.setdefault("epoch", panel.controls.epoch)
+    browser_sends(panel.controls, content)
+    assert says in panel.controls.status
+    np.testing.assert_array_equal(session.robot.q, before)
+    assert (session.robot.trace, session.robot.pace) == (trace, pace)
+    assert len(session.robot.recording) == 22 and panel.controls.replay_frame == 21
+    assert panel.controls.replay_label == "replay: t = 2.10 s of 2.10 s"
 
 
 def test_unknown_messages_and_bad_settings_from_the_browser_are_refused_in_the_panel(session):
@@ -172,43 +197,94 @@ def test_unknown_messages_and_bad_settings_from_the_browser_are_refused_in_the_p
 
     panel = view_panel(session).panel
     browser_sends(panel.widget, {"type": "teleport"})
-    assert "does not understand" in panel.status.value and "teleport" in panel.status.value
+    assert "does not understand" in panel.controls.status and "teleport" in panel.controls.status
     browser_message(panel.widget, {"method": "frobnicate"})
-    assert "does not understand" in panel.status.value
-    browser_sets(panel.trace_box, {"value": "yes please"})
-    assert "refused a value" in panel.status.value and session.robot.trace is False
-    browser_sets(panel.speed, {"no_such_setting": 1})
-    assert "unknown settings (no_such_setting)" in panel.status.value
-    browser_sets(panel.replay, {"value": float("nan")})
-    assert "not a finite number" in panel.status.value
-    browser_sends(panel.trace_box, {"event": "click"})
-    assert "the Checkbox got a message it does not understand" in panel.status.value
-    browser_sets(panel.trace_box, {"value": True})  # a real click still works
-    assert session.robot.trace is True and panel.status.value == ""
+    assert "does not understand" in panel.controls.status
+    browser_sets(panel.controls, {"trace": True})
+    assert "tried to set trace of the ViewControls, which only the kernel sets" in panel.controls.status
+    assert session.robot.trace is False and panel.controls.trace is False
+    browser_sets(panel.controls, {"replay_frame": float("nan")})
+    assert "only the kernel sets" in panel.controls.status
+    browser_message(panel.controls, {"method": "frobnicate"})
+    assert "the ViewControls got a message it does not understand" in panel.controls.status
+    act(panel, "trace", value=True)  # a real click still works
+    assert session.robot.trace is True and panel.controls.trace is True and panel.controls.status == ""
 
 
 def test_home_button_returns_every_joint_home(session):
     panel = view_panel(session).panel
     session.robot.set_pose([10.0, 20.0])
-    panel.home_button.click()
+    act(panel, "home")
     assert list(session.robot.q) == list(session.robot.arm.home())
+    assert [s.value for s in panel.sliders] == list(session.robot.arm.home())
+
+
+def test_reset_button_homes_and_clears_the_trace_and_the_limit_message(session):
+    from types import SimpleNamespace
+
+    from jointlang_kernel.viewer.view import decode
+
+    panel = view_panel(session).panel
+    act(panel, "trace", value=True)
+    move(session.robot, [90.0, 0.0], 2.0)
+    panel.view.set_overlay("joint 1 hit its limit")
+    before = _trace_dots(SimpleNamespace(replayed=lambda: [decode(p) for p in panel.view.window.replay()]))
+    act(panel, "reset")
+    assert list(session.robot.q) == list(session.robot.arm.home())
+    after = _trace_dots(SimpleNamespace(replayed=lambda: [decode(p) for p in panel.view.window.replay()]))
+    assert before == len(session.robot.recording) and after == 0 and panel.widget.overlay == ""
+
+
+def test_home_and_reset_are_ignored_during_a_run(session):
+    panel = view_panel(session).panel
+    seen = []
+
+    class Click(RobotObserver):
+        def ticks(self, robot, start, stop):
+            if start <= 3 < stop:
+                seen.append(panel.controls.running)
+                act(panel, "home")
+                act(panel, "reset")
+
+    session.robot.observers.append(Click())
+    move(session.robot, [90.0, 0.0], 3.0)
+    assert seen == [True] and panel.controls.stale == 2 and panel.controls.status == ""
+    assert session.robot.q == pytest.approx([90.0, 0.0], abs=0.5) and not panel.controls.running
 
 
 def test_trace_checkbox_turns_the_robot_trace_on(session):
     panel = view_panel(session).panel
-    panel.trace_box.value = True
-    assert session.robot.trace is True
+    act(panel, "trace", value=True)
+    assert session.robot.trace is True and panel.controls.trace is True
+    act(panel, "trace", value=False)
+    assert session.robot.trace is False and panel.controls.trace is False
+
+
+def test_frame_axes_checkbox_draws_the_frames(session):
+    from jointlang_kernel.viewer.view import decode
+
+    panel = view_panel(session).panel
+    axes = path_of("frame1", "axes")
+
+    def visible():
+        return {c["path"]: c["value"] for c in map(decode, panel.view.window.replay())
+                if c["type"] == "set_property" and c["property"] == "visible"}.get(axes)
+
+    act(panel, "axes", value=True)
+    assert panel.controls.axes is True and visible() is True
+    act(panel, "axes", value=False)
+    assert panel.controls.axes is False and visible() is False
 
 
 def test_speed_control_changes_the_shared_pacing(session):
     pacing = Pacing({}, live_view=True)
     panel = view_panel(session, pacing=pacing).panel
-    panel.speed.value = "2x"
-    assert pacing.factor == 2.0 and session.robot.pace == 0.5
-    panel.speed.value = "max"
-    assert pacing.factor is None and session.robot.pace is None
+    act(panel, "speed", label="2x")
+    assert pacing.factor == 2.0 and session.robot.pace == 0.5 and panel.controls.speed == "2x"
+    act(panel, "speed", label="max")
+    assert pacing.factor is None and session.robot.pace is None and panel.controls.speed == "max"
     alone = view_panel(session).panel  # without a kernel the panel paces by itself
-    alone.speed.value = "0.5x"
+    act(alone, "speed", label="0.5x")
     assert session.robot.pace == 2.0 or alone.pacing.forced_max
 
 
@@ -216,20 +292,21 @@ def test_speed_control_shows_a_factor_set_with_percent_speed(session):
     pacing = Pacing({})
     pacing.set_factor(3.0)
     panel = view_panel(session, pacing=pacing).panel
-    assert panel.speed.value == "3x"
-    assert list(panel.speed.options).index("3x") == list(panel.speed.options).index("2x") + 1
+    assert panel.controls.speed == "3x"
+    assert panel.controls.speeds.index("3x") == panel.controls.speeds.index("2x") + 1
     pacing.set_factor(None)
-    assert view_panel(session, pacing=pacing).panel.speed.value == "max"
+    assert view_panel(session, pacing=pacing).panel.controls.speed == "max"
 
 
 def test_speed_controls_show_a_factor_changed_elsewhere(session):
     pacing = Pacing({}, live_view=True)
     first, second = view_panel(session, pacing=pacing).panel, view_panel(session, pacing=pacing).panel
     pacing.set_factor(3.0, session.robot)  # %speed 3 after the views were shown
-    assert first.speed.value == second.speed.value == "3x"
+    assert first.controls.speed == second.controls.speed == "3x"
+    assert "3x" in first.controls.speeds
     assert session.robot.pace == pytest.approx(1 / 3)
-    second.speed.value = "0.5x"
-    assert first.speed.value == "0.5x" and session.robot.pace == 2.0
+    act(second, "speed", label="0.5x")
+    assert first.controls.speed == "0.5x" and session.robot.pace == 2.0
 
 
 def _trace_dots(view) -> int:
@@ -253,46 +330,58 @@ def test_keeping_earlier_traces_adds_each_run_to_the_last(session):
     panel = view_panel(session).panel
     headless = HeadlessView(session.robot)
     session.robot.observers.append(headless)
-    panel.trace_box.value = True
-    panel.keep_box.value = True
-    assert session.robot.keep_traces
+    act(panel, "trace", value=True)
+    act(panel, "keep", value=True)
+    assert session.robot.keep_traces and panel.controls.keep is True
     move(session.robot, [90.0, 0.0], 2.0)
     first = len(session.robot.recording)
     move(session.robot, [45.0, 30.0], 1.0)
     assert _trace_dots(headless) == first + len(session.robot.recording)
-    panel.keep_box.value = False
+    act(panel, "keep", value=False)
     move(session.robot, [0.0, 0.0], 1.0)
     assert _trace_dots(headless) == len(session.robot.recording)
 
 
 def test_keep_checkboxes_of_every_panel_agree(session):
     first, second = view_panel(session).panel, view_panel(session).panel
-    first.keep_box.value = True
-    assert second.keep_box.value is True
+    act(first, "keep", value=True)
+    assert second.controls.keep is True
     session.robot.keep_traces = False
     session.robot.set_trace(session.robot.trace)
-    assert first.keep_box.value is False
+    assert first.controls.keep is False
 
 
 def test_the_replay_clock_ends_at_the_run_end_time(session):
     panel = view_panel(session).panel
     move(session.robot, [90.0, 0.0], 3.0)
-    assert panel.replay_label.value == "replay: t = 3.00 s of 3.00 s"
-    panel.replay.value = 0
-    assert panel.replay_label.value == "replay: t = 0.00 s of 3.00 s"
-    panel.replay.value = panel.replay.max
-    assert panel.replay_label.value == "replay: t = 3.00 s of 3.00 s"
+    assert panel.controls.replay_label == "replay: t = 3.00 s of 3.00 s"
+    act(panel, "replay", frame=0)
+    assert panel.controls.replay_label == "replay: t = 0.00 s of 3.00 s" and panel.controls.replay_frame == 0
+    act(panel, "replay", frame=panel.controls.replay_frames - 1)
+    assert panel.controls.replay_label == "replay: t = 3.00 s of 3.00 s"
 
 
 def test_replay_slider_scrubs_the_last_run_without_moving_the_robot(session):
     panel = view_panel(session).panel
-    assert panel.replay.disabled
+    assert panel.controls.replay_frames == 0
     move(session.robot, [90.0, 0.0], 2.0)
-    assert not panel.replay.disabled and panel.replay.max == len(session.robot.recording) - 1
-    panel.replay.value = 5
+    assert panel.controls.replay_frames == len(session.robot.recording)
+    assert panel.controls.replay_frame == len(session.robot.recording) - 1
+    assert panel.controls.replay_interval == round(1000 * session.robot.recording.dt)  # the play timer's step
+    act(panel, "replay", frame=5)
     expected = session.robot.arm.frames(session.robot.recording.pos[5])[2]
     np.testing.assert_allclose(_last_transform(panel, 2), expected, atol=1e-4)
     np.testing.assert_allclose(session.robot.q, session.robot.recording.pos[-1])
+
+
+def test_a_replay_frame_of_an_earlier_run_is_not_applied(session):
+    panel = view_panel(session).panel
+    move(session.robot, [90.0, 0.0], 2.0)
+    epoch = panel.controls.epoch
+    move(session.robot, [0.0, 0.0], 1.0)
+    act(panel, "replay", frame=5, epoch=epoch)
+    assert panel.controls.stale == 1 and panel.controls.replay_frame == len(session.robot.recording) - 1
+    assert panel.controls.status == ""
 
 
 def test_a_mistake_in_a_control_shows_in_the_panel_not_as_a_traceback(session):
@@ -304,7 +393,7 @@ def test_a_mistake_in_a_control_shows_in_the_panel_not_as_a_traceback(session):
     session.robot.set_pose = refuse
     panel = view_panel(session).panel
     drag(panel, 1, 10.0)
-    assert "the arm is running" in panel.status.value and "hint" in panel.status.value
+    assert panel.controls.status == "the arm is running" and panel.controls.hint == "wait for the run to end"
 
 
 def test_older_panels_stop_following_the_robot(session):
@@ -312,8 +401,11 @@ def test_older_panels_stop_following_the_robot(session):
     live = [p for p in panels if p.view in session.robot.observers]
     assert live == panels[-3:]
     assert all(s.disabled for s in panels[0].sliders)
-    assert "no longer live: only the 3 newest %view panels follow the arm" in panels[0].title.value
-    assert "no longer live" not in panels[-1].title.value
+    assert panels[0].controls.retired.startswith("no longer live: only the 3 newest %view panels follow the arm")
+    assert panels[-1].controls.retired == ""
+    act(panels[0], "home")  # a page that still sends: nothing moves
+    act(panels[0], "trace", value=True)
+    assert panels[0].controls.stale == 2 and session.robot.trace is False
 
 
 # ------------------------------------------------------------------------------- %dh
@@ -472,7 +564,7 @@ def test_apply_refuses_a_huge_or_non_finite_cell_and_keeps_the_arm(session, key,
     assert session.robot.arm is before
     assert BAD_CLASS in _cell(editor, 0, key)._dom_classes
     assert "internal error" not in editor.status.value and "joint 1" in editor.status.value
-    assert panel.status.value == ""
+    assert panel.controls.status == ""
 
 
 def test_a_bad_setting_of_a_dh_cell_from_the_browser_is_refused_under_the_table(session):
@@ -494,11 +586,10 @@ def test_names_from_an_arm_file_reach_the_panel_escaped(tmp_path):
             'range = [-190, 190]\nmax_accel = 100\nhome = 0\n')
     robot = Robot(parse_arm(text, "evil.toml"))
     panel = view_panel(session_for(robot, tmp_path)).panel
-    for html in (panel.title.value, panel.readout.value):
-        assert "<img" not in html and "<b>shoulder" not in html
-    assert "&lt;img src=x onerror=window.__pwned=1&gt;" in panel.title.value
-    assert "&lt;b&gt;shoulder&lt;/b&gt;" in panel.readout.value
-    assert panel.sliders[0].description == "1 <b>shoulder</b>"  # text for the slider's label (textContent)
+    # text for the page's textContent, which is all view_controls.js writes (the browser test checks it)
+    assert panel.controls.arm == MARKUP and panel.controls.readout["rows"][0][1] == "<b>shoulder</b>"
+    assert panel.controls.readout["hand"].endswith(MARKUP)
+    assert panel.sliders[0].description == "1 <b>shoulder</b>"
     editor = dh_editor(session_for(robot, tmp_path)).editor
     _cell(editor, 0, "a").value = "x"
     editor.apply_button.click()

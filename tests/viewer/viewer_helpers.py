@@ -52,5 +52,13 @@ def browser_sets(widget, state: dict) -> None:
 
 def drag(panel, joint: int, value) -> None:
     """The user dragging slider ``joint`` (0-based) of a ``%view`` panel to ``value``."""
-    sliders = panel.joint_sliders
-    browser_sends(sliders, {"type": "drag", "joint": joint, "value": value, "epoch": sliders.epoch})
+    controls = panel.controls
+    browser_sends(controls, {"type": "drag", "joint": joint, "value": value, "epoch": controls.epoch})
+
+
+def act(panel, kind: str, **content) -> None:
+    """The user's action ``kind`` on a ``%view`` panel's controls (``home``, ``trace`` with ``value``,
+    ``speed`` with ``label``, ``replay`` with ``frame``, ...), as the page sends it."""
+    if kind == "replay":
+        content.setdefault("epoch", panel.controls.epoch)
+    browser_sends(panel.controls, {"type": kind, **content})

@@ -93,9 +93,9 @@ def test_the_held_object_is_kept_out_of_obstacles_and_the_table(session):
 
 def _drag(panel, joint, value):
     """The user dragging a slider in the browser: the sliders' message over their comm."""
-    sliders = panel.joint_sliders
-    content = {"type": "drag", "joint": joint, "value": value, "epoch": sliders.epoch}
-    sliders.comm.handle_msg({"content": {"data": {"method": "custom", "content": content}}, "buffers": []})
+    controls = panel.controls
+    content = {"type": "drag", "joint": joint, "value": value, "epoch": controls.epoch}
+    controls.comm.handle_msg({"content": {"data": {"method": "custom", "content": content}}, "buffers": []})
 
 
 def test_a_slider_move_into_contact_is_refused_and_the_sliders_show_where_the_arm_is(session):
@@ -105,9 +105,9 @@ def test_a_slider_move_into_contact_is_refused_and_the_sliders_show_where_the_ar
     panel = view_panel(session).panel
     _drag(panel, 0, 90.0)
     assert session.robot.q[0] == 0.0 and panel.sliders[0].value == 0.0
-    assert "would hit obstacle 1 (box, z 0 to 40)" in panel.status.value
+    assert "would hit obstacle 1 (box, z 0 to 40)" in panel.controls.status
     _drag(panel, 0, 60.0)
-    assert session.robot.q[0] == 60.0 and panel.status.value == ""
+    assert session.robot.q[0] == 60.0 and panel.controls.status == ""
 
 
 def _arm(text):

@@ -135,7 +135,7 @@ def test_a_fresh_picture_when_the_pane_asks_and_none_of_another_arm(kernel):
     assert panel.widget.camera_png == before                   # a picture is taken when asked for
     panel.widget._on_front_end_message(panel.widget, {"type": "camera"}, [])   # the pane's refresh button
     kernel.iopub_socket.take()                                 # (its update, sent outside a request)
-    assert panel.widget.camera_png != before and panel.status.value == ""
+    assert panel.widget.camera_png != before and panel.controls.status == ""
     np.testing.assert_array_equal(_png_pixels(panel.widget.camera_png), _rendered(robot))
     assert execute(kernel, "%arm scara").reply["status"] == "ok"
     assert panel.widget.camera_png == b"" and panel.widget.camera_caption == ""
