@@ -22,6 +22,7 @@ from jointlang_kernel.lang.lexer import OneRegexLexer
 from jointlang_kernel.lang.limits import MAX_SOURCE_CHARS
 from jointlang_kernel.lang.source import Positions, prepare
 from jointlang_kernel.lang.syntax_errors import explain
+from jointlang_kernel.resources import user_cache_dir
 
 _BUILDER = Builder()
 _PARSE_LOCK = threading.Lock()
@@ -36,7 +37,6 @@ def _cache_file() -> str | bool:
     name covers all that lark checks before it uses the file (the grammar, the options, lark's and
     Python's versions), so that two installs with different parsers never overwrite each other's."""
     import hashlib
-    import os
     import sys
     from pathlib import Path
 
@@ -46,14 +46,8 @@ def _cache_file() -> str | bool:
     key = "\n".join([grammar, repr(sorted((k, str(v)) for k, v in _OPTIONS.items())), lark.__version__,
                      str(sys.version_info[:2])])
     digest = hashlib.sha256(key.encode()).hexdigest()[:16]
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "jointlang"
-    try:
-        base.mkdir(parents=True, exist_ok=True)
-        if not os.access(base, os.W_OK):
-            return False
-    except OSError:
-        return False
-    return str(base / f"grammar-{digest}.lark")
+    base = user_cache_dir()
+    return False if base is None else str(base / f"grammar-{digest}.lark")
 
 
 @functools.lru_cache(maxsize=1)

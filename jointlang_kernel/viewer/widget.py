@@ -32,7 +32,7 @@ from typing import Callable
 import anywidget
 import traitlets
 
-from ..resources import widgets_dir
+from ..resources import cached_bytes, widgets_dir
 from . import side_lane
 from .browser_input import BrowserInputError
 from .window import MeshcatWindow
@@ -68,8 +68,24 @@ def meshcat_bundle() -> bytes:
 
 @lru_cache(maxsize=1)
 def meshcat_bundle_gzip() -> bytes:
-    """The bundle gzip-compressed (about a quarter of its size), with fixed bytes (no timestamp)."""
-    return gzip.compress(meshcat_bundle(), compresslevel=9, mtime=0)
+    """The bundle gzip-compressed (about a quarter of its size), with fixed bytes (no timestamp).
+    Level 9 takes some 50 ms, so the compressed copy is kept in the per-user cache, named by
+    meshcat's version and the bundle's size and mtime; a copy whose gzip trailer does not give
+    the bundle's size is made again."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    source = _dist() / "main.min.js"
+    stat = source.stat()
+    try:
+        release = version("meshcat")
+    except PackageNotFoundError:
+        release = "unknown"
+
+    def whole(data: bytes) -> bool:  # gzip's last 4 bytes: the uncompressed size mod 2**32
+        return data[:2] == b"\x1f\x8b" and int.from_bytes(data[-4:], "little") == stat.st_size % 2**32
+
+    return cached_bytes(f"meshcat-{release}-{stat.st_size}-{stat.st_mtime_ns}.js.gz",
+                        lambda: gzip.compress(meshcat_bundle(), compresslevel=9, mtime=0), whole)
 
 
 def bundle_licenses() -> str:

@@ -133,3 +133,26 @@ def test_widget_front_end_sources_ship_with_the_package():
     esm = str(ArmViewWidget._esm)
     assert "handle_command_bytearray" in esm and "new MeshCat.Viewer" in esm
     assert "export default" in esm
+
+
+def test_the_compressed_bundle_is_kept_per_user_and_made_again_when_damaged_or_not_writable(tmp_path, monkeypatch):
+    from jointlang_kernel.viewer.widget import meshcat_bundle_gzip
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    meshcat_bundle_gzip.cache_clear()
+    try:
+        first = meshcat_bundle_gzip()
+        assert gzip.decompress(first) == meshcat_bundle()  # checked by Python's own gzip, not ours
+        (kept,) = (tmp_path / "jointlang").glob("meshcat-*.js.gz")
+        assert kept.read_bytes() == first and not list((tmp_path / "jointlang").glob(".*"))  # no temporary left
+        assert f"-{len(meshcat_bundle())}-" in kept.name
+        kept.write_bytes(first[: len(first) // 2])  # a damaged copy is not served
+        meshcat_bundle_gzip.cache_clear()
+        assert meshcat_bundle_gzip() == first and kept.read_bytes() == first
+        blocked = tmp_path / "file"
+        blocked.write_text("not a directory")
+        monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))
+        meshcat_bundle_gzip.cache_clear()
+        assert meshcat_bundle_gzip() == first
+    finally:
+        meshcat_bundle_gzip.cache_clear()
