@@ -1,6 +1,8 @@
 """The view's controls in Debian's Chromium: the joint sliders follow a paced run in JupyterLab and
 end at its final pose without pulling the arm back; the exported replay page's clock, played to the
-end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run, 2.20 s for a 2.20 s one)."""
+end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run, 2.20 s for a 2.20 s one);
+a click on Home, trace, the speed menu and the replay's scrubber and play button reaches the kernel, and a
+menu choice the kernel does not offer is refused in the panel."""
 
 from __future__ import annotations
 
@@ -74,3 +76,79 @@ def test_the_replay_clock_ends_at_the_run_end_time(tmp_path, program, end):
                                    timeout=60_000)
             assert page.inner_text(".jointlang-time") == f"t = {end} s"
             assert float(page.eval_on_selector(".jointlang-scrub", "s => s.value")) == pytest.approx(duration)
+
+
+ANGLES = 'printf("%.3f %.3f\\n", GetJointAngle(1), GetJointAngle(2));'
+CONTROLS = ["%arm two_link_planar\n%speed max\n%view", "%pose 40 90", ANGLES, "%speed", PROGRAM, "%trace off", CHECK]
+
+
+def _printed(page, index: int) -> str:
+    return page.evaluate("(i) => window.jupyterapp.shell.currentWidget.content.widgets[i].node"
+                         ".querySelector('.jp-OutputArea-output').innerText", index).strip()
+
+
+def test_a_click_on_home_trace_speed_and_replay_reaches_the_kernel_and_a_refused_one_is_said():
+    with jupyterlab() as lab, chromium_page(_chromium()) as page:
+        (lab.root / "controls.ipynb").write_text(notebook_json(CONTROLS, "jointlang", "jointlang"))
+        errors: list[str] = []
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.goto(lab.url("lab/tree/controls.ipynb"))
+        wait_for_kernel(page)
+        _run_cell(page, 0)
+        page.wait_for_selector(".jointlang-view-controls .jointlang-control-home", timeout=60_000)
+        _run_cell(page, 1)
+        _run_cell(page, 2)
+        assert _printed(page, 2) == "40.000 90.000"
+
+        # Home: the kernel moves the arm, the sliders show it
+        page.click(".jointlang-control-home")
+        page.wait_for_function("() => [...document.querySelectorAll('.jointlang-joint-value')]"
+                               ".map(e => e.textContent).join() === '0.0,180.0'", timeout=30_000)
+        _run_cell(page, 2)
+        assert _printed(page, 2) == "0.000 180.000"
+
+        # trace: the box shows the kernel's value, so it is ticked once the kernel took the click
+        page.click(".jointlang-control-trace")
+        page.wait_for_function("() => document.querySelector('.jointlang-control-trace').checked", timeout=30_000)
+        _run_cell(page, 5)  # %trace off, from the kernel's side: the box follows
+        page.wait_for_function("() => !document.querySelector('.jointlang-control-trace').checked", timeout=30_000)
+
+        # speed: the menu's choice is the kernel's %speed
+        page.select_option(".jointlang-control-speed", "2x")
+        page.wait_for_function("() => document.querySelector('.jointlang-control-speed').value === '2x'",
+                               timeout=30_000)
+        _run_cell(page, 3)
+        assert _printed(page, 3) == "speed: 2x"
+
+        # replay: a scrub and the play button's frames reach the kernel, which answers with the clock
+        _run_cell(page, 4)
+        page.wait_for_function("() => document.querySelector('.jointlang-replay-label').textContent"
+                               " === 'replay: t = 3.00 s of 3.00 s'", timeout=30_000)
+        page.eval_on_selector(".jointlang-control-scrub",
+                              "s => { s.value = '0'; s.dispatchEvent(new Event('input', {bubbles: true})); }")
+        page.wait_for_function("() => document.querySelector('.jointlang-replay-label').textContent"
+                               " === 'replay: t = 0.00 s of 3.00 s'", timeout=30_000)
+        page.click(".jointlang-control-play")
+        clocks = page.evaluate("""() => new Promise((done) => {
+            const label = document.querySelector('.jointlang-replay-label'), seen = [label.textContent];
+            new MutationObserver(() => {
+                seen.push(label.textContent);
+                if (label.textContent === 'replay: t = 3.00 s of 3.00 s') done(seen);
+            }).observe(label, {childList: true, characterData: true, subtree: true});
+        })""")
+        assert len(clocks) >= 10 and clocks[-1] == "replay: t = 3.00 s of 3.00 s", clocks
+        page.wait_for_function("() => document.querySelector('.jointlang-control-play').textContent === 'Play'",
+                               timeout=30_000)
+        _run_cell(page, 6)  # the replay never moved the robot
+        assert _printed(page, 6) == _expected_pose_text()
+
+        # a choice the kernel does not offer (a page that was tampered with) is refused in the panel
+        page.eval_on_selector(".jointlang-control-speed", """s => {
+            const o = document.createElement('option'); o.value = o.textContent = '11x'; s.appendChild(o);
+            s.value = '11x'; s.dispatchEvent(new Event('change', {bubbles: true})); }""")
+        page.wait_for_function("() => document.querySelector('.jointlang-panel-status').innerText"
+                               ".includes('the speed from the browser is not one of 0.25x')", timeout=30_000)
+        assert page.eval_on_selector(".jointlang-control-speed", "s => s.value") == "2x"
+        _run_cell(page, 3)
+        assert _printed(page, 3) == "speed: 2x"
+        assert not errors, errors

@@ -21,9 +21,9 @@ BOXES = """() => {
                          return {left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width}; };
     const q = (s) => [...panel.querySelectorAll(s)].map(box);
     return {panel: box(panel), canvas: box(panel.querySelector('.jointlang-arm-view-box')),
-            controls: box(panel.querySelector('.jointlang-joint-sliders').closest('.widget-vbox')),
+            controls: box(panel.querySelector('.jointlang-view-controls')),
             tracks: q('.jointlang-joint-input'), values: q('.jointlang-joint-value'),
-            buttons: q('button.jupyter-button'), camera: q('.jointlang-camera-pane.jointlang-camera-shown')};
+            buttons: q('button.jointlang-control-button'), camera: q('.jointlang-camera-pane.jointlang-camera-shown')};
 }"""
 
 
