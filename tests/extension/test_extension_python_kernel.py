@@ -151,7 +151,7 @@ def test_the_live_view_is_the_anywidget_of_the_kernel(kc):
     assert len(views) == 1
     opened = [m for m in messages if m["msg_type"] == "comm_open"]
     assert any(m["content"]["comm_id"] == views[0]["model_id"] for m in opened)
-    # the panel holds two anywidgets with their JavaScript modules: the joint sliders and the 3D view
+    # the panel holds two anywidgets with their JavaScript modules: the controls and the 3D view
     assert [m["content"]["data"]["state"]["_model_name"] for m in opened
             if "_esm" in m["content"]["data"]["state"]] == ["AnyModel", "AnyModel"]
 
