@@ -1,7 +1,8 @@
 """The view's controls in Debian's Chromium: the joint sliders follow a paced run in JupyterLab and
 end at its final pose without pulling the arm back; the exported replay page's clock, played to the
 end offline from file://, ends at the run's end time (3.00 s for a 3.00 s run, 2.20 s for a 2.20 s one);
-a click on Home, trace, the speed menu and the replay's scrubber and play button reaches the kernel, and a
+a click on Home, trace, the speed menu and the replay's scrubber and play button (scrubbed during play too)
+reaches the kernel, and a
 menu choice the kernel does not offer is refused in the panel."""
 
 from __future__ import annotations
@@ -137,6 +138,28 @@ def test_a_click_on_home_trace_speed_and_replay_reaches_the_kernel_and_a_refused
             }).observe(label, {childList: true, characterData: true, subtree: true});
         })""")
         assert len(clocks) >= 10 and clocks[-1] == "replay: t = 3.00 s of 3.00 s", clocks
+        page.wait_for_function("() => document.querySelector('.jointlang-control-play').textContent === 'Play'",
+                               timeout=30_000)
+        # played again from the start, scrubbed back to 0 half-way: the play goes on from there to the end
+        page.click(".jointlang-control-play")
+        times = page.evaluate("""() => new Promise((done) => {
+            const label = document.querySelector('.jointlang-replay-label'), seen = [];
+            const scrub = document.querySelector('.jointlang-control-scrub');
+            let scrubbed = false;
+            new MutationObserver(() => {
+                const t = Number(label.textContent.split(' ')[3]);
+                seen.push(t);
+                if (!scrubbed && t >= 1.5) {
+                    scrubbed = true;
+                    scrub.value = '0';
+                    scrub.dispatchEvent(new Event('input', {bubbles: true}));
+                }
+                if (scrubbed && t === 3) done(seen);
+            }).observe(label, {childList: true, characterData: true, subtree: true});
+        })""")
+        back = next(i for i, (a, b) in enumerate(zip(times, times[1:])) if b < a) + 1
+        assert times[back] == 0.0 and times[back - 1] >= 1.5, times
+        assert all(a <= b for a, b in zip(times[back:], times[back + 1:])) and times[-1] == 3.0, times
         page.wait_for_function("() => document.querySelector('.jointlang-control-play').textContent === 'Play'",
                                timeout=30_000)
         _run_cell(page, 6)  # the replay never moved the robot
