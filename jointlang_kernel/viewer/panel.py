@@ -86,9 +86,6 @@ class ViewPanel(RobotObserver):
         self.controls.acted = self._guard(self._acted)
         self.sliders: list[JointSlider] = []
         self.speeds = dict(SPEED_CHOICES)
-        with self.controls.hold_sync():
-            self.controls.speed = self._speed_label(self.pacing.factor)  # may add the factor to the menu
-            self.controls.speeds = list(self.speeds)
         self.pacing.listeners.append(self._pacing_changed)
         # Side by side while the output is wide enough for both (~900 px); narrower, the controls
         # wrap under the canvas and take the whole width (sliders with long tracks).
@@ -96,6 +93,8 @@ class ViewPanel(RobotObserver):
         self.root.add_class("jointlang-view-panel")
         self.view.frame_listeners.append(self._frame_shown)
         with self.controls.hold_sync():  # the whole first state in one message
+            self.controls.speed = self._speed_label(self.pacing.factor)  # may add the factor to the menu
+            self.controls.speeds = list(self.speeds)
             self._build_sliders()
             self._update_readout(self.robot.q)
             self._update_replay()
