@@ -20,14 +20,10 @@ from matplotlib.figure import Figure
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.files import write_file
 from jointlang_kernel.robot.recording import Recording
+from jointlang_kernel.robot.trace_style import (INK_COLOR, PAPER_EDGE, PAPER_FACE, PATH_COLOR, TRACE_COLOR,
+                                                TRACE_LABEL, runs)
 
 POSITION, VELOCITY, ACCELERATION = "red", "blue", "green"
-# the trace figure's colours, shared with the stored view of a notebook (viewer/publish.py)
-PATH_COLOR = "0.7"          # where the hand (or pen) travelled
-TRACE_COLOR = "tab:blue"    # a dot per traced tick
-INK_COLOR = "black"         # what the pen left on the sheet
-TRACE_LABEL = "trace (one dot per traced tick)"
-PAPER_FACE, PAPER_EDGE = "#f7f3e8", "0.4"
 
 
 def _figure(width: float, height: float) -> Figure:
@@ -146,9 +142,3 @@ def save(fig: Figure, path: str | Path, workdir: str | Path, what: str = "JointL
                                     hint="name the file like 'out.png'") from None
     return write_file(path, buffer.getvalue(), workdir, what=what)
 
-
-def runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """[start, stop) index ranges where ``mask`` is True."""
-    m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]])
-    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
