@@ -178,12 +178,13 @@ def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_
     assert len(views) == 2
     for output in views:
         data = output["data"]
-        assert set(data) == {"text/html", "image/png", "text/plain", REPLAY_MIME}
+        assert set(data) == {"text/html", "image/svg+xml", "text/plain", REPLAY_MIME}
         assert WIDGET_VIEW_MIME not in data
-        png = data["image/png"]
-        assert base64.b64decode(png).startswith(b"\x89PNG") and "\n" not in data["text/plain"]
+        svg = data["image/svg+xml"]
+        assert svg.startswith('<svg xmlns="http://www.w3.org/2000/svg"') and "\n" not in data["text/plain"]
         assert data["text/html"].startswith('<figure class="jointlang-stored-view"')
-        assert f'<img src="data:image/png;base64,{png}"' in data["text/html"]
+        picture = base64.b64encode(svg.encode("utf-8")).decode("ascii")
+        assert f'<img src="data:image/svg+xml;base64,{picture}"' in data["text/html"]
     # both views are live and were replaced at the end of the last run (2 s of the program, then rest)
     first, second = (o["data"] for o in views)
     assert first == second
@@ -221,21 +222,23 @@ def test_no_stored_output_shows_python_object_text_and_dh_keeps_its_table(stored
     assert dh[0]["text/html"].count("<tr>") == 3  # header + two joints
 
 
-def test_the_picture_is_drawn_from_the_dh_frames_with_the_trace_and_the_same_bytes_twice(robot):
-    from jointlang_kernel.viewer.publish import picture_png
+def test_the_stored_view_shows_its_svg_as_the_image_of_its_html_and_the_same_bytes_twice(robot):
+    import xml.etree.ElementTree as ET
 
+    from jointlang_kernel.viewer.picture import picture_svg
+    from jointlang_kernel.viewer.publish import stored_view_bundle
+
+    home = stored_view_bundle(robot)["image/svg+xml"]
     _ran(robot)
-    first = picture_png(robot.arm, robot.q, robot.recording)
-    assert first == picture_png(robot.arm, robot.q, robot.recording)
-    home = picture_png(robot.arm, robot.arm.home(), None)
-    assert first != home
-    from PIL import Image
-    import io
-
-    pixels = np.asarray(Image.open(io.BytesIO(first)).convert("RGB"), dtype=int)
-    blue = np.abs(pixels - [31, 119, 180]).max(axis=-1) < 30  # trace dots, Plot()'s tab:blue
-    orange = (pixels[..., 0] > 200) & (pixels[..., 1] > 80) & (pixels[..., 1] < 140) & (pixels[..., 2] < 90)
-    assert blue.sum() > 50 and orange.sum() > 100
+    bundle = stored_view_bundle(robot)
+    svg = bundle["image/svg+xml"]
+    assert svg != home
+    shown = re.search(r'<img src="data:image/svg\+xml;base64,([A-Za-z0-9+/=]+)"', bundle["text/html"]).group(1)
+    assert base64.b64decode(shown).decode("utf-8") == svg
+    root = ET.fromstring(svg)
+    dots = [c for g in root.iter("{http://www.w3.org/2000/svg}g") if g.get("class") == "trace" for c in g]
+    assert len(dots) == int(robot.recording.traced.sum()) > 10
+    assert picture_svg(robot.arm, robot.q, robot.recording) == svg   # drawn again: the same bytes
 
 
 @pytest.mark.slow
@@ -249,7 +252,7 @@ def test_plain_nbconvert_html_shows_the_pictures_and_the_table(stored_notebook, 
     subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "html", str(path), "--output",
                     str(out)], check=True, capture_output=True)
     text = out.read_text(encoding="utf-8")
-    assert len(re.findall(r'<img[^>]+src="data:image/png;base64,', text)) == 2
+    assert len(re.findall(r'<img[^>]+src="data:image/svg\+xml;base64,', text)) == 2
     assert "jointlang-dh-table" in text
     assert "object at 0x" not in text and "HBox(" not in text
 

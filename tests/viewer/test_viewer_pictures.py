@@ -353,3 +353,36 @@ def test_the_scara_camera_frames_its_reach_not_the_whole_table():
     np.testing.assert_allclose(target, [0.0, 0.0, 387 / 2], atol=1e-6)
     half = np.linalg.norm([1200, 1200, 387]) / 2 * scene.scale
     assert 30.0 < np.degrees(np.arctan(half / np.linalg.norm(eye))) < 37.5
+
+
+# -- what a view costs ----------------------------------------------------------------------------
+A_VIEW_AND_A_RUN = """
+import contextlib, io, json, sys
+from jointlang_kernel import viewer
+from jointlang_kernel.session import Session
+
+session = Session("pen_arm", warn=lambda text: None)
+panel = viewer.view_panel(session)
+shown = io.StringIO()
+with contextlib.redirect_stdout(shown):
+    panel._ipython_display_()          # the panel and its stored view, as %view displays them
+    session.execute("SetJointAngle(1, 60); SetJointAngle(2, 90); SetJointAngle(3, 10); Trace(1);"
+                    "PushJointPoly(1, [0; 6*15/4; -6*15/8], 2); StartTimer();")
+json.dump({"plotting": sorted(m for m in sys.modules if m.split(".")[0] == "matplotlib"),
+           "inked": int(session.robot.recording.ink.sum()),
+           "stored": shown.getvalue().count("image/svg+xml"),
+           "redrawn": shown.getvalue().count("end of the last run")}, sys.stdout)
+"""
+
+
+def test_a_view_and_a_run_draw_their_stored_pictures_without_importing_matplotlib():
+    """In a fresh process (other tests' imports cannot leak in): the %view panel with its stored view,
+    then a run whose end redraws it, the pen inking the sheet on the way."""
+    import json
+
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    out = subprocess.run([sys.executable, "-c", A_VIEW_AND_A_RUN], cwd=REPO, env=env, capture_output=True,
+                         text=True, check=True).stdout
+    seen = json.loads(out[out.rindex("{"):])
+    assert seen["inked"] > 5 and seen["stored"] >= 2 and seen["redrawn"] >= 1, seen
+    assert seen["plotting"] == []

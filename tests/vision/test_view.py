@@ -185,27 +185,48 @@ def test_a_frame_of_a_carrying_run_moves_the_held_object_alone(viewed):
         assert paths == [path_of("workspace", "thing1")]     # one transform per frame: the box's
 
 
+def _things_drawn(svg: str) -> dict[str, tuple[str, np.ndarray]]:
+    """Each thing drawn from above in a stored picture: its class -> (fill, centre in arm units)."""
+    import xml.etree.ElementTree as ET
+
+    ns = "{http://www.w3.org/2000/svg}"
+    above = next(g for g in ET.fromstring(svg).iter(f"{ns}g") if g.get("data-view") == "above")
+    x0, x1, y0, y1 = (float(v) for v in above.get("data-frame").split())
+    box = above.find(f"{ns}rect[@class='axes']")
+    left, top, width, height = (float(box.get(k)) for k in ("x", "y", "width", "height"))
+    drawn = {}
+    for polygon in above.iter(f"{ns}polygon"):
+        if (polygon.get("class") or "").startswith("thing"):
+            px = np.array([[float(v) for v in p.split(",")] for p in polygon.get("points").split()])
+            xy = np.column_stack([x0 + (px[:, 0] - left) / width * (x1 - x0),
+                                  y1 - (px[:, 1] - top) / height * (y1 - y0)])
+            drawn[polygon.get("class")] = (polygon.get("fill"), xy.mean(axis=0))
+    return drawn
+
+
 def test_the_stored_view_of_a_saved_notebook_shows_the_things_and_replays_their_motion():
     """What %view writes for saved notebooks and lecture pages: the picture has the objects drawn
-    where they are (the yellow box carried off the table), the replay data carries the box."""
+    where they are (the yellow box carried off the table, over the hand), the replay data carries the box."""
     import base64
-    import io
-
-    from PIL import Image
 
     from jointlang_kernel.viewer.publish import REPLAY_MIME, stored_view_bundle
 
     s = Session("scara_gripper", warn=lambda text: None)
-    bare = np.asarray(Image.open(io.BytesIO(base64.b64decode(stored_view_bundle(s.robot)["image/png"]))).convert("RGB"))
+    assert _things_drawn(stored_view_bundle(s.robot)["image/svg+xml"]) == {}
     s.execute('int b = PlaceBox(45, 0, 16, 16, 4, 30, "yellow"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);'
               "SetJointAngle(3, 21); Grip(1);"
               "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
     bundle = stored_view_bundle(s.robot)
-    px = np.asarray(Image.open(io.BytesIO(base64.b64decode(bundle["image/png"]))).convert("RGB")).astype(int)
-    yellow = (px[..., 0] > 200) & (px[..., 1] > 170) & (px[..., 2] < 90)  # the box's (230, 200, 40)
-    gray = (np.abs(px - 90).max(axis=-1) < 6)                        # the obstacle's (90, 90, 90)
-    bare_yellow = (bare[..., 0] > 200) & (bare[..., 1] > 170) & (bare[..., 2] < 90)
-    assert yellow.sum() > 60 and gray.sum() > 30 and bare_yellow.sum() == 0
+    drawn = _things_drawn(bundle["image/svg+xml"])
+    assert set(drawn) == {"thing1 held", "thing2"}
+    fill, centre = drawn["thing1 held"]
+    assert fill == "#e6c828"                                       # the box's (230, 200, 40)
+    hand = s.robot.arm.hand(s.robot.q)
+    np.testing.assert_allclose(centre, hand[:2], atol=0.05)         # carried: at the hand, not at (45, 0)
+    assert np.hypot(*(hand[:2] - [45, 0])) > 10
+    fill, centre = drawn["thing2"]
+    assert fill == "#5a5a5a"                                       # the obstacle's (90, 90, 90)
+    np.testing.assert_allclose(centre, [0, -30], atol=0.05)
     paths = {decode(base64.b64decode(c)).get("path") for c in bundle[REPLAY_MIME]["commands"]}
     assert path_of("workspace", "thing1", "solid") in paths and path_of("workspace", "thing2", "solid") in paths
 
