@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-PATH_COLOR = "#b2b2b2"      # where the hand (or pen) travelled (matplotlib's grey "0.7")
+PATH_COLOR = "#b3b3b3"      # where the hand (or pen) travelled (grey "0.7": the same pixels in Plot())
 TRACE_COLOR = "#1f77b4"     # a dot per traced tick (matplotlib's "tab:blue")
 INK_COLOR = "#000000"       # what the pen left on the sheet
 TRACE_LABEL = "trace (one dot per traced tick)"
