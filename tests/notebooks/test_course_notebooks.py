@@ -233,5 +233,5 @@ def test_html_lecture_page_highlights_jointlang(tmp_path: Path):
     assert '<span class="kp">%arm</span>' in html
     # the plots of the run and the task text
     assert html.count("data:image/png;base64,") >= 3
-    assert html.count('<img src="data:image/svg+xml;base64,') == 1   # the stored picture of the %view
+    assert len(re.findall(r'<img[^>]+src="data:image/svg\+xml;base64,', html)) == 1   # the %view's stored picture
     assert "Assignment 1: a simple trajectory" in html
