@@ -59,3 +59,38 @@ def test_names_from_an_arm_file_are_shown_as_text_by_view_dh_and_the_exported_pa
         assert NAME in exported.inner_text("body") or NAME in exported.title()
         assert exported.evaluate(INJECTED) == 0
         assert exported.evaluate(PWNED) == "undefined"
+
+
+def test_a_stored_view_of_such_an_arm_shows_its_picture_in_a_notebook_jupyterlab_does_not_trust(tmp_path):
+    """The notebook is written here, not saved by JupyterLab: untrusted, so its HTML goes through
+    JupyterLab's sanitizer.  The stored view's SVG image still shows the arm (its orange links), its
+    caption shows the name as text, and nothing the name holds runs."""
+    import nbformat
+
+    from jointlang_kernel.robot.robot import Robot
+    from jointlang_kernel.viewer.publish import stored_view_bundle
+    from lab_harness import arm_pixels
+    from viewer_helpers import move
+
+    arm = tmp_path / "evil.toml"
+    arm.write_text(_arm_file())
+    robot = Robot(str(arm))
+    robot.set_trace(True)
+    move(robot, [60.0, -40.0], 2.0)
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "jointlang", "display_name": "JointLang", "language": "jointlang"}
+    nb.cells = [nbformat.v4.new_code_cell("%view", outputs=[
+        nbformat.v4.new_output("display_data", data=stored_view_bundle(robot))])]
+    with jupyterlab() as lab, chromium_page(_chromium()) as page:
+        (lab.root / "untrusted.ipynb").write_text(nbformat.writes(nb))
+        page.goto(lab.url("lab/tree/untrusted.ipynb"))
+        image = "img[src^='data:image/svg+xml;base64,']"
+        page.wait_for_function(f"() => {{ const i = document.querySelector(\"{image}\");"
+                               " return !!i && i.complete && i.naturalWidth > 0; }", timeout=60_000)
+        trusted = page.evaluate("() => window.jupyterapp.shell.currentWidget.content.model.cells.get(0).trusted")
+        assert trusted is False
+        page.wait_for_timeout(1500)  # any image the markup made would have failed to load by now
+        assert arm_pixels(page.locator(image).first.screenshot()) > 100
+        assert NAME in page.inner_text(".jp-OutputArea-output")
+        assert page.evaluate(INJECTED) == 0
+        assert page.evaluate(PWNED) == "undefined"
