@@ -195,6 +195,24 @@ def test_a_pen_drawing_with_no_inked_tick_shows_no_letter_in_either_picture():
     assert "0 inked ticks" in plot.get_title()
 
 
+def test_a_pen_lifted_at_once_leaves_one_inked_tick_drawn_as_a_dot():
+    robot = Robot("pen_arm")
+    robot.set_trace(True)
+    robot.set_pose([60.0, 90.0, 10.0])          # on the sheet (z = -10) at (-12.8, 47.8)
+    robot.push(3, [-8.0], 1.0)                  # lifted: 0.25 cm up after one tick, the tolerance 0.05
+    robot.push(1, [10.0], 1.0)
+    robot.start()
+    robot.finish()
+    assert robot.recording.ink.tolist() == [True] + [False] * (len(robot.recording) - 1)
+    above = _views(robot.arm, robot.q, robot.recording)[0]
+    (dot,) = above.elements("ink")
+    assert dot.tag == f"{SVG}circle" and dot.get("fill") == "#000000"
+    c, s = np.cos(np.radians(60)), np.sin(np.radians(60))
+    c12, s12 = np.cos(np.radians(150)), np.sin(np.radians(150))
+    np.testing.assert_allclose(above.points(dot), [[35 * (c + c12), 35 * (s + s12)]], atol=above.atol)
+    assert above.legend() == ["paper", "pen path", "ink"]
+
+
 @pytest.mark.parametrize("traced", [False, True])
 def test_the_trace_entry_is_in_both_legends_only_when_there_is_a_trace(traced):
     robot = Robot("two_link_planar")
