@@ -88,7 +88,8 @@ def main() -> int:
             for _, key in ROWS:
                 kept[key] = min(kept[key], seen[key])
     names = list(checkouts)
-    print("| | " + " | ".join(f"{n} ({checkouts[n]})" for n in names) + (" | this / other |" if args.other else " |"))
+    heads = {"this": "this checkout", "other": f"other ({checkouts['other'].name})" if args.other else ""}
+    print("| | " + " | ".join(heads[n] for n in names) + (" | this / other |" if args.other else " |"))
     print("|---" * (len(names) + 1 + bool(args.other)) + "|")
     for label, key in ROWS:
         cells = [f"{best[n][key]:.4f}" for n in names]
