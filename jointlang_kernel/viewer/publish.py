@@ -8,8 +8,9 @@ show only the widgets' Python text.  So each ``%view`` writes two outputs:
   ``text/plain``;
 * a *stored view* -- a picture of the arm (links, joints, hand, trace, drawn
   from the DH frames over the table's objects and obstacles: :mod:`.picture`) as
-  ``image/svg+xml`` and as ``text/html`` (the same SVG as an image in a
-  ``<figure class="jointlang-stored-view">`` with its caption), a
+  the image of its ``text/html`` (an SVG in a ``<figure class="jointlang-stored-view">``
+  with its caption; no ``image/svg+xml`` output of its own, which nbconvert's LaTeX and PDF
+  exports would need Inkscape for: they show the caption), a
   one-line caption as ``text/plain``, and the recorded run as
   :data:`REPLAY_MIME` (the packed scene and its meshcat animation) for the
   lecture-page exporter (:mod:`.lecture`).  It is replaced through its display
@@ -88,7 +89,6 @@ def _bundle_of(robot) -> dict:
     svg = picture_svg(arm, q, recording, things, robot.workspace.held)
     return {
         "text/html": stored_view_html(svg, text),
-        "image/svg+xml": svg,
         "text/plain": text,
         REPLAY_MIME: data,
     }

@@ -1,6 +1,7 @@
 """Runs, the e-stop, figures, exports and the live view through the kernel."""
 
 from kernel_harness import execute, execute_interrupted, ok
+from stored_views import stored_svg
 
 MOVE = "matrix c = [10];\nPushJointPoly(1, c, 1.0);\nStopTimerAt(1.0);\nStartTimer();"
 
@@ -81,7 +82,7 @@ def test_view_magic_displays_a_widget_over_a_comm(kernel):
     result = ok(execute(kernel, "%view"))
     shown, stored = result.of_type("display_data")  # the panel, then its stored picture (viewer/publish.py)
     assert "application/vnd.jupyter.widget-view+json" in shown["content"]["data"]
-    assert stored["content"]["data"]["image/svg+xml"].startswith("<svg")
+    assert stored_svg(stored["content"]["data"]).startswith("<svg")
     assert result.of_type("comm_open")
     model_id = shown["content"]["data"]["application/vnd.jupyter.widget-view+json"]["model_id"]
     assert model_id in kernel.comm_manager.comms

@@ -19,6 +19,7 @@ from jointlang_kernel.viewer.scene import ROOT, frame_path
 from jointlang_kernel.viewer.window import decode
 from jointlang_kernel.viewer.widget import meshcat_bundle
 
+from stored_views import stored_svg
 from viewer_helpers import move
 
 
@@ -178,9 +179,9 @@ def test_every_view_stores_a_picture_of_the_end_of_its_run_and_a_caption(stored_
     assert len(views) == 2
     for output in views:
         data = output["data"]
-        assert set(data) == {"text/html", "image/svg+xml", "text/plain", REPLAY_MIME}
+        assert set(data) == {"text/html", "text/plain", REPLAY_MIME}
         assert WIDGET_VIEW_MIME not in data
-        svg = data["image/svg+xml"]
+        svg = stored_svg(data)
         assert svg.startswith('<svg xmlns="http://www.w3.org/2000/svg"') and "\n" not in data["text/plain"]
         assert data["text/html"].startswith('<figure class="jointlang-stored-view"')
         picture = base64.b64encode(svg.encode("utf-8")).decode("ascii")
@@ -228,10 +229,10 @@ def test_the_stored_view_shows_its_svg_as_the_image_of_its_html_and_the_same_byt
     from jointlang_kernel.viewer.picture import picture_svg
     from jointlang_kernel.viewer.publish import stored_view_bundle
 
-    home = stored_view_bundle(robot)["image/svg+xml"]
+    home = stored_svg(stored_view_bundle(robot))
     _ran(robot)
     bundle = stored_view_bundle(robot)
-    svg = bundle["image/svg+xml"]
+    svg = stored_svg(bundle)
     assert svg != home
     shown = re.search(r'<img src="data:image/svg\+xml;base64,([A-Za-z0-9+/=]+)"', bundle["text/html"]).group(1)
     assert base64.b64decode(shown).decode("utf-8") == svg

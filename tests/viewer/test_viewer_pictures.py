@@ -388,7 +388,7 @@ with contextlib.redirect_stdout(shown):
                     "PushJointPoly(1, [0; 6*15/4; -6*15/8], 2); StartTimer();")
 json.dump({"plotting": sorted(m for m in sys.modules if m.split(".")[0] == "matplotlib"),
            "inked": int(session.robot.recording.ink.sum()),
-           "stored": shown.getvalue().count("image/svg+xml"),
+           "stored": shown.getvalue().count("jointlang-stored-view"),
            "redrawn": shown.getvalue().count("end of the last run")}, sys.stdout)
 """
 

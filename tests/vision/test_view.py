@@ -7,6 +7,7 @@ from jointlang_kernel.session import Session
 from jointlang_kernel.viewer import HeadlessView
 from jointlang_kernel.viewer.scene import path_of
 from jointlang_kernel.viewer.window import decode
+from stored_views import stored_svg
 
 
 def _transforms(view, path):
@@ -212,12 +213,12 @@ def test_the_stored_view_of_a_saved_notebook_shows_the_things_and_replays_their_
     from jointlang_kernel.viewer.publish import REPLAY_MIME, stored_view_bundle
 
     s = Session("scara_gripper", warn=lambda text: None)
-    assert _things_drawn(stored_view_bundle(s.robot)["image/svg+xml"]) == {}
+    assert _things_drawn(stored_svg(stored_view_bundle(s.robot))) == {}
     s.execute('int b = PlaceBox(45, 0, 16, 16, 4, 30, "yellow"); int o = PlaceObstacle(0, -30, 10, 5, 8, 0);'
               "SetJointAngle(3, 21); Grip(1);"
               "PushJointPoly(3, [0; -15; 7.5], 2); PushJointPoly(1, [0; 67.5; -33.75], 2); StartTimer();")
     bundle = stored_view_bundle(s.robot)
-    drawn = _things_drawn(bundle["image/svg+xml"])
+    drawn = _things_drawn(stored_svg(bundle))
     assert set(drawn) == {"thing1 held", "thing2"}
     fill, centre = drawn["thing1 held"]
     assert fill == "#e6c828"                                       # the box's (230, 200, 40)
