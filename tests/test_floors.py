@@ -15,12 +15,12 @@ FLOOR_NAMES = ("errors/resources", "lang", "robot", "session", "viewer", "kernel
 
 #: The floor of every module: a subpackage's name covers its modules, a module's name covers itself.
 FLOORS = {
-    f"{ROOT}.errors": 0, f"{ROOT}.resources": 0, f"{ROOT}.files": 0, f"{ROOT}.student": 0, f"{ROOT}._version": 0, f"{ROOT}.pacing": 0, f"{ROOT}.viewer.markup": 0,
+    f"{ROOT}.errors": 0, f"{ROOT}.resources": 0, f"{ROOT}.files": 0, f"{ROOT}.student": 0, f"{ROOT}._version": 0, f"{ROOT}.pacing": 0, f"{ROOT}.viewer.markup": 0, f"{ROOT}.shared_cache": 0,
     f"{ROOT}.lang": 1,
     f"{ROOT}.robot": 2,
     f"{ROOT}.session": 3,
     f"{ROOT}.viewer": 4,
-    f"{ROOT}.kernel": 5, f"{ROOT}.cli": 5, f"{ROOT}.ipython": 5, f"{ROOT}.__main__": 5, ROOT: 5,
+    f"{ROOT}.kernel": 5, f"{ROOT}.cli": 5, f"{ROOT}.ipython": 5, f"{ROOT}.prebuild": 5, f"{ROOT}.__main__": 5, ROOT: 5,
 }
 
 

@@ -10,8 +10,11 @@ of a lesson, each timed from request to the kernel's ``idle``:
 * ``%arm two_link_planar``, ``%view`` (the kernel has no front end: the widget models are opened
   all the same), the first run (unpaced) and the first ``Plot()``.
 
-A *first* lesson runs in a home nobody used; a *returning* one in a home where one lesson ran
-before. The two alternate, their order swapped every round, so both see the same machine load.
+A *first* lesson runs in a home nobody used, once without and once with the shared cache an
+image build writes (``python -m jointlang_kernel.prebuild``: the parser tables and matplotlib's font
+list, here into a temporary folder the kernel finds through ``JOINTLANG_SHARED_CACHE``); a
+*returning* one runs in a home where one lesson ran before. The three alternate, their order turned
+every round, so all see the same machine load.
 The table also says at which step matplotlib's modules first appear in the kernel's memory
 (read from outside, in ``/proc/PID/maps``) and which caches the first lesson had to write.
 Run from the repository root: ``python benchmarks/kernel/cold_start.py [--rounds 3]``.
@@ -23,6 +26,7 @@ import argparse
 import os
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -37,18 +41,21 @@ RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20/3];\nmatrix c2 = [0; -40; 40/3];\n"
 #: (label, cell) of a lesson's first steps after the start; the start is timed to the first reply.
 STEPS = (("%arm", "%arm two_link_planar"), ("%view", "%view"), ("first run", RUN), ("first Plot()", "Plot();"))
 START = "start to first reply"
+KINDS = ("first", "first, image cache", "returning")
 #: the user-level caches a first lesson writes, relative to its home
 CACHES = {"parser tables": ".cache/jointlang", "matplotlib font list": ".cache/matplotlib",
           "IPython profile": ".ipython"}
 
 
-def student_env(home: Path) -> dict[str, str]:
-    """This checkout's kernel for a student whose every cache and setting lives in ``home``."""
+def student_env(home: Path, shared: Path) -> dict[str, str]:
+    """This checkout's kernel for a student whose every cache and setting lives in ``home``, the
+    installation's shared cache in ``shared``."""
     env = dict(os.environ)
     for name in ("XDG_CACHE_HOME", "XDG_CONFIG_HOME", "XDG_DATA_HOME", "MPLCONFIGDIR", "IPYTHONDIR",
                  "JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR"):
         env.pop(name, None)
     env["HOME"] = str(home)
+    env["JOINTLANG_SHARED_CACHE"] = str(shared)
     env["JOINTLANG_SPEED"] = "max"
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
     return env
@@ -78,7 +85,7 @@ def _until_idle(kc, msg_id: str, timeout: float) -> str | None:
             return error
 
 
-def lesson(home: Path, timeout: float = 120.0) -> dict:
+def lesson(home: Path, shared: Path, timeout: float = 120.0) -> dict:
     """Seconds of each step of a lesson in ``home``; the step after which matplotlib was loaded."""
     os.environ.setdefault("JUPYTER_PATH", str(REPO / "share" / "jupyter"))
     km = KernelManager(kernel_name="jointlang")
@@ -88,7 +95,7 @@ def lesson(home: Path, timeout: float = 120.0) -> dict:
     log = open(home.parent / f"{home.name}-kernel.log", "ab")  # the kernel's stderr, out of the table's way
     try:
         t0 = time.perf_counter()
-        km.start_kernel(env=student_env(home), cwd=str(home), stderr=log)
+        km.start_kernel(env=student_env(home, shared), cwd=str(home), stderr=log)
         kc = km.client()
         kc.start_channels()
         kc.wait_for_ready(timeout=timeout)  # IOPub connected, so the first cell's idle is not missed
@@ -114,20 +121,24 @@ def lesson(home: Path, timeout: float = 120.0) -> dict:
 
 
 def measure(rounds: int = 3) -> dict:
-    """First and returning lessons, alternating; the medians of every step and what was seen."""
+    """First lessons without and with the shared cache, and returning ones, in turn; the medians of
+    every step and what was seen."""
     tmp = Path(tempfile.mkdtemp(prefix="jointlang-coldstart-"))
-    first: list[dict] = []
-    returning: list[dict] = []
+    kinds = {"first": [], "first, image cache": [], "returning": []}
+    none, shared = tmp / "no-shared-cache", tmp / "shared-cache"
     try:
+        subprocess.run([sys.executable, "-m", "jointlang_kernel.prebuild", str(shared)], check=True,
+                       capture_output=True, env=student_env(tmp, none))
         for r in range(rounds):
             used = tmp / f"returning{r}"
             used.mkdir()
-            lesson(used)    # this student's earlier lesson: the caches it leaves are what a return finds
-            new = tmp / f"first{r}"
-            new.mkdir()
-            order = [(first, new), (returning, used)]
-            for results, home in (order if r % 2 == 0 else order[::-1]):
-                results.append(lesson(home))
+            lesson(used, none)  # this student's earlier lesson: the caches it leaves are what a return finds
+            for kind in ("first", "first, image cache"):
+                (tmp / f"{kind}{r}").mkdir()
+            order = [("first", tmp / f"first{r}", none), ("first, image cache", tmp / f"first, image cache{r}", shared),
+                     ("returning", used, none)]
+            for kind, home, cache in order[r % 3:] + order[:r % 3]:
+                kinds[kind].append(lesson(home, cache))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     labels = [START, *(label for label, _ in STEPS)]
@@ -136,24 +147,31 @@ def measure(rounds: int = 3) -> dict:
         return statistics.median(res["times"][label] for res in results)
 
     return {"rounds": rounds,
-            "first": {label: med(first, label) for label in labels},
-            "returning": {label: med(returning, label) for label in labels},
-            "matplotlib_at": sorted({str(res["matplotlib_at"]) for res in first + returning}),
-            "caches_written": sorted({c for res in first for c in res["caches"]})}
+            **{kind: {label: med(results, label) for label in labels} for kind, results in kinds.items()},
+            "matplotlib_at": sorted({str(res["matplotlib_at"]) for results in kinds.values() for res in results}),
+            "caches_written": {kind: sorted({c for res in kinds[kind] for c in res["caches"]})
+                               for kind in ("first", "first, image cache")}}
 
 
 def table(figures: dict) -> str:
+    """The steps side by side: a first lesson without and with the image's shared cache, a return."""
     rows = [f"A first lesson (empty home) against a returning one, medians of {figures['rounds']} rounds:\n",
-            "| step | first lesson (s) | returning (s) | difference (s) |", "|---|---:|---:|---:|"]
-    total_first = total_returning = 0.0
-    for label, cold in figures["first"].items():
-        warm = figures["returning"][label]
-        total_first, total_returning = total_first + cold, total_returning + warm
-        rows.append(f"| {label} | {cold:.2f} | {warm:.2f} | {cold - warm:+.2f} |")
-    rows.append(f"| **all steps** | **{total_first:.2f}** | **{total_returning:.2f}** "
-                f"| **{total_first - total_returning:+.2f}** |")
-    rows.append(f"\nmatplotlib first loaded in the kernel after: {', '.join(figures['matplotlib_at'])}; "
-                f"caches the first lesson wrote in its home: {', '.join(figures['caches_written']) or 'none'}.")
+            "| step | first lesson (s) | first lesson, image cache (s) | returning (s) "
+            "| first − returning (s) | first with image cache − returning (s) |",
+            "|---|---:|---:|---:|---:|---:|"]
+    totals = {kind: 0.0 for kind in KINDS}
+    for label in figures["returning"]:
+        cold, cached, warm = (figures[kind][label] for kind in KINDS)
+        for kind in KINDS:
+            totals[kind] += figures[kind][label]
+        rows.append(f"| {label} | {cold:.2f} | {cached:.2f} | {warm:.2f} | {cold - warm:+.2f} | {cached - warm:+.2f} |")
+    cold, cached, warm = (totals[kind] for kind in KINDS)
+    rows.append(f"| **all steps** | **{cold:.2f}** | **{cached:.2f}** | **{warm:.2f}** | **{cold - warm:+.2f}** "
+                f"| **{cached - warm:+.2f}** |")
+    written = figures["caches_written"]
+    rows.append(f"\nmatplotlib first loaded in the kernel after: {', '.join(figures['matplotlib_at'])}. "
+                f"Caches a first lesson wrote in its home: {', '.join(written['first']) or 'none'}; "
+                f"with the image cache: {', '.join(written['first, image cache']) or 'none'}.")
     return "\n".join(rows)
 
 

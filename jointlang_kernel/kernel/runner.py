@@ -102,7 +102,9 @@ class CellRunner:
         try:
             from jointlang_kernel.lang.parser import warm_up
             from jointlang_kernel.session import Session
+            from jointlang_kernel.shared_cache import seed_font_list
 
+            seed_font_list()    # before anything imports matplotlib, which reads its font list once
             warm_up()
             self._session = Session(
                 write=self.output, display=self.display, workdir=os.getcwd(),

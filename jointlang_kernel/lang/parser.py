@@ -3,7 +3,8 @@
 The stages, one module each: :mod:`source` prepares the text (comments, MATLAB's bracket
 whitespace) and maps offsets to lines; lark's LALR parser over ``grammar.lark`` runs the
 :mod:`builder` inside it, so the nodes are made as it parses; a syntax error is explained by
-:mod:`syntax_errors`.  The parser is built once per process, its tables cached per user.
+:mod:`syntax_errors`.  The parser is built once per process, its tables cached per user (or
+read from an installation's shared cache).
 """
 
 from __future__ import annotations
@@ -30,13 +31,11 @@ _PARSE_LOCK = threading.Lock()
 _OPTIONS = dict(parser="lalr", lexer=OneRegexLexer, maybe_placeholders=False, keep_all_tokens=True)
 
 
-def _cache_file() -> str | bool:
-    """Where lark keeps the built parser tables: a per-user cache dir (not the shared temp dir,
-    whose files another user could plant), or no cache at all when that is not writable.  The
-    name covers all that lark checks before it uses the file (the grammar, the options, lark's and
-    Python's versions), so that two installs with different parsers never overwrite each other's."""
+def tables_name() -> str:
+    """The file name of the built parser tables.  It covers all that lark checks before it uses
+    the file (the grammar, the options, lark's and Python's versions), so that two installs with
+    different parsers never overwrite, or read, each other's."""
     import hashlib
-    import os
     import sys
     from pathlib import Path
 
@@ -45,7 +44,23 @@ def _cache_file() -> str | bool:
     grammar = Path(__file__).with_name("grammar.lark").read_text(encoding="utf-8")
     key = "\n".join([grammar, repr(sorted((k, str(v)) for k, v in _OPTIONS.items())), lark.__version__,
                      str(sys.version_info[:2])])
-    digest = hashlib.sha256(key.encode()).hexdigest()[:16]
+    return f"grammar-{hashlib.sha256(key.encode()).hexdigest()[:16]}.lark"
+
+
+def _cache_file() -> str | bool:
+    """Where lark keeps the built parser tables: the installation's shared read-only copy when an
+    image build made one (:mod:`jointlang_kernel.shared_cache`, which refuses a file another user
+    could plant), else a per-user cache dir (not the shared temp dir, whose files another user could
+    plant), or no cache at all when that is not writable."""
+    import os
+    from pathlib import Path
+
+    from jointlang_kernel.shared_cache import shared_file
+
+    name = tables_name()
+    shared = shared_file(name)
+    if shared is not None:
+        return str(shared)
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "jointlang"
     try:
         base.mkdir(parents=True, exist_ok=True)
@@ -53,7 +68,19 @@ def _cache_file() -> str | bool:
             return False
     except OSError:
         return False
-    return str(base / f"grammar-{digest}.lark")
+    return str(base / name)
+
+
+def write_tables(folder) -> str:
+    """Build the parser tables into ``folder`` (an image's shared cache); the file written."""
+    from pathlib import Path
+
+    path = Path(folder) / tables_name()
+    path.unlink(missing_ok=True)
+    Lark.open("grammar.lark", cache=str(path), **dict(_OPTIONS, rel_to=__file__, transformer=_BUILDER))
+    if not path.is_file():
+        raise OSError(f"lark did not write its tables to {path}")
+    return str(path)
 
 
 @functools.lru_cache(maxsize=1)

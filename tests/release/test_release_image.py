@@ -120,6 +120,8 @@ def test_the_recipe_installs_into_a_fresh_venv_whose_kernel_runs_a_program(tmp_p
     for students in ("assignment_list", "course_list", "validate_assignment"):
         assert f"nbgrader.server_extensions.{students} enabled" in listing, listing
     assert run_in(env, ["jupyterhub-singleuser", "--version"], scratch, scratch).strip()
+    shared = env / "share" / "jointlang" / "cache"  # what a first kernel would otherwise build for itself
+    assert list(shared.glob("grammar-*.lark")) and list((shared / "matplotlib").glob("fontlist-v*.json"))
 
     said = probe_kernel(env, ["%arm two_link_planar",
                               "matrix A = [2 1; 1 3];\nmatrix x = A \\ [3; 5];\n"
