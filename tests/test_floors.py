@@ -20,7 +20,7 @@ FLOORS = {
     f"{ROOT}.robot": 2,
     f"{ROOT}.session": 3,
     f"{ROOT}.viewer": 4,
-    f"{ROOT}.kernel": 5, f"{ROOT}.cli": 5, f"{ROOT}.ipython": 5, f"{ROOT}.prebuild": 5, f"{ROOT}.__main__": 5, ROOT: 5,
+    f"{ROOT}.kernel": 5, f"{ROOT}.cli": 5, f"{ROOT}.ipython": 5, f"{ROOT}.prebuild": 5, f"{ROOT}.server": 5, f"{ROOT}.__main__": 5, ROOT: 5,
 }
 
 

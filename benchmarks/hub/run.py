@@ -3,22 +3,31 @@
 Starts ``jupyterhub`` with ``configurable-http-proxy``, the dummy authenticator and the simple
 local-process spawner on 127.0.0.1 (the configuration of ``tests/hub``), creates N students through
 the hub's REST API with a token of its own, spawns their servers, takes a token per student, and
-starts one ``jointlang`` kernel per student. Then every student at once, over the kernel websocket
+starts one ``jointlang`` kernel per student. The single-user servers run with the configuration the
+image sets (``binder/postBuild``): JointLang's kernel websocket connection, which sends every message at
+once (``jointlang_kernel/server.py``). Then every student at once, over the kernel websocket
 through the proxy (protocol-level clients, no browser), runs ``%arm``, ``%view`` (its widget models
 arrive over the websocket), ``%speed 1``, a paced 3 s run and 10 trivial cells. Reported per N:
 
 - a trivial cell's round trip (request sent to reply received), median and p95 over all students;
-- the ``%view`` cell's time and widget models opened;
+- the ``%view`` cell's time, the kernel CPU it cost (read from outside, the kernel process's own
+  CPU time) and the widget models it opened;
 - the paced run's cell time, and the time from sending it to its first frame at the client;
 - frames received against frames sent: the kernel's frames are deterministic in simulated time,
   so "sent" is counted on a reference kernel driven over its own ZMQ sockets (no server, no proxy);
-- memory per student (RSS of the single-user server and its kernel) and the hub's and the proxy's
-  CPU seconds over the load phase;
+- memory per student (RSS of the single-user server and its kernel), the CPU seconds each student's
+  server and kernel spent over the load phase, and the hub's and the proxy's;
 - any kernel or server that died.
+
+Then: the sizing (memory per student, students per core at the measured delays, against the
+targets), the idle-culler settings to go with it, one student on jupyter_server's default kernel
+websocket (Nagle's algorithm on) against the configured one, and a first lesson against a returning
+one (``benchmarks/kernel/cold_start.py``, kernels without the hub: the hub's students all have new
+homes, so every lesson above is a first one).
 
 Bounded: every wait has a deadline and ``--timeout`` bounds each N; everything it started is
 stopped (the hub's process group, then any single-user server or kernel still alive, by pid).
-Run from the repository root: ``python benchmarks/hub/run.py [--students 1 10 30]``.
+Run from the repository root: ``python benchmarks/hub/run.py [--students 1 10 20 30]``.
 The figures depend on what else the machine runs: the load average is printed with them.
 """
 
@@ -45,10 +54,17 @@ from tornado.httpclient import HTTPRequest
 from tornado.websocket import websocket_connect
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests" / "viewer"))
-sys.path.insert(0, str(REPO / "tests" / "hub"))
+for _helpers in ("support", "viewer", "hub"):  # what tests/conftest.py puts on the path for the hub test
+    sys.path.insert(0, str(REPO / "tests" / _helpers))
 from lab_harness import free_port, stop_process_group  # noqa: E402
 from test_hub_jupyterhub import _hub_config  # noqa: E402  (the hub configuration the hub test uses)
+
+sys.path.insert(0, str(REPO / "benchmarks" / "kernel"))
+import cold_start  # noqa: E402  (a first lesson against a returning one)
+
+NODELAY_CLASS = "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
+#: the targets a class's hub is sized by (at N = 20 on the 2-core machine)
+TARGET_P95_MS, TARGET_RUN_S, TARGET_VIEW_CPU_S, TARGET_COLD_S = 200.0, 3.5, 0.2, 0.3
 
 RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20/3];\nmatrix c2 = [0; -40; 40/3];\n"
        "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();\nWait(3);")
@@ -63,12 +79,46 @@ class Student:
     kernel: str = ""
     round_trips: list[float] = field(default_factory=list)
     view_s: float = 0.0
+    view_cpu_s: float | None = None
     view_models: int = 0
+    process: psutil.Process | None = None   # the kernel
+    cpu_s: float = 0.0                      # the server's and the kernel's over the load phase
     run_s: float = 0.0
     first_frame_s: float | None = None
     frames: int = 0
     errors: list[str] = field(default_factory=list)
     rss_mb: float = 0.0
+
+
+def cpu_seconds(processes) -> float:
+    """User and system CPU seconds of ``processes`` so far (those gone count nothing)."""
+    total = 0.0
+    for p in processes:
+        if p is None:
+            continue
+        try:
+            total += sum(p.cpu_times()[:2])
+        except psutil.Error:
+            pass
+    return total
+
+
+def tree(process: psutil.Process) -> list[psutil.Process]:
+    try:
+        return [process, *process.children(recursive=True)]
+    except psutil.Error:
+        return []
+
+
+def kernel_process(server: psutil.Process, kernel_id: str) -> psutil.Process | None:
+    """The kernel process of ``kernel_id`` under a single-user server (its connection file names it)."""
+    for p in tree(server)[1:]:
+        try:
+            if any(kernel_id in arg for arg in p.cmdline()):
+                return p
+        except psutil.Error:
+            continue
+    return None
 
 
 def percentile(values: list[float], q: float) -> float:
@@ -79,7 +129,7 @@ def percentile(values: list[float], q: float) -> float:
 # --- the hub -------------------------------------------------------------------------------------
 
 class Hub:
-    def __init__(self, tmp: Path, token: str) -> None:
+    def __init__(self, tmp: Path, token: str, nodelay: bool = True) -> None:
         self.tmp, self.token = tmp, token
         self.port, hub_port, api_port = free_port(), free_port(), free_port()
         config = _hub_config(tmp, self.port, hub_port, api_port) + f"""
@@ -92,8 +142,10 @@ c.JupyterHub.active_server_limit = 0
         (tmp / "jupyterhub_config.py").write_text(config)
         for name in ("user-config",):
             (tmp / name).mkdir(exist_ok=True)
-        (tmp / "user-config" / "jupyter_server_config.json").write_text(json.dumps({"LabApp": {
-            "news_url": "", "check_for_updates_class": "jupyterlab.NeverCheckForUpdate"}}))
+        server_config = {"LabApp": {"news_url": "", "check_for_updates_class": "jupyterlab.NeverCheckForUpdate"}}
+        if nodelay:  # what binder/postBuild configures in the image
+            server_config["ServerApp"] = {"kernel_websocket_connection_class": NODELAY_CLASS}
+        (tmp / "user-config" / "jupyter_server_config.json").write_text(json.dumps(server_config))
         self.base = f"http://127.0.0.1:{self.port}"
         self.log = tmp / "hub.log"
         self.proc: subprocess.Popen | None = None
@@ -237,7 +289,10 @@ async def student_session(base: str, student: Student, start_gate: asyncio.Event
             got = await channel.cell(code, timeout)
             if "error" in got:
                 student.errors.append(f"{code}: {got['error']}")
+        cpu_before = cpu_seconds([student.process])
         got = await channel.cell("%view", timeout)
+        if student.process is not None:
+            student.view_cpu_s = cpu_seconds([student.process]) - cpu_before
         student.view_s = got["idle"]
         student.view_models = sum(1 for m in got["messages"] if m["header"]["msg_type"] == "comm_open")
         await channel.cell("%speed 1", timeout)
@@ -315,14 +370,16 @@ def wait_ready(hub: Hub, names: list[str], deadline: float) -> list[str]:
     return failed + sorted(pending)
 
 
-def measure(n: int, timeout: float) -> dict:
+def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
+    """N students at once on a hub whose servers use JointLang's kernel websocket connection
+    (``nodelay``) or jupyter_server's default one; the figures, stopping all it started."""
     deadline = time.monotonic() + timeout
     tmp = Path(tempfile.mkdtemp(prefix=f"jointlang-hubload-{n}-"))
-    hub = Hub(tmp, os.urandom(16).hex())
+    hub = Hub(tmp, os.urandom(16).hex(), nodelay)
     students = [Student(f"student{k:03d}") for k in range(n)]
     for s in students:
         (tmp / "home" / s.name).mkdir(parents=True)
-    result: dict = {"students": n}
+    result: dict = {"students": n, "nodelay": nodelay}
     try:
         hub.start(deadline)
         spawn_start = time.monotonic()
@@ -345,7 +402,12 @@ def measure(n: int, timeout: float) -> dict:
         active = [s for s in students if s.kernel]
 
         procs = hub.processes()
+        for s in active:
+            server = procs.get(f"user:{s.name}")
+            s.process = kernel_process(server, s.kernel) if server is not None else None
         cpu_before = {k: sum(procs[k].cpu_times()[:2]) for k in ("hub", "proxy") if k in procs}
+        student_cpu_before = {s.name: cpu_seconds(tree(procs[f"user:{s.name}"])) for s in active
+                              if f"user:{s.name}" in procs}
         load_start = time.monotonic()
 
         async def everyone():
@@ -366,8 +428,9 @@ def measure(n: int, timeout: float) -> dict:
         for s in active:
             server = procs.get(f"user:{s.name}")
             if server is not None:
-                tree = [server, *server.children(recursive=True)]
-                s.rss_mb = sum(p.memory_info().rss for p in tree if p.is_running()) / 2**20
+                processes = tree(server)
+                s.rss_mb = sum(p.memory_info().rss for p in processes if p.is_running()) / 2**20
+                s.cpu_s = cpu_seconds(processes) - student_cpu_before.get(s.name, 0.0)
         dead_kernels = []
         for s in active:
             request = urllib.request.Request(f"{hub.base}/user/{s.name}/api/kernels/{s.kernel}",
@@ -384,6 +447,8 @@ def measure(n: int, timeout: float) -> dict:
             "round_trip_ms": (1000 * statistics.median(trips), 1000 * percentile(trips, 0.95)) if trips else None,
             "view_s": (statistics.median([s.view_s for s in active]), max(s.view_s for s in active)) if active else None,
             "view_models": sorted({s.view_models for s in active}),
+            "view_cpu_s": _median_max([s.view_cpu_s for s in active]),
+            "student_cpu_s": _median_max([s.cpu_s for s in active]),
             "run_s": (statistics.median([s.run_s for s in active]), max(s.run_s for s in active)) if active else None,
             "first_frame_s": _median_max([s.first_frame_s for s in active]),
             "frames_received": sorted({s.frames for s in active}),
@@ -404,47 +469,167 @@ def _median_max(values):
     return (statistics.median(present), max(present)) if present else None
 
 
+def _pair(r: dict, key: str, fmt: str) -> str:
+    v = r.get(key)
+    return "–" if not v else f"{v[0]:{fmt}} / {v[1]:{fmt}}"
+
+
 def table(results: list[dict], sent: int, direct_ms: float) -> str:
-    rows = ["| students | round trip p50 / p95 (ms) | %view p50 / max (s) | paced 3 s run p50 / max (s) "
-            "| first frame p50 / max (s) | frames received / sent | memory per student p50 / max (MB) "
-            "| hub / proxy CPU (s) | died | load average |",
-            "|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"]
+    """Every figure of every N, one row each."""
+    rows = ["| students | round trip p50 / p95 (ms) | `%view` p50 / max (s) | `%view` kernel CPU p50 / max (s) "
+            "| widget models | paced 3 s run p50 / max (s) | first frame p50 / max (s) | frames received / sent "
+            "| memory per student p50 / max (MB) | CPU per student p50 / max (s) | hub / proxy CPU (s) | died "
+            "| load average |",
+            "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"]
     for r in results:
-        def pair(key, fmt):
-            v = r.get(key)
-            return "–" if not v else f"{v[0]:{fmt}} / {v[1]:{fmt}}"
         died = r["dead_kernels"] + r["dead_servers"] + r["servers_failed_to_start"]
         frames = ",".join(str(f) for f in r["frames_received"])
+        models = ",".join(str(m) for m in r["view_models"])
         rows.append(
-            f"| {r['students']} | {pair('round_trip_ms', '.0f')} | {pair('view_s', '.1f')} | {pair('run_s', '.2f')} "
-            f"| {pair('first_frame_s', '.2f')} | {frames} / {sent} | {pair('rss_mb_per_student', '.0f')} "
+            f"| {r['students']} | {_pair(r, 'round_trip_ms', '.0f')} | {_pair(r, 'view_s', '.1f')} "
+            f"| {_pair(r, 'view_cpu_s', '.2f')} | {models} | {_pair(r, 'run_s', '.2f')} "
+            f"| {_pair(r, 'first_frame_s', '.2f')} | {frames} / {sent} | {_pair(r, 'rss_mb_per_student', '.0f')} "
+            f"| {_pair(r, 'student_cpu_s', '.1f')} "
             f"| {r.get('hub_cpu_s', float('nan')):.1f} / {r.get('proxy_cpu_s', float('nan')):.1f} "
             f"| {', '.join(died) or 'none'} | {' '.join(f'{x:.1f}' for x in r['load_average'])} |")
     rows.append(f"\nA trivial cell over the kernel's own ZMQ sockets (no server, no proxy): {direct_ms:.1f} ms; "
-                f"the paced run sends {sent} frames.")
+                f"the paced run sends {sent} frames. *CPU per student*: the student's server and kernel over the "
+                "whole lesson above (`%arm`, `%view`, the paced run, 10 cells).")
     return "\n".join(rows)
+
+
+def meets(r: dict) -> bool:
+    """Whether a row keeps the delays a class is sized by: trivial-cell p95 and the slowest paced run."""
+    return bool(r.get("round_trip_ms") and r.get("run_s") and r["round_trip_ms"][1] < TARGET_P95_MS
+                and r["run_s"][1] < TARGET_RUN_S and not (r["dead_kernels"] or r["dead_servers"]))
+
+
+def sizing(results: list[dict], cores: int, memory_bytes: int) -> str:
+    """Memory per student and students per core at the measured delays, and what a machine holds."""
+    rows = [f"Sizing ({cores} cores, {memory_bytes / 2**30:.0f} GiB; targets: trivial-cell p95 under "
+            f"{TARGET_P95_MS:.0f} ms and every paced 3 s run under {TARGET_RUN_S} s):\n",
+            "| students at once | per core | p95 round trip (ms) | slowest paced run (s) | slowest `%view` (s) "
+            "| memory, all students (GB) | targets |",
+            "|---:|---:|---:|---:|---:|---:|---|"]
+    for r in results:
+        if not r.get("rss_mb_per_student"):
+            continue
+        total_gb = r["students"] * r["rss_mb_per_student"][0] / 1024
+        rows.append(f"| {r['students']} | {r['students'] / cores:.1f} | {r['round_trip_ms'][1]:.0f} "
+                    f"| {r['run_s'][1]:.2f} | {r['view_s'][1]:.1f} | {total_gb:.1f} "
+                    f"| {'met' if meets(r) else 'missed'} |")
+    measured = [r for r in results if r.get("rss_mb_per_student")]
+    if not measured:
+        return "\n".join(rows)
+    per_student_mb = max(r["rss_mb_per_student"][0] for r in measured)
+    ok = [r["students"] for r in measured if meets(r)]
+    held = int(memory_bytes * 0.8 / 2**20 // per_student_mb)
+    rows.append("")
+    if ok:
+        rows.append(f"- Students working at once per core, at these delays: **{max(ok) / cores:.1f}** "
+                    f"(the largest N measured that met both targets, {max(ok)}, over {cores} cores); "
+                    "a larger N was not measured or missed them.")
+    else:
+        rows.append("- No N measured met both targets: fewer students per core than the smallest N.")
+    rows.append(f"- Memory per logged-in student (server + one kernel after a lesson): **{per_student_mb:.0f} MB**; "
+                f"{held} students fit in 80 % of this machine's {memory_bytes / 2**30:.0f} GiB, so memory, not "
+                "CPU, limits a class only once most of its students are logged in but idle: the idle culler "
+                "frees it.")
+    return "\n".join(rows)
+
+
+def culler(per_student_mb: float | None) -> str:
+    """The jupyterhub-idle-culler service and the servers' own kernel culling to go with the sizing."""
+    freed = f" (each culled server frees about {per_student_mb:.0f} MB)" if per_student_mb else ""
+    return f"""Idle culling recommended{freed}: the hub's culler stops a server nobody used for an hour (a
+lesson's pause keeps it), checked every 5 minutes, a few stops at a time so that stopping a
+lab's servers at its end does not slow the hub; inside each server, a kernel idle for 30 minutes
+and not connected to an open notebook is shut down (a student's second and third notebooks).
+
+```python
+# jupyterhub_config.py  (pip install jupyterhub-idle-culler)
+import sys
+c.JupyterHub.load_roles = [{{"name": "jupyterhub-idle-culler-role",
+                            "scopes": ["list:users", "read:users:activity", "read:servers", "delete:servers"],
+                            "services": ["jupyterhub-idle-culler-service"]}}]
+c.JupyterHub.services = [{{"name": "jupyterhub-idle-culler-service",
+                          "command": [sys.executable, "-m", "jupyterhub_idle_culler",
+                                      "--timeout=3600", "--cull-every=300", "--concurrency=5"]}}]
+c.Spawner.args.extend(["--MappingKernelManager.cull_idle_timeout=1800",
+                      "--MappingKernelManager.cull_interval=300", "--MappingKernelManager.cull_connected=False"])
+```"""
+
+
+def nagle(default: dict, configured: dict) -> str:
+    """One student on jupyter_server's default kernel websocket against JointLang's connection class."""
+    def trip(r):
+        return _pair(r, "round_trip_ms", ".0f")
+    return ("One student, trivial-cell round trip p50 / p95 (ms): jupyter_server's default kernel websocket "
+            f"(Nagle's algorithm on) {trip(default)}; with `c.ServerApp.kernel_websocket_connection_class = "
+            f'"{NODELAY_CLASS}"` (the image\'s configuration, used above) {trip(configured)}.')
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--students", type=int, nargs="+", default=[1, 10, 30])
+    parser.add_argument("--students", type=int, nargs="+", default=[1, 10, 20, 30])
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds at most per N")
+    parser.add_argument("--cold-rounds", type=int, default=3,
+                        help="rounds of the first-lesson comparison (0: leave it out)")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     if not shutil.which("configurable-http-proxy"):
         raise SystemExit("configurable-http-proxy is missing (npm install -g configurable-http-proxy)")
-    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", file=sys.stderr, flush=True)
     sent, direct = reference_frames()
     results = []
     for n in args.students:
-        print(f"N = {n} ...", flush=True)
+        print(f"N = {n} ...", file=sys.stderr, flush=True)
         results.append(measure(n, args.timeout))
-        print(json.dumps(results[-1]), flush=True)
+        print(json.dumps(results[-1]), file=sys.stderr, flush=True)
+    print("N = 1, jupyter_server's default kernel websocket ...", file=sys.stderr, flush=True)
+    default = measure(1, args.timeout, nodelay=False)
+    configured = next((r for r in results if r["students"] == 1), None) or measure(1, args.timeout)
+    cold = cold_start.measure(args.cold_rounds) if args.cold_rounds > 0 else None
+    measured = [r["rss_mb_per_student"][0] for r in results if r.get("rss_mb_per_student")]
     print(table(results, sent, 1000 * direct))
+    print()
+    print(sizing(results, os.cpu_count() or 1, psutil.virtual_memory().total))
+    print()
+    print(culler(max(measured) if measured else None))
+    print()
+    print(nagle(default, configured))
+    if cold is not None:
+        print()
+        print(cold_start.table(cold))
+    print()
+    print(targets(results, cold))
     if args.json:
         args.json.write_text(json.dumps({"frames_sent": sent, "direct_round_trip_ms": 1000 * direct,
-                                         "results": results}, indent=1))
+                                         "results": results, "default_websocket": default, "cold_start": cold},
+                                        indent=1))
     return 0
+
+
+def targets(results: list[dict], cold: dict | None) -> str:
+    """Each target against what was measured (its N = 20 row, or the nearest N measured)."""
+    lines = ["Targets:"]
+    if results:
+        r = min(results, key=lambda r: abs(r["students"] - 20))
+        at = f"N = {r['students']}"
+        if r.get("round_trip_ms"):
+            lines.append(f"- trivial-cell p95 under {TARGET_P95_MS:.0f} ms at {at}: {r['round_trip_ms'][1]:.0f} ms")
+        if r.get("run_s"):
+            lines.append(f"- every paced 3 s run under {TARGET_RUN_S} s at {at}: slowest {r['run_s'][1]:.2f} s")
+        if r.get("view_cpu_s"):
+            lines.append(f"- `%view` at most {TARGET_VIEW_CPU_S} s of kernel CPU with a handful of widget models: "
+                         f"{r['view_cpu_s'][0]:.2f} s (median, {at}), "
+                         f"{', '.join(str(m) for m in r['view_models'])} models")
+    if cold is not None:
+        gap = sum(cold["first, image cache"].values()) - sum(cold["returning"].values())
+        lines.append(f"- a first lesson no slower than a returning one by more than {TARGET_COLD_S} s: "
+                     f"{gap:+.2f} s with the image's shared cache, "
+                     f"{sum(cold['first'].values()) - sum(cold['returning'].values()):+.2f} s without")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -122,6 +122,9 @@ def test_the_recipe_installs_into_a_fresh_venv_whose_kernel_runs_a_program(tmp_p
     assert run_in(env, ["jupyterhub-singleuser", "--version"], scratch, scratch).strip()
     shared = env / "share" / "jointlang" / "cache"  # what a first kernel would otherwise build for itself
     assert list(shared.glob("grammar-*.lark")) and list((shared / "matplotlib").glob("fontlist-v*.json"))
+    server_config = json.loads((env / "etc" / "jupyter" / "jupyter_server_config.json").read_text())
+    assert server_config["ServerApp"]["kernel_websocket_connection_class"] == \
+        "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
 
     said = probe_kernel(env, ["%arm two_link_planar",
                               "matrix A = [2 1; 1 3];\nmatrix x = A \\ [3; 5];\n"
