@@ -532,9 +532,8 @@ def sizing(results: list[dict], cores: int, memory_bytes: int) -> str:
     else:
         rows.append("- No N measured met both targets: fewer students per core than the smallest N.")
     rows.append(f"- Memory per logged-in student (server + one kernel after a lesson): **{per_student_mb:.0f} MB**; "
-                f"{held} students fit in 80 % of this machine's {memory_bytes / 2**30:.0f} GiB, so memory, not "
-                "CPU, limits a class only once most of its students are logged in but idle: the idle culler "
-                "frees it.")
+                f"80 % of this machine's {memory_bytes / 2**30:.0f} GiB holds {held} students logged in, working "
+                "or not (the idle culler below stops the servers of those who left).")
     return "\n".join(rows)
 
 
