@@ -448,6 +448,7 @@ def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
             "view_s": (statistics.median([s.view_s for s in active]), max(s.view_s for s in active)) if active else None,
             "view_models": sorted({s.view_models for s in active}),
             "view_cpu_s": _median_max([s.view_cpu_s for s in active]),
+            "kernel_processes_found": sum(1 for s in active if s.process is not None),
             "student_cpu_s": _median_max([s.cpu_s for s in active]),
             "run_s": (statistics.median([s.run_s for s in active]), max(s.run_s for s in active)) if active else None,
             "first_frame_s": _median_max([s.first_frame_s for s in active]),

@@ -2,7 +2,8 @@
 benchmark's figures are its own business; this pins what must hold under load whatever the
 machine's speed: every student's server and kernel start and stay alive, every cell answers
 without an error, every %view opens its widget models, and every frame the kernel sends (counted
-on a reference kernel over ZMQ) reaches every student through the proxy."""
+on a reference kernel over ZMQ) reaches every student through the proxy, on servers with the image's
+kernel websocket connection class."""
 
 import importlib.util
 import os
@@ -39,3 +40,5 @@ def test_three_students_at_once_get_every_answer_and_every_frame():
     (models,) = result["view_models"]
     assert models > 10  # the panel's widgets and the meshcat view, over the websocket
     assert result["rss_mb_per_student"][0] > 100  # a server and a kernel were measured
+    assert result["kernel_processes_found"] == 3 and result["view_cpu_s"][0] > 0  # %view's kernel CPU was read
+    assert result["student_cpu_s"][0] > result["view_cpu_s"][0]  # the lesson's CPU holds its %view's
