@@ -1,9 +1,10 @@
 """What a student's first kernel would build, built once for an image: ``python -m jointlang_kernel.prebuild``.
 
 ``python -m jointlang_kernel.prebuild [FOLDER]`` runs where an image is built (``binder/postBuild``),
-as the user who owns the installation: it writes the parser tables and matplotlib's font list into the installation's shared read-only cache
-(:mod:`jointlang_kernel.shared_cache`; FOLDER overrides where), readable by all and writable by
-none but that user, and fails when a kernel would not trust what it wrote.
+as the user who owns the installation: it writes the parser tables and matplotlib's font list into
+the installation's shared read-only cache (:mod:`jointlang_kernel.shared_cache`; FOLDER overrides
+where), readable by all and writable by none but that user, and fails when a kernel would not
+trust what it wrote.
 """
 
 from __future__ import annotations
