@@ -171,7 +171,8 @@ def table(figures: dict) -> str:
     written = figures["caches_written"]
     rows.append(f"\nmatplotlib first loaded in the kernel after: {', '.join(figures['matplotlib_at'])}. "
                 f"Caches a first lesson wrote in its home: {', '.join(written['first']) or 'none'}; "
-                f"with the image cache: {', '.join(written['first, image cache']) or 'none'}.")
+                f"with the image cache: {', '.join(written['first, image cache']) or 'none'} "
+                "(a font list there is the kernel's copy of the image's).")
     return "\n".join(rows)
 
 
