@@ -573,7 +573,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--students", type=int, nargs="+", default=[1, 10, 20, 30])
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds at most per N")
-    parser.add_argument("--cold-rounds", type=int, default=3,
+    parser.add_argument("--cold-rounds", type=int, default=7,
                         help="rounds of the first-lesson comparison (0: leave it out)")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)

@@ -14,10 +14,11 @@ A *first* lesson runs in a home nobody used, once without and once with the shar
 image build writes (``python -m jointlang_kernel.prebuild``: the parser tables and matplotlib's font
 list, here into a temporary folder the kernel finds through ``JOINTLANG_SHARED_CACHE``); a
 *returning* one runs in a home where one lesson ran before. The three alternate, their order turned
-every round, so all see the same machine load.
+every round, so all see the same machine load; on a loaded machine the steps the caches do not touch
+differ by up to a second from round to round, hence 7 rounds.
 The table also says at which step matplotlib's modules first appear in the kernel's memory
 (read from outside, in ``/proc/PID/maps``) and which caches the first lesson had to write.
-Run from the repository root: ``python benchmarks/kernel/cold_start.py [--rounds 3]``.
+Run from the repository root: ``python benchmarks/kernel/cold_start.py [--rounds 7]``.
 """
 
 from __future__ import annotations
@@ -120,7 +121,7 @@ def lesson(home: Path, shared: Path, timeout: float = 120.0) -> dict:
             "caches": [name for name, path in CACHES.items() if (home / path).exists()]}
 
 
-def measure(rounds: int = 3) -> dict:
+def measure(rounds: int = 7) -> dict:
     """First lessons without and with the shared cache, and returning ones, in turn; the medians of
     every step and what was seen."""
     tmp = Path(tempfile.mkdtemp(prefix="jointlang-coldstart-"))
@@ -178,7 +179,7 @@ def table(figures: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=7)
     args = parser.parse_args(argv)
     print(table(measure(args.rounds)))
     return 0
