@@ -106,8 +106,10 @@ def _view(host: MagicHost, args: str) -> None:
     from jointlang_kernel import viewer
 
     session = host.jl_session
-    host.display(viewer.view_panel(session, pacing=host.pacing))
+    box = viewer.view_panel(session, pacing=host.pacing)
+    host.display(box)
     host.pacing.view_shown(session.robot)
+    box.panel.wait_until_shown()
 
 
 @magic("%dh", "Show the DH parameter editor for the current arm.")

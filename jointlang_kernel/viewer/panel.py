@@ -36,6 +36,12 @@ from .widget import ArmViewWidget
 # the panel (none: no browser shows it, nothing to wait for), then for a view to draw.
 FRONT_END_WAIT = 0.5
 DRAWING_WAIT = 2.0
+# At the end of the %view that shows a panel (paced runs): the seconds from the model's comm_open
+# for a page to make it, then for a view of it to draw.  A fresh page first loads meshcat's viewer
+# (about 1 s; 6 to 8 s measured with the page's CPU slowed six times), so the cells after %view
+# -- Run All -- start their runs with the view already drawing.
+SHOWN_FRONT_END_WAIT = 3.0
+SHOWN_DRAWING_WAIT = 10.0
 _run_ids = itertools.count(1)
 
 
@@ -340,24 +346,18 @@ class ViewPanel(RobotObserver):
         if robot.pace and live and live[-1] is self:
             self._wait_for_a_drawing_view([p.widget for p in live])
 
+    def wait_until_shown(self) -> None:
+        """At the end of the %view that shows the panel, when runs are paced: hold the cell until a
+        view of it draws (a fresh page may still be loading the viewer), at most SHOWN_DRAWING_WAIT
+        seconds, silently (a run that still finds no drawing view says so)."""
+        if self.pacing.pace and self.widget.has_lane:
+            self._drawing_within([self.widget], self.widget.opened + SHOWN_FRONT_END_WAIT, SHOWN_DRAWING_WAIT)
+
     def _wait_for_a_drawing_view(self, widgets) -> None:
         """Hold a paced run before t = 0 until a view of it draws (a fresh page may still be
         loading the viewer), at most DRAWING_WAIT seconds; then it runs anyway and says so.
         Only wall time passes: the run's simulated time starts at 0 whenever it starts."""
-        widgets = [w for w in widgets if w.has_lane]
-        if not widgets:
-            return
-        drawing = threading.Event()
-        run_id = next(_run_ids)
-        for widget in widgets:
-            widget.ask_drawing(run_id, drawing)
-        start = time.monotonic()
-        while not any(w.front_end_seen.is_set() for w in widgets):
-            if drawing.wait(0.02):
-                return
-            if time.monotonic() - start >= FRONT_END_WAIT:
-                return  # no page has this view: nobody to wait for
-        if drawing.wait(max(0.0, DRAWING_WAIT - (time.monotonic() - start))):
+        if self._drawing_within(widgets, time.monotonic() + FRONT_END_WAIT, DRAWING_WAIT) is not False:
             return
         note = (f"warning: the 3D view was not drawing after {DRAWING_WAIT:g} s; the run started without it, "
                 "so its first moments may not be shown (the replay slider shows them)")
@@ -366,6 +366,26 @@ class ViewPanel(RobotObserver):
             warn(note)
         else:
             self.status.value = _message_html(note, None)
+
+    @staticmethod
+    def _drawing_within(widgets, front_end_by: float, seconds: float) -> bool | None:
+        """Ask the views of ``widgets`` whether one draws and wait for the answer: True when one does,
+        None when no page made any of them by ``front_end_by`` (monotonic time: nobody to wait for),
+        False when none drew within ``seconds``."""
+        widgets = [w for w in widgets if w.has_lane]
+        if not widgets:
+            return None
+        drawing = threading.Event()
+        run_id = next(_run_ids)
+        for widget in widgets:
+            widget.ask_drawing(run_id, drawing)
+        start = time.monotonic()
+        while not any(w.front_end_seen.is_set() for w in widgets):
+            if drawing.wait(0.02):
+                return True
+            if time.monotonic() >= front_end_by:
+                return None
+        return drawing.wait(max(0.0, seconds - (time.monotonic() - start)))
 
     def run_ended(self, robot) -> None:
         self.joint_sliders.disabled = False

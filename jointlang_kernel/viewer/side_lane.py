@@ -2,20 +2,21 @@
 
 The kernel serves its shell channel one request at a time, so a widget's
 message waits behind the cell that is running -- and behind every cell Run All
-queued.  The one thing a paced run waits for, "this view is drawing", must not:
-ipykernel 7 can hand a comm's messages to a subshell (a thread of its own with
-its own event loop), so the view's ``drawing`` reply is routed to one and heard
-while the main thread waits before t = 0.  Without ipykernel's subshells (an
-older kernel, a test without a kernel) there is no lane, and nothing waits.
+queued.  The one thing a paced run waits for, "this view is drawing", must not.
+ipykernel 7 reads every message on a thread of its own (the shell channel
+thread) and asks each comm where its messages go (``_reply_subshell_for``); the
+lane hears the messages it wants right there, as they arrive, and lets them go
+on to the main shell as usual, which handles them again in their turn after the
+cell (hearing them twice changes nothing).  No subshell is made: a subshell
+reports busy and idle for each message it handles, and a page takes that idle
+for the whole kernel's, in the middle of a running cell.  Without a shell
+channel thread (an older kernel, a test without a kernel) there is no lane, and
+nothing waits.
 """
 
 from __future__ import annotations
 
-import threading
 from typing import Callable
-
-_lane: list[str | None] = []  # the subshell id, made once per kernel process ([None]: none possible)
-_made = threading.Lock()
 
 
 def _kernel():
@@ -26,49 +27,23 @@ def _kernel():
     return Kernel.instance() if Kernel.initialized() else None
 
 
-def _make_lane() -> str | None:
+def route(widget, hear: Callable[[object], None]) -> bool:
+    """Give ``hear`` the data of each comm message of ``widget`` on the shell channel thread, as it
+    arrives (``hear`` must be quick and thread-safe: it sets events); whether there is such a lane."""
     kernel = _kernel()
-    thread = getattr(kernel, "shell_channel_thread", None) if kernel is not None else None
-    if thread is None or not hasattr(thread, "manager"):
-        return None
-    manager = thread.manager
-    create = getattr(manager, "_create_subshell", None)
-    if create is None:
-        return None
-    made: dict[str, str | None] = {}
-    done = threading.Event()
-
-    def on_shell_channel_thread() -> None:  # subshells are made on the shell channel's thread only
-        try:
-            made["id"] = create()
-        except Exception:  # an ipykernel whose subshells work otherwise: no lane
-            made["id"] = None
-        done.set()
-
-    thread.io_loop.add_callback(on_shell_channel_thread)
-    return made.get("id") if done.wait(5.0) else None
-
-
-def lane() -> str | None:
-    """The subshell id of the lane (made on first use), or None where there can be none."""
-    with _made:
-        if not _lane:
-            _lane.append(_make_lane())
-        return _lane[0]
-
-
-def route(widget, takes: Callable[[object], bool]) -> bool:
-    """Let the messages of ``widget`` for which ``takes(data)`` holds go by the lane; whether there is one."""
     comm = getattr(widget, "comm", None)
-    if comm is None or not hasattr(comm, "_reply_subshell_for"):
+    if kernel is None or getattr(kernel, "shell_channel_thread", None) is None:
         return False
-    subshell = lane()
-    if subshell is None:
+    if comm is None or not hasattr(comm, "_reply_subshell_for"):
         return False
     usual = comm._reply_subshell_for
 
     def reply_subshell_for(data, default):
-        return subshell if takes(data) else usual(data, default)
+        try:
+            hear(data)
+        except Exception:  # hearing early only hastens what the main shell does with the message anyway
+            pass
+        return usual(data, default)
 
     comm._reply_subshell_for = reply_subshell_for
     return True

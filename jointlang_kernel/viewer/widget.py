@@ -15,15 +15,17 @@ kernel then replays its window's state when it is next idle.
 Messages from the browser: ``{"type": "ready"}`` (a view with no history of the
 scene), ``{"type": "camera"}`` (the camera pane's refresh button), ``{"type":
 "model"}`` (a page made the model) and ``{"type": "drawing", "id": n}`` (a view of
-it draws, in answer to the kernel's ``{"type": "run", "id": n}`` before a paced
-run; these two go by :mod:`.side_lane`, heard while a cell runs); any other is
-refused (:mod:`.browser_input` says so in the panel).
+it draws, in answer to the kernel's ``{"type": "run", "id": n}`` at the end of the
+``%view`` that shows it and before a paced run; these two are also heard by
+:mod:`.side_lane` as they arrive, while a cell runs); any other is refused
+(:mod:`.browser_input` says so in the panel).
 """
 
 from __future__ import annotations
 
 import gzip
 import threading
+import time
 import uuid
 from functools import lru_cache
 from pathlib import Path
@@ -40,9 +42,10 @@ from .window import MeshcatWindow
 LANE_MESSAGES = ("model", "drawing")
 
 
-def _by_the_lane(data) -> bool:
+def _lane_content(data) -> dict | None:
+    """The content of a custom message the lane hears (``model``, ``drawing``), else None."""
     content = data.get("content") if isinstance(data, dict) and data.get("method") == "custom" else None
-    return isinstance(content, dict) and content.get("type") in LANE_MESSAGES
+    return content if isinstance(content, dict) and content.get("type") in LANE_MESSAGES else None
 
 
 def _dist() -> Path:
@@ -109,7 +112,18 @@ class ArmViewWidget(anywidget.AnyWidget):
         self.camera_requested: Callable[[], None] | None = None
         self.front_end_seen = threading.Event()  # a page made this model (heard even while a cell runs)
         self._drawing: tuple[int, threading.Event] | None = None
-        self.has_lane = side_lane.route(self, _by_the_lane)
+        self.opened = time.monotonic()  # when the model went to the pages (its comm_open)
+        self.has_lane = side_lane.route(self, self._hear)
+
+    def _hear(self, data) -> None:
+        """A message on its way to the kernel (any thread): a page made the model, a view draws."""
+        content = _lane_content(data)
+        if content is None:
+            return
+        self.front_end_seen.set()
+        asked = self._drawing
+        if content["type"] == "drawing" and asked is not None and content.get("id") == asked[0]:
+            asked[1].set()
 
     def ask_drawing(self, run_id: int, drawing: threading.Event) -> None:
         """Ask the pages whether a view of this model draws; ``drawing`` is set when one answers."""
@@ -133,13 +147,8 @@ class ArmViewWidget(anywidget.AnyWidget):
         kind = content.get("type") if isinstance(content, dict) else None
         if kind == "ready":
             self.replay()
-        elif kind == "model":
-            self.front_end_seen.set()
-        elif kind == "drawing":
-            self.front_end_seen.set()
-            asked = self._drawing
-            if asked is not None and content.get("id") == asked[0]:
-                asked[1].set()
+        elif kind in LANE_MESSAGES:
+            self._hear({"method": "custom", "content": content})
         elif kind == "camera":
             if self.camera_requested is not None:
                 self.camera_requested()
