@@ -2,8 +2,8 @@
 
 Run All of ``%view`` and a 3 s paced run (real time) on a fresh page and kernel, with the page's
 first load of the viewer slowed down (Chromium's CPU throttling, ``Emulation.setCPUThrottlingRate``,
-lifted once the canvas exists): the kernel holds the run before t = 0 until the view draws, so
-the canvas shows the run frame by frame -- at least 12 distinct poses of the arm painted during
+lifted once the canvas exists): the ``%view`` cell ends once its view draws, and the kernel holds
+the run before t = 0 until the view draws, so the canvas shows the run frame by frame -- at least 12 distinct poses of the arm painted during
 it -- instead of the folded arm, a frozen page and a jump to the end.  The printed figures (time
 from the cell's start to the first painted pose, poses painted) go to stdout.
 """
@@ -45,9 +45,6 @@ SAMPLER = """() => {
 }"""
 
 
-@pytest.mark.xfail(reason="on the merged tree the first pose came 2.25 s after the cell started in CI (the 2 s wait for the "
-                          "view ran out): the view's drawing signal is not heard since the view and robot changes were "
-                          "merged; open", strict=False)
 def test_the_first_paced_run_on_a_fresh_slowed_page_is_shown_frame_by_frame():
     with jupyterlab() as lab, chromium_page(_chromium()) as page:
         (lab.root / "first.ipynb").write_text(notebook_json(["%arm two_link_planar\n%view", PROGRAM],

@@ -30,9 +30,6 @@ def _output_text(page, index: int) -> str:
         ".querySelector('.jp-OutputArea-output').innerText", index)
 
 
-@pytest.mark.xfail(reason="on the merged tree the page saw the Python kernel idle within 0.3 s of the paced cell's start "
-                          "(headless, the same cell takes 6.8 s): a status from the view's side lane is the suspect; open",
-                   strict=False)
 def test_a_jointlang_view_renders_and_moves_in_jupyterlabs_python_kernel():
     chromium = _chromium()
     with jupyterlab() as lab, chromium_page(chromium) as page:

@@ -3,9 +3,11 @@
 
 Before t = 0 the kernel asks the view ``{"type": "run", "id": n}``; no frame of the run is sent
 before the page answers ``{"type": "drawing", "id": n}`` -- an answer heard while the cell runs,
-by ipykernel's subshell lane; a page that made the model but never draws gets the run anyway, with
-a ``warning: `` line; a kernel no page shows (no ``model`` message) does not wait for one.  The
-simulated results are the same every way."""
+on ipykernel's shell channel thread, with no busy or idle status of its own before the cell's end
+(a page would take that idle for the kernel's); a page that made the model but never draws gets the
+run anyway, with a ``warning: `` line; a kernel no page shows (no ``model`` message) does not wait
+for one.  The ``%view`` cell itself ends only once its view draws.  The simulated results are the
+same every way."""
 
 from __future__ import annotations
 
@@ -48,15 +50,18 @@ def _custom(msg, comm_id):
     return data.get("content") if data.get("method") == "custom" else None
 
 
-def _run_as_page(kc, comm_id, *, model: bool, drawing: bool, hold: float = 0.6):
+def _run_as_page(kc, comm_id, *, model: bool, drawing: bool, hold: float = 0.6, statuses: list | None = None):
     """Run RUN with the 'page' answering as told; (frames sent before the answer, frames after,
-    stderr, the cell's reply status)."""
+    stderr, the cell's reply status).  ``statuses``: gets the parent message type of every status
+    the kernel sent until the cell's idle."""
     msg_id = kc.execute(RUN)
     before, after, stderr = 0, 0, ""
     answered = not drawing
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         msg = kc.get_iopub_msg(timeout=30)
+        if statuses is not None and msg["msg_type"] == "status":
+            statuses.append((msg["parent_header"].get("msg_type"), msg["content"]["execution_state"]))
         if msg["parent_header"].get("msg_id") != msg_id:
             continue
         content = _custom(msg, comm_id)
@@ -101,3 +106,36 @@ def test_a_view_no_page_shows_does_not_hold_the_run(kernel):
     comm = _view_comm(ok(kernel, "%arm two_link_planar\n%view"))
     _before, after, stderr, status = _run_as_page(kernel, comm, model=False, drawing=False)
     assert status == "ok" and after >= 12 and stderr == ""
+
+
+def test_the_drawing_answer_heard_during_a_run_reports_no_idle_before_the_cell_ends(kernel):
+    comm = _view_comm(ok(kernel, "%arm two_link_planar\n%view"))
+    statuses: list = []
+    before, after, _stderr, status = _run_as_page(kernel, comm, model=True, drawing=True, statuses=statuses)
+    assert status == "ok" and before == 0 and after >= 12
+    assert statuses == [("execute_request", "busy"), ("execute_request", "idle")], statuses
+
+
+def test_the_view_cell_ends_once_its_view_draws(kernel):
+    ok(kernel, "%arm two_link_planar")
+    msg_id = kernel.execute("%view")
+    comm, answered, events = None, False, []
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        msg = kernel.get_iopub_msg(timeout=30)
+        if msg["parent_header"].get("msg_id") != msg_id:
+            continue
+        if msg["msg_type"] == "comm_open" and "overlay" in msg["content"]["data"].get("state", {}):
+            comm = msg["content"]["comm_id"]
+            _page_says(kernel, comm, {"type": "model"})
+        content = _custom(msg, comm) if comm else None
+        if content and content.get("type") == "run":
+            time.sleep(0.6)  # the page is still loading the viewer
+            _page_says(kernel, comm, {"type": "drawing", "id": content["id"]})
+            answered = True
+            events.append("answered")
+        elif msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
+            events.append("idle")
+            break
+    assert reply_to(kernel, msg_id)["content"]["status"] == "ok"
+    assert answered and events == ["answered", "idle"], events
