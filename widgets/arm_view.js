@@ -16,11 +16,11 @@
 // tab), whose model never saw the scene, asks with {type: "ready"}; the kernel
 // replays the scene when it is next idle.
 //
-// Before a paced run the kernel asks {type: "run", id}; once a view of the model draws (its
-// viewer made, the scene applied, a frame painted) the model answers {type: "drawing", id}, and
-// the run's clock starts (the kernel waits at most a few seconds).  The model says {type:
-// "model"} when a page makes it, so a kernel with no page showing the view does not wait.
-// Both go by the kernel's side lane (a subshell), heard while a cell runs.
+// At the end of the %view that shows it and before a paced run the kernel asks {type: "run", id};
+// once a view of the model draws (its viewer made, the scene applied, a frame painted) the model
+// answers {type: "drawing", id}: the %view cell ends, the run's clock starts (the kernel waits a
+// bounded time).  The model says {type: "model"} when a page makes it, so a kernel with no page
+// showing the view does not wait.  The kernel hears both as they arrive, while a cell runs.
 //
 // Beside the canvas, the camera pane shows `camera_png` (the picture `%camera`
 // took, PNG bytes in one binary buffer) with `camera_caption`; its refresh
