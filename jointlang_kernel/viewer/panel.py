@@ -37,7 +37,7 @@ from .widget import ArmViewWidget
 FRONT_END_WAIT = 0.5
 DRAWING_WAIT = 2.0
 # At the end of the %view that shows a panel (paced runs): the seconds from the model's comm_open
-# for a page to make it, then for a view of it to draw.  A fresh page first loads meshcat's viewer
+# for a page to make it (at least FRONT_END_WAIT from the question), then for a view of it to draw.  A fresh page first loads meshcat's viewer
 # (about 1 s; 6 to 8 s measured with the page's CPU slowed six times), so the cells after %view
 # -- Run All -- start their runs with the view already drawing.
 SHOWN_FRONT_END_WAIT = 3.0
@@ -351,7 +351,8 @@ class ViewPanel(RobotObserver):
         view of it draws (a fresh page may still be loading the viewer), at most SHOWN_DRAWING_WAIT
         seconds, silently (a run that still finds no drawing view says so)."""
         if self.pacing.pace and self.widget.has_lane:
-            self._drawing_within([self.widget], self.widget.opened + SHOWN_FRONT_END_WAIT, SHOWN_DRAWING_WAIT)
+            front_end_by = max(self.widget.opened + SHOWN_FRONT_END_WAIT, time.monotonic() + FRONT_END_WAIT)
+            self._drawing_within([self.widget], front_end_by, SHOWN_DRAWING_WAIT)
 
     def _wait_for_a_drawing_view(self, widgets) -> None:
         """Hold a paced run before t = 0 until a view of it draws (a fresh page may still be
