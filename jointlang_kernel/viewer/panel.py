@@ -37,12 +37,14 @@ from .widget import ArmViewWidget
 FRONT_END_WAIT = 0.5
 DRAWING_WAIT = 2.0
 # At the end of the %view that shows a panel (paced runs): the seconds from the model's comm_open
-# for a page to make it (at least FRONT_END_WAIT from the question), then for a view of it to draw.  A fresh page first loads meshcat's viewer
-# (about 1 s; 6 to 8 s measured with the page's CPU slowed six times), so the cells after %view
-# -- Run All -- start their runs with the view already drawing.
+# for a page to make it (at least FRONT_END_WAIT from the question; only FRONT_END_WAIT once an
+# earlier %view of the kernel found no page and none ever answered), then for a view of it to draw.
+# A fresh page first loads meshcat's viewer (about 1 s; 6 to 8 s measured with the page's CPU
+# slowed six times), so the cells after %view -- Run All -- start their runs with the view drawing.
 SHOWN_FRONT_END_WAIT = 3.0
 SHOWN_DRAWING_WAIT = 10.0
 _run_ids = itertools.count(1)
+_views_asked = itertools.count()  # how many %view cells asked (the first may meet a page still loading)
 
 
 def _fmt(x: float) -> str:
@@ -351,7 +353,9 @@ class ViewPanel(RobotObserver):
         view of it draws (a fresh page may still be loading the viewer), at most SHOWN_DRAWING_WAIT
         seconds, silently (a run that still finds no drawing view says so)."""
         if self.pacing.pace and self.widget.has_lane:
-            front_end_by = max(self.widget.opened + SHOWN_FRONT_END_WAIT, time.monotonic() + FRONT_END_WAIT)
+            front_end_by = time.monotonic() + FRONT_END_WAIT
+            if next(_views_asked) == 0 or ArmViewWidget.a_page_answered.is_set():
+                front_end_by = max(front_end_by, self.widget.opened + SHOWN_FRONT_END_WAIT)
             self._drawing_within([self.widget], front_end_by, SHOWN_DRAWING_WAIT)
 
     def _wait_for_a_drawing_view(self, widgets) -> None:

@@ -102,6 +102,8 @@ class ArmViewWidget(anywidget.AnyWidget):
         "", help="Names the model's scene store on the page (the module's code is shared by every model).",
     ).tag(sync=True)
 
+    a_page_answered = threading.Event()  # a page made the model of some view of this kernel
+
     def __init__(self, window: MeshcatWindow | None = None, **kwargs) -> None:
         kwargs.setdefault("_bundle_gz", meshcat_bundle_gzip())
         kwargs.setdefault("_key", f"jointlang-view-{uuid.uuid4().hex}")
@@ -121,6 +123,7 @@ class ArmViewWidget(anywidget.AnyWidget):
         if content is None:
             return
         self.front_end_seen.set()
+        ArmViewWidget.a_page_answered.set()
         asked = self._drawing
         if content["type"] == "drawing" and asked is not None and content.get("id") == asked[0]:
             asked[1].set()
