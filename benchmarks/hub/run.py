@@ -6,8 +6,9 @@ the hub's REST API with a token of its own, spawns their servers, takes a token 
 starts one ``jointlang`` kernel per student. The single-user servers run with the configuration the
 image sets (``binder/postBuild``): JointLang's kernel websocket connection, which sends every message at
 once (``jointlang_kernel/server.py``). Then every student at once, over the kernel websocket
-through the proxy (protocol-level clients, no browser), runs ``%arm``, ``%view`` (its widget models
-arrive over the websocket), ``%speed 1``, a paced 3 s run and 10 trivial cells. Reported per N:
+through the proxy (protocol-level clients, no browser; each answers the 3D view as a page that
+draws at once would), runs ``%arm``, ``%view`` (its widget models arrive over the websocket),
+``%speed 1``, a paced 3 s run and 10 trivial cells. Reported per N:
 
 - a trivial cell's round trip (request sent to reply received), median and p95 over all students;
 - the ``%view`` cell's time, the kernel CPU it cost (read from outside, the kernel process's own
@@ -225,18 +226,39 @@ def decode(frame) -> dict:
 
 
 class Channel:
+    """One student's kernel websocket.  It answers the 3D view as a page that draws at once does
+    (``model`` when the view's model opens, ``drawing`` when the kernel asks before a paced run),
+    so a paced run starts as it would in a student's browser, without the wait for a page that
+    a client with no page would cost."""
+
     def __init__(self, ws, session: str) -> None:
         self.ws, self.session = ws, session
+        self.views: set[str] = set()  # comm ids of the 3D views opened
 
-    def execute(self, code: str) -> str:
+    def send(self, msg_type: str, content: dict) -> str:
         msg_id = uuid.uuid4().hex
         self.ws.write_message(json.dumps({
-            "header": {"msg_id": msg_id, "msg_type": "execute_request", "session": self.session,
+            "header": {"msg_id": msg_id, "msg_type": msg_type, "session": self.session,
                        "username": "student", "version": "5.3", "date": ""},
-            "parent_header": {}, "metadata": {}, "channel": "shell", "buffers": [],
-            "content": {"code": code, "silent": False, "store_history": True, "user_expressions": {},
-                        "allow_stdin": False, "stop_on_error": True}}))
+            "parent_header": {}, "metadata": {}, "channel": "shell", "buffers": [], "content": content}))
         return msg_id
+
+    def execute(self, code: str) -> str:
+        return self.send("execute_request", {"code": code, "silent": False, "store_history": True,
+                                             "user_expressions": {}, "allow_stdin": False, "stop_on_error": True})
+
+    def answer_as_a_page(self, msg: dict) -> None:
+        kind, content = msg["header"]["msg_type"], msg["content"]
+        if kind == "comm_open" and str(content.get("data", {}).get("state", {}).get("_key", "")).startswith(
+                "jointlang-view-"):
+            self.views.add(content["comm_id"])
+            self.send("comm_msg", {"comm_id": content["comm_id"], "data": {"method": "custom",
+                                                                           "content": {"type": "model"}}})
+        elif kind == "comm_msg" and content.get("comm_id") in self.views:
+            asked = content.get("data", {}).get("content", {})
+            if content.get("data", {}).get("method") == "custom" and asked.get("type") == "run":
+                self.send("comm_msg", {"comm_id": content["comm_id"], "data": {
+                    "method": "custom", "content": {"type": "drawing", "id": asked.get("id")}}})
 
     async def cell(self, code: str, timeout: float) -> dict:
         """Run a cell; what came back: reply time, idle time, the IOPub messages, first frame time."""
@@ -248,6 +270,7 @@ class Channel:
             if frame is None:
                 raise RuntimeError("the kernel's websocket closed")
             msg = decode(frame)
+            self.answer_as_a_page(msg)
             if msg.get("parent_header", {}).get("msg_id") != msg_id:
                 continue
             now = time.perf_counter() - start
