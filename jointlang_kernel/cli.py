@@ -112,7 +112,8 @@ class _RobotRunner:
             print(f"jointlang: ImShow() showed {self.images} image{'s' if self.images > 1 else ''}; "
                   f"add --plot OUT.png to write {them} as {names}{', ...' if self.images > 2 else ''}",
                   file=sys.stderr)
-        rec = self.session.robot.recording
+        robot = self.session.robot
+        rec = robot.recording if robot.loaded else None   # a program that never used the arm recorded nothing
         wanted = [self.args.plot, self.args.trace, self.args.export_m]
         if rec is None:
             if any(wanted):

@@ -93,9 +93,13 @@ class Session(RobotObserver):
         self._ended: Recording | None = None  # the run that ended during the current execute()
         self._warned_places: set = set()      # (file, line, col, message) warned in the current execute()
         self._notes: list[str] = []           # the current execute()'s notes on its runs, shown at its end
-        self._queued_before = self.robot.controller.snapshot()  # the queues no failed cell may touch
-        self._stop_before: float | None = None                  # and the StopTimerAt() time with them
-        self._warned_unstarted = self._queued_before            # the queues last warned about
+        # the queues no failed cell may touch, the StopTimerAt() time with them, and the queues last
+        # warned about; None until the arm is loaded (a shipped arm on first use): the queues were empty
+        self._queued_before: tuple | None = None
+        self._stop_before: float | None = None
+        self._warned_unstarted: tuple | None = None
+        if self.robot.loaded:
+            self._forget_queues()
         self.robot.observers.append(self)
         self.interpreter = Interpreter(robot_builtins(self.robot, self), write=write, warn=self.warn,
                                        limits=limits_from_env(self.warn))
@@ -161,7 +165,7 @@ class Session(RobotObserver):
         try:
             result = self.interpreter.execute(source, filename, cell=cell)
         except KeyboardInterrupt:
-            if not robot.running:
+            if not (robot.loaded and robot.running):
                 discarded = self._discard_unstarted()
                 if discarded and cell:
                     self.warn(f"warning: {self._discarded_text(discarded, 'was interrupted')}")
@@ -170,7 +174,7 @@ class Session(RobotObserver):
             error = robot.emergency_stop()
         except JointLangError as exc:
             error = exc
-        if robot.running:
+        if robot.loaded and robot.running:
             # the program is over (normally or by an error): the arm moves on to the end of its run
             try:
                 robot.finish()
@@ -193,7 +197,8 @@ class Session(RobotObserver):
             error.notes, self._notes = (*error.notes, *self._notes), []
             raise error
         self._tell_notes()
-        self._queued_before, self._stop_before = robot.controller.snapshot(), robot.stop_time
+        if robot.loaded:
+            self._queued_before, self._stop_before = robot.controller.snapshot(), robot.stop_time
         self._warn_unstarted(cell)
         return result
 
@@ -205,14 +210,17 @@ class Session(RobotObserver):
     def _discard_unstarted(self) -> int:
         """Drop the polynomials (and a StopTimerAt() time) given since the queues were last known
         good; how many polynomials there were."""
-        controller = self.robot.controller
-        if self.robot.running:
+        if not self.robot.loaded or self.robot.running:
             return 0
+        controller = self.robot.controller
         self.robot.stop_time = self._stop_before
-        before = sum(len(q) for q in self._queued_before[0])
+        before = 0 if self._queued_before is None else sum(len(q) for q in self._queued_before[0])
         discarded = controller.count() - before
         if discarded > 0:
-            controller.restore(self._queued_before)
+            if self._queued_before is None:   # the arm was loaded during this program: its queues were empty
+                controller.clear()
+            else:
+                controller.restore(self._queued_before)
         return max(discarded, 0)
 
     @staticmethod
@@ -222,6 +230,8 @@ class Session(RobotObserver):
 
     def _warn_unstarted(self, cell: bool) -> None:
         """Polynomials left without StartTimer(): warned once, when the queues have grown."""
+        if not self.robot.loaded:
+            return
         controller = self.robot.controller
         if self.robot.running or not controller.pending:
             return

@@ -15,7 +15,7 @@ FLOOR_NAMES = ("errors/resources", "lang", "robot", "session", "viewer", "kernel
 
 #: The floor of every module: a subpackage's name covers its modules, a module's name covers itself.
 FLOORS = {
-    f"{ROOT}.errors": 0, f"{ROOT}.resources": 0, f"{ROOT}.files": 0, f"{ROOT}.student": 0, f"{ROOT}._version": 0, f"{ROOT}.pacing": 0, f"{ROOT}.viewer.markup": 0,
+    f"{ROOT}.errors": 0, f"{ROOT}.resources": 0, f"{ROOT}.files": 0, f"{ROOT}.student": 0, f"{ROOT}._version": 0, f"{ROOT}.pacing": 0, f"{ROOT}.deferred": 0, f"{ROOT}.viewer.markup": 0,
     f"{ROOT}.lang": 1,
     f"{ROOT}.robot": 2,
     f"{ROOT}.session": 3,

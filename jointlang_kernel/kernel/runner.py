@@ -108,6 +108,7 @@ class CellRunner:
                 write=self.output, display=self.display, workdir=os.getcwd(),
                 warn=lambda m: self.warn(m + "\n"),
             )
+            self._session.robot.arm   # the arm (and numpy) now, beside ipykernel's imports, not in the first cell
             self._build_error = None
             self.pacing.apply(self._session.robot)
         except BaseException as exc:    # reported by the request that needs the session

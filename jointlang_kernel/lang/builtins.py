@@ -10,10 +10,11 @@ their entries here carry the signature and the documentation.  To add a built-in
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Callable
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.degrees import cosd, sind, tand
@@ -329,7 +330,7 @@ def _reduce(cumulative, empty: float):
         if a.size == 0:
             return np.full((1, 1), empty)
         axis = _along(a)
-        return np.take(cumulative(a, axis=axis), [-1], axis=axis)
+        return np.take(getattr(np, cumulative)(a, axis=axis), [-1], axis=axis)
     return reduce
 
 
@@ -337,11 +338,11 @@ def _mean(a: np.ndarray) -> np.ndarray:
     if a.size == 0:
         return np.full((1, 1), math.nan)
     axis = _along(a)
-    return _reduce(np.cumsum, 0.0)(a) / a.shape[axis]
+    return _reduce("cumsum", 0.0)(a) / a.shape[axis]
 
 
 def _cumulative(f):
-    return lambda a: f(a, axis=_along(a)) if a.size else a.copy()
+    return lambda a: getattr(np, f)(a, axis=_along(a)) if a.size else a.copy()
 
 
 def _diff(a: np.ndarray) -> np.ndarray:
@@ -358,7 +359,7 @@ def _extreme(pick, name: str):
             return np.zeros((0, 0))
         axis = _along(a)
         with np.errstate(invalid="ignore"):
-            out = pick(a, axis=axis, keepdims=True)
+            out = getattr(np, pick)(a, axis=axis, keepdims=True)
         return out
     return reduce
 
@@ -379,8 +380,8 @@ def _find(a: np.ndarray) -> np.ndarray:
 def _any_all(test):
     def reduce(a: np.ndarray) -> np.ndarray:
         if a.size == 0:
-            return np.full((1, 1), float(test is np.all))
-        return test(a != 0, axis=_along(a), keepdims=True).astype(np.float64)
+            return np.full((1, 1), float(test == "all"))
+        return getattr(np, test)(a != 0, axis=_along(a), keepdims=True).astype(np.float64)
     return reduce
 
 
@@ -479,10 +480,10 @@ _TABLE = [
     _fn("fmod", "double x, double y", D, "The remainder of x / y with the sign of x, like C's fmod.", _fmod, on_matrix=True),
     _fn("min", "double a, double b", D, "The smaller of a and b; a NaN is passed over (min(2, NaN) is 2), as in "
         "MATLAB and C's fmin. min(v) of a vector is its smallest element, of a matrix each column's.", _fmin,
-        on_matrix=_extreme(np.nanmin, "min")),
+        on_matrix=_extreme("nanmin", "min")),
     _fn("max", "double a, double b", D, "The larger of a and b; a NaN is passed over (max(1, NaN) is 1), as in "
         "MATLAB and C's fmax. max(v) of a vector is its largest element, of a matrix each column's.", _fmax,
-        on_matrix=_extreme(np.nanmax, "max")),
+        on_matrix=_extreme("nanmax", "max")),
     _fn("deg2rad", "double degrees", D, "Converts an angle from degrees to radians.", lambda x: x * _RAD, on_matrix=True),
     _fn("rad2deg", "double radians", D, "Converts an angle from radians to degrees.", lambda x: x * _DEG, on_matrix=True),
     _fn("fabs", "double x", D, "C's name for abs: the absolute value of x.", lambda x: abs(x), on_matrix=True),
@@ -507,12 +508,12 @@ _TABLE = [
     _fn("isnan", "double x", I, "1 if x is NaN, else 0.", lambda x: int(x != x), on_matrix=True),
     _fn("isinf", "double x", I, "1 if x is Inf or -Inf, else 0.", lambda x: int(math.isinf(x)), on_matrix=True),
     _fn("sum", "matrix A", M, "The sum of a vector's elements; of a matrix, each column's sum (a row). "
-        "Added one after another, as Octave does.", _reduce(np.cumsum, 0.0)),
+        "Added one after another, as Octave does.", _reduce("cumsum", 0.0)),
     _fn("prod", "matrix A", M, "The product of a vector's elements; of a matrix, each column's (a row).",
-        _reduce(np.cumprod, 1.0)),
+        _reduce("cumprod", 1.0)),
     _fn("mean", "matrix A", M, "The mean of a vector's elements; of a matrix, each column's (a row).", _mean),
     _fn("cumsum", "matrix A", M, "The running sums of a vector; of a matrix, down each column.",
-        _cumulative(np.cumsum)),
+        _cumulative("cumsum")),
     _fn("diff", "matrix A", M, "The differences of neighbours, [v(2)-v(1) v(3)-v(2) ...]; of a matrix, "
         "down each column (one row fewer).", _diff),
     _fn("size", "matrix A, int dim", M, "size(A) is [rows cols]; size(A, 1) the number of rows, size(A, 2) "
@@ -524,9 +525,9 @@ _TABLE = [
     _fn("find", "matrix A", M, "The (1-based, column-major) indices of A's non-zero elements: a row for a "
         "row vector, else a column; v[find(v > 0)] is v[v > 0].", _find),
     _fn("any", "matrix A", M, "1 if any element of a vector is non-zero, else 0; of a matrix, per column.",
-        _any_all(np.any)),
+        _any_all("any")),
     _fn("all", "matrix A", M, "1 if every element of a vector is non-zero, else 0; of a matrix, per column.",
-        _any_all(np.all)),
+        _any_all("all")),
     _fn("cross", "matrix a, matrix b", M, "The cross product of two 3-element vectors.", _cross),
     _fn("dot", "matrix a, matrix b", D, "The dot product of two vectors of one length.", _dot),
     _fn("linspace", "double a, double b, int n", M, "A row of n numbers from a to b, evenly spaced (Octave's).",
@@ -588,7 +589,7 @@ CONSTANTS: dict[str, Constant] = {c.name: c for c in [
     Constant("INFINITY", D, math.inf, "C's positive infinity (from math.h); MATLAB's Inf."),
     Constant("NaN", D, math.nan, "MATLAB's not-a-number: every comparison with it is false, isnan(x) finds it; C's NAN."),
     Constant("NAN", D, math.nan, "C's not-a-number (from math.h); MATLAB's NaN."),
-    Constant("eps", D, float(np.finfo(np.float64).eps), "MATLAB's eps: the distance from 1.0 to the next double, "
+    Constant("eps", D, sys.float_info.epsilon, "MATLAB's eps: the distance from 1.0 to the next double, "
              "2.2204e-16 (C's DBL_EPSILON)."),
     Constant("true", I, 1, "The int 1, as MATLAB's true and C's stdbool true."),
     Constant("false", I, 0, "The int 0, as MATLAB's false and C's stdbool false."),

@@ -5,7 +5,7 @@ number to a fractional power are errors, not Inf or NaN."""
 
 from __future__ import annotations
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.limits import check_elements
@@ -48,8 +48,8 @@ def epow(a, b) -> np.ndarray:
     return np.power(x, y)
 
 
-_COMPARE = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal, "==": np.equal,
-            "!=": np.not_equal}
+_COMPARE = {"<": "less", "<=": "less_equal", ">": "greater", ">=": "greater_equal", "==": "equal",
+            "!=": "not_equal"}   # numpy's names (looked up when a matrix is compared, not at import)
 
 
 def ecompare(a, b, op: str) -> np.ndarray:
@@ -59,4 +59,4 @@ def ecompare(a, b, op: str) -> np.ndarray:
         raise JointLangRuntimeError(f"matrix sizes do not match for '{op}': {a.shape[0]}x{a.shape[1]} and "
                                     f"{b.shape[0]}x{b.shape[1]}",
                                     hint="element by element needs two matrices of one size, or a matrix and a number")
-    return _COMPARE[op](a, b).astype(np.float64)
+    return getattr(np, _COMPARE[op])(a, b).astype(np.float64)

@@ -3,7 +3,7 @@ interpreter both take from here (``helper("madd")`` is ``_rt_madd`` in the code'
 
 from __future__ import annotations
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang import elementwise as ew

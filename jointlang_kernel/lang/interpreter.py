@@ -3,13 +3,14 @@ environment (one per notebook kernel or CLI run)."""
 
 from __future__ import annotations
 
+import contextvars
 import gc
 import itertools
 import sys
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np, imported, when_imported
 
 from jointlang_kernel.errors import JointLangCompileError, JointLangError, JointLangRuntimeError, Span, release
 from jointlang_kernel.lang.runtime import JointLangWarning
@@ -58,6 +59,39 @@ _ZERO = {Type.INT: lambda: 0, Type.DOUBLE: lambda: 0.0, Type.STRING: lambda: "",
          Type.MATRIX: lambda: np.zeros((0, 0))}
 _CODE_PREFIX = "<jointlang-unit-"
 _counter = itertools.count(1)
+
+
+class _QuietNumpy:
+    """numpy's floating-point errors ignored while a program runs: an overflow gives Inf/NaN, as in C,
+    and no Python warning.  numpy may not be imported yet (a scalar program never needs it); then the
+    ignoring starts when the program's own thread imports it."""
+
+    def __enter__(self) -> None:
+        self.errstate = None
+        self.token = _WAITING.set(self)
+        if imported(np) or "numpy" in sys.modules:
+            self.numpy_arrived()
+
+    def numpy_arrived(self) -> None:
+        self.errstate = np.errstate(all="ignore")
+        self.errstate.__enter__()
+
+    def __exit__(self, *exc) -> None:
+        if self.errstate is not None:
+            self.errstate.__exit__(None, None, None)
+        _WAITING.reset(self.token)
+
+
+_WAITING: contextvars.ContextVar[_QuietNumpy | None] = contextvars.ContextVar("jointlang_quiet_numpy", default=None)
+
+
+def _numpy_imported() -> None:
+    waiting = _WAITING.get()
+    if waiting is not None and waiting.errstate is None:
+        waiting.numpy_arrived()
+
+
+when_imported(np, _numpy_imported)
 
 
 def _position(code, lasti: int) -> Span | None:
@@ -232,8 +266,8 @@ class Interpreter:
         old_limit = sys.getrecursionlimit()
         depth = _stack_depth()
         sys.setrecursionlimit(max(old_limit, depth + self.limits.max_depth + 60))
-        errstate = np.errstate(all="ignore")  # an overflow gives Inf/NaN, as in C; no Python warning
-        errstate.__enter__()
+        quiet = _QuietNumpy()
+        quiet.__enter__()
         try:
             exec(code, g)
             value = g[TOP]()
@@ -256,7 +290,7 @@ class Interpreter:
             release(exc)
             raise err from None
         finally:
-            errstate.__exit__(None, None, None)
+            quiet.__exit__(None, None, None)
             sys.setrecursionlimit(old_limit)
             CURRENT.reset(token)
             rt.WARN.reset(warn_token)
@@ -265,7 +299,7 @@ class Interpreter:
         t = program.final.ty
         if t is Type.VOID:
             return ExecResult()
-        if isinstance(value, np.ndarray):
+        if t is Type.MATRIX and isinstance(value, np.ndarray):
             value = value.copy()
         elif t is Type.INT and isinstance(value, bool):
             value = int(value)

@@ -6,7 +6,7 @@ import functools
 import math
 import re
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 from dataclasses import dataclass
 
 from jointlang_kernel.errors import JointLangRuntimeError

@@ -14,7 +14,7 @@ import threading
 import weakref
 from typing import Callable
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.lang.limits import CURRENT, check_elements, check_memory
@@ -206,9 +206,6 @@ def msub(a, b) -> np.ndarray:
     return np.subtract(a, b, dtype=np.float64)
 
 
-_ND = np.ndarray
-
-
 def _product_mismatch(a: np.ndarray, b: np.ndarray) -> JointLangRuntimeError:
     return JointLangRuntimeError(
         f"matrix sizes do not match for '*': {size(a)} times {size(b)}",
@@ -216,7 +213,7 @@ def _product_mismatch(a: np.ndarray, b: np.ndarray) -> JointLangRuntimeError:
 
 
 def mmul(a, b) -> np.ndarray:
-    if a.__class__ is _ND and b.__class__ is _ND:
+    if a.__class__ is np.ndarray and b.__class__ is np.ndarray:
         if a.shape[1] != b.shape[0]:
             if a.shape == (1, 1) or b.shape == (1, 1):      # a 1x1 factor scales, as in MATLAB
                 return np.multiply(a, b, dtype=np.float64)
@@ -253,7 +250,7 @@ def _singular(a: np.ndarray) -> JointLangRuntimeError:
                                  hint="a row (or column) is a combination of the others; check the matrix")
 
 
-_EPS = float(np.finfo(np.float64).eps)
+_EPS = sys.float_info.epsilon   # numpy's finfo(float64).eps, without importing numpy
 
 
 def _norm1(a: np.ndarray) -> float:
@@ -291,7 +288,7 @@ def solve(a: np.ndarray, b) -> np.ndarray:
     """``A^-1 * B`` computed as a linear solve: the same result, faster and more accurate.  The
     identity is solved for alongside B, so the one factorisation also gives the A^-1 that the
     nearly-singular check needs."""
-    if b.__class__ is not _ND:
+    if b.__class__ is not np.ndarray:
         return mmul(inverse(a), b)
     n, m = a.shape
     if n == m == b.shape[0] and n:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 REVOLUTE = "revolute"
 PRISMATIC = "prismatic"

@@ -16,7 +16,7 @@ from __future__ import annotations
 import functools
 import math
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.robot.arm import Arm

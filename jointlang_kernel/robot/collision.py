@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import LimitSwitchError
 from jointlang_kernel.robot.arm import Arm

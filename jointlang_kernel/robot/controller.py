@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 EPS = 1e-9
 MAX_QUEUED = 10_000   # polynomials waiting on one joint: far more than a course program pushes, and

@@ -27,7 +27,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import ArmModelError
 from jointlang_kernel.files import parse_toml, read_text, sane_number

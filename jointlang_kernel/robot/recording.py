@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.robot.arm import Arm, Paper
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import Callable
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.arm import Arm
@@ -36,7 +36,7 @@ from jointlang_kernel.robot import run
 from jointlang_kernel.robot.collision import TABLE, can_collide, first_hit, touching
 from jointlang_kernel.robot.controller import MAX_QUEUED, Controller
 from jointlang_kernel.robot.events import RobotObserver
-from jointlang_kernel.robot.models import load_arm
+from jointlang_kernel.robot.models import load_arm, shipped_arm
 from jointlang_kernel.robot.recording import Recording
 from jointlang_kernel.robot.run import fmt as _fmt
 from jointlang_kernel.robot.simulator import LIMIT_TOLERANCE, Simulator, tick_time
@@ -52,7 +52,25 @@ class Robot:
         self.trace = False
         self.keep_traces = False  # views keep earlier runs' trace dots (%trace keep); else each run starts fresh
         self.workspace = Workspace()
-        self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)
+        if isinstance(arm, str) and shipped_arm(arm) is not None:
+            self._shipped = arm   # loaded on first use (__getattr__): a program that never uses the arm needs no numpy
+        else:
+            self._set_arm(load_arm(arm) if isinstance(arm, str) else arm)   # a file's errors come now
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the arm is loaded (a shipped arm is loaded when the robot is first used)."""
+        return "_shipped" not in self.__dict__
+
+    def __getattr__(self, name: str):
+        """Reached only for a name the robot lacks: before a shipped arm is loaded, every name
+        ``_set_arm`` makes (``arm``, ``q``, ``controller``, ``running`` ...); so load it, and answer."""
+        shipped = self.__dict__.get("_shipped")
+        if shipped is None:
+            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+        self._set_arm(load_arm(shipped))
+        del self.__dict__["_shipped"]
+        return getattr(self, name)
 
     # ---- arm and pose ----------------------------------------------------------------------
     def _set_arm(self, arm: Arm) -> None:

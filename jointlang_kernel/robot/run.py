@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time as _wallclock
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import EmergencyStop, JointLangRuntimeError, LimitSwitchError
 from jointlang_kernel.robot.camera import reach

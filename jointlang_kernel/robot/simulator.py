@@ -30,7 +30,7 @@ import functools
 import math
 from dataclasses import dataclass
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.robot.arm import Arm
 from jointlang_kernel.robot.controller import EPS, Controller

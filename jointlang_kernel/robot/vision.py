@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangRuntimeError
 from jointlang_kernel.lang.limits import check_elements
 
-EIGHT_CONNECTED = np.ones((3, 3), dtype=int)
 IMSHOW_LABEL = "ImShow"   # the label of an ImShow() figure: the command line writes those beside --plot
 
 
@@ -39,7 +38,7 @@ def label(binary: np.ndarray) -> np.ndarray:
     """8-connected regions of the non-zero pixels, numbered 1, 2, ... in scan order; 0 is background."""
     from scipy import ndimage  # imported on first use: scipy costs seconds at session start-up
 
-    labels, _ = ndimage.label(_image(binary, "the binary image") != 0, structure=EIGHT_CONNECTED)
+    labels, _ = ndimage.label(_image(binary, "the binary image") != 0, structure=np.ones((3, 3), dtype=int))   # 8-connected
     return labels.astype(float)
 
 

@@ -22,7 +22,7 @@ import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import numpy as np
+from jointlang_kernel.deferred import numpy as np
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
 from jointlang_kernel.files import MAX_MAGNITUDE, load_toml, sane_number
