@@ -18,11 +18,13 @@ from pathlib import Path
 # spends about 0.15 s of CPU starting it, which a grader running hundreds of these pays on every one.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from jointlang_kernel import __version__
 from jointlang_kernel.errors import JointLangError
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="jointlang", description="Run JointLang (.jc) programs.")
+    p.add_argument("--version", action="version", version=f"jointlang {__version__}")   # read from _version.py
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = sub.add_parser("run", help="compile and run a program; its output goes to stdout")
     run.add_argument("program", metavar="PROGRAM.jc")

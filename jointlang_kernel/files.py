@@ -21,7 +21,6 @@ import errno
 import os
 import re
 import stat
-import tomllib
 from pathlib import Path, PurePosixPath
 
 from jointlang_kernel.errors import JointLangError, JointLangRuntimeError
@@ -296,6 +295,8 @@ def _size(n: int) -> str:
 
 def parse_toml(text: str, filename: str, error: type[JointLangError] = JointLangError) -> dict:
     """TOML text to a table, nested at most :data:`MAX_TOML_DEPTH` levels."""
+    import tomllib   # here: a program that never loads an arm or a scene reads no TOML (start-up of `jointlang run`)
+
     deep = error(f"the TOML is nested more than {MAX_TOML_DEPTH} levels deep", filename=filename,
                  hint="an arm or scene file needs tables and lists only a few levels deep")
     try:

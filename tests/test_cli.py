@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 from commands import jointlang
 
+import jointlang_kernel
 from jointlang_kernel import cli
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,6 +50,13 @@ def test_unknown_file_is_a_usage_error(capsys):
         cli.main(["run", "no_such_program.jc"])
     assert info.value.code == 2
     assert "no such file: no_such_program.jc" in capsys.readouterr().err
+
+
+def test_version_prints_the_package_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        cli.main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out == f"jointlang {jointlang_kernel.__version__}\n"
 
 
 def test_bad_flag_is_a_usage_error(capsys):
