@@ -6,8 +6,9 @@ about 0.1 s, the largest part of such a run's start-up.  The language and robot 
 ``np.NAME`` imports numpy, copies its names in and makes ``np`` a plain module, so every later
 ``np.NAME`` is a plain module attribute lookup, as fast as numpy's own (a name numpy makes on demand,
 such as ``np.testing``, goes to numpy's own module ``__getattr__``, copied in with the rest).
-``sys.modules`` is not touched: there is one numpy.  ``when_imported`` runs a function right after the import, in the importing thread (the interpreter
-quiets numpy's floating-point warnings for a program that imported it while it runs).
+``sys.modules`` is not touched: there is one numpy.  ``when_imported`` runs a function right after
+the import, in the importing thread (the interpreter quiets numpy's floating-point warnings for a
+program that imported it while it runs).
 """
 
 from __future__ import annotations
