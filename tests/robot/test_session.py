@@ -358,3 +358,21 @@ def test_the_language_reference_example_of_when_the_arm_moves(session, sink):
     session.execute(program, "language.md", cell=True)
     assert sink.out == ["0\n", "1\n"] and sink.warnings == []
     assert session.robot.recording.duration == 2.1 and session.robot.q[0] == pytest.approx(20.0)
+
+
+def test_a_shipped_arm_is_loaded_when_a_program_first_uses_it(session, sink):
+    """A program that never touches the arm leaves it unloaded (and numpy unimported, tests/lang/
+    test_lang_startup.py); the first use loads it at its home pose, as arms/two_link_planar.toml says."""
+    session.execute("int x = 1;\nx = x + 1;", "In[1]", cell=True)
+    assert session.robot.loaded is False
+    session.execute('printf("%g %g\\n", GetJointAngle(1), GetJointAngle(2));', "In[2]", cell=True)
+    assert session.robot.loaded is True
+    assert "".join(sink.out) == "0 180\n" and sink.warnings == []
+
+
+def test_an_arm_file_is_read_when_the_session_is_made_so_its_error_comes_first(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("name = \"bad\"\n[[joints\n")
+    with pytest.raises(JointLangError) as info:
+        Session(str(bad), workdir=tmp_path)
+    assert "not valid TOML" in info.value.render()
