@@ -325,7 +325,8 @@ def _along(a: np.ndarray) -> int:
 
 
 def _reduce(cumulative, empty: float):
-    """sum/prod as Octave computes them: one element after another (a running total), column-wise."""
+    """sum/prod as Octave computes them: one element after another (a running total), column-wise;
+    ``cumulative`` names numpy's running function (looked up at the call: numpy is deferred)."""
     def reduce(a: np.ndarray) -> np.ndarray:
         if a.size == 0:
             return np.full((1, 1), empty)
@@ -351,7 +352,7 @@ def _diff(a: np.ndarray) -> np.ndarray:
 
 def _extreme(pick, name: str):
     """max/min of a matrix: of a vector its largest (smallest) element, of a matrix each column's;
-    NaN passed over (as MATLAB); of two arguments element by element."""
+    NaN passed over (as MATLAB); of two arguments element by element.  ``pick`` names numpy's function."""
     def reduce(a, b=None):
         if b is not None:
             return _each(_NAN_AWARE[name])(a, b)
