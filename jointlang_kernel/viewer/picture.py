@@ -93,25 +93,13 @@ def _thing_color(thing) -> str:
     return "#%02x%02x%02x" % tuple(int(c) for c in thing.color)
 
 
-_last_reach: tuple[object, tuple[float, float, float]] | None = None
-
-
-def _reach(arm) -> tuple[float, float, float]:
-    """``scene.arm_reach`` of ``arm``, kept for the arm drawn last: an arm is frozen, and its reach
-    (the arm's frames at a few hundred poses) is most of what a picture costs."""
-    global _last_reach
-    if _last_reach is None or _last_reach[0] is not arm:
-        from .scene import arm_reach
-
-        _last_reach = (arm, arm_reach(arm))
-    return _last_reach[1]
-
-
 def picture_limits(arm, q, recording, things=()) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """The frame of each view, ((x0, x1), (y0, y1)) from above then ((x0, x1), (z0, z1)) from the
     side: the arm's reach (a disc round the base; from the side, its lowest and highest point),
     the pose, the run, the sheet and the table's things, with a margin."""
-    radius, z_low, z_high = _reach(arm)
+    from .scene import arm_reach  # the 3D view's module (meshcat's geometry), needed only here
+
+    radius, z_low, z_high = arm_reach(arm)
     points = [link_points(arm, q)]
     if recording is not None and len(recording):
         points.append(np.asarray(recording.hand))

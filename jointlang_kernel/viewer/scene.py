@@ -169,9 +169,21 @@ def _reach_poses(arm) -> np.ndarray:
     return np.vstack([grid, sample])
 
 
+_last_reach: tuple[object, tuple[float, float, float]] | None = None
+
+
 def arm_reach(arm) -> tuple[float, float, float]:
     """(the farthest any joint or link end gets from the base's z axis, its lowest z, its highest z):
-    the arm's work area, which the camera and the stored picture frame."""
+    the arm's work area, which the camera and the stored picture frame.  Kept for the arm asked
+    last: an arm is frozen, and its frames at a few thousand poses are most of a first %view's
+    scene and picture."""
+    global _last_reach
+    if _last_reach is None or _last_reach[0] is not arm:
+        _last_reach = (arm, _reach_of(arm))
+    return _last_reach[1]
+
+
+def _reach_of(arm) -> tuple[float, float, float]:
     poses = _reach_poses(arm)
     frames = arm.frames_batch(poses)
     origins = frames[:, :, :3, 3]
