@@ -302,9 +302,14 @@ def is_frame(msg: dict) -> bool:
 async def student_session(base: str, student: Student, start_gate: asyncio.Event, timeout: float) -> None:
     url = f"ws://127.0.0.1:{base.rsplit(':', 1)[1]}/user/{student.name}/api/kernels/{student.kernel}/channels"
     session = uuid.uuid4().hex
-    ws = await websocket_connect(HTTPRequest(f"{url}?session_id={session}",
-                                             headers={"Authorization": f"token {student.token}"}),
-                                 max_message_size=64 * 1024 * 1024)
+    try:  # the server answers once its kernel has replied to kernel_info: N kernels start at once
+        ws = await websocket_connect(HTTPRequest(f"{url}?session_id={session}",
+                                                 headers={"Authorization": f"token {student.token}"},
+                                                 connect_timeout=timeout, request_timeout=timeout),
+                                     max_message_size=64 * 1024 * 1024)
+    except Exception as exc:  # counted with the student's errors; the others go on
+        student.errors.append(f"websocket: {type(exc).__name__}: {exc}")
+        return
     channel = Channel(ws, session)
     try:
         await start_gate.wait()

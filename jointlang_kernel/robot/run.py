@@ -2,7 +2,7 @@
 
 The time rules are those of ``robot.py``'s module text.  At full speed the simulator
 advances ``BLOCK`` ticks at a time; paced (``robot.pace``), one tick at a time, sleeping
-the wall time it stands for.  Each block is cut at its first collision, appended to the
+until the wall time it stands for, counted from the first tick of the Wait.  Each block is cut at its first collision, appended to the
 recording, and told to the observers once (``RobotObserver.ticks``).
 """
 
@@ -101,6 +101,8 @@ def emergency_stop(robot) -> EmergencyStop:
 def _run(robot, target: int | None, until_done: bool) -> None:
     dt = robot.arm.dt
     sim = robot.simulator
+    paced_from: tuple[float, int] | None = None  # (wall clock, ticks done) at this call's first paced block
+    ticks_done = 0
     try:
         while robot.running:
             stop_k = None if robot.stop_time is None else first_tick_at_or_after(robot.stop_time, dt)
@@ -125,13 +127,18 @@ def _run(robot, target: int | None, until_done: bool) -> None:
                     hint="a run must end: make the polynomials bring every joint to rest, or call StopTimerAt()",
                 )
             count = 1 if robot.pace else min(BLOCK, limit - robot.k)
-            started = _wallclock.monotonic()
+            if robot.pace and paced_from is None:
+                paced_from = (_wallclock.monotonic(), ticks_done)
             block = sim.advance(robot.q, robot.v, robot.commanded_q, robot.k, robot.controller, count,
                                 stop_k=stop_k, done_k=done_k)
             block, carried, hit = _collide(robot, block)
             _record(robot, block, carried)
+            ticks_done += len(block.k)
             if robot.pace:
-                delay = robot.pace * dt * len(block.k) - (_wallclock.monotonic() - started)
+                # each tick's wall time is counted from the first, so late wake-ups on a busy machine
+                # never add up: a tick that came late is followed by the next one at once
+                due = paced_from[0] + robot.pace * dt * (ticks_done - paced_from[1])
+                delay = due - _wallclock.monotonic()
                 if delay > 0:
                     _wallclock.sleep(delay)
             if hit is not None:

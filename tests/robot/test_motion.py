@@ -368,19 +368,48 @@ def test_observers_see_every_event_in_order(make_arm):
                       ("ticks", 1, 4), ("run_ended",)]
 
 
-def test_pace_sleeps_but_leaves_the_numbers_alone(monkeypatch, make_arm):
+def _fake_wall_clock(monkeypatch, late: float = 0.0) -> tuple[list[float], list[float]]:
+    """The run loop's wall clock made a fake one: each sleep advances it by what was asked plus
+    ``late`` (a busy machine wakes the thread late); (the sleeps asked, the clock)."""
     from jointlang_kernel.robot import run as run_module
 
-    slept = []
-    monkeypatch.setattr(run_module._wallclock, "sleep", slept.append)
+    slept, clock = [], [0.0]
+
+    def sleep(seconds: float) -> None:
+        slept.append(seconds)
+        clock[0] += seconds + late
+
+    monkeypatch.setattr(run_module._wallclock, "sleep", sleep)
+    monkeypatch.setattr(run_module._wallclock, "monotonic", lambda: clock[0])
+    return slept, clock
+
+
+def test_pace_sleeps_but_leaves_the_numbers_alone(monkeypatch, make_arm):
     fast, paced = Robot(make_arm(max_accel=180)), Robot(make_arm(max_accel=180))
+    fast.push(1, [50.0], 0.3)
+    fast.start()
+    fast.finish()
+    slept, clock = _fake_wall_clock(monkeypatch)
     paced.pace = 1.0
-    for r in (fast, paced):
-        r.push(1, [50.0], 0.3)
-        r.start()
-        r.finish()
+    paced.push(1, [50.0], 0.3)
+    paced.start()
+    paced.finish()
     np.testing.assert_array_equal(fast.recording.pos, paced.recording.pos)
-    assert len(slept) == 6 and all(0 < s <= 0.1 for s in slept)
+    assert len(slept) == 6 and all(0 < s <= 0.1 + 1e-12 for s in slept)
+    assert clock[0] == pytest.approx(0.6)
+
+
+def test_late_wake_ups_on_a_busy_machine_do_not_add_up_in_a_paced_run(monkeypatch, make_arm):
+    """Every tick is due at its own time counted from the first, so a run whose sleeps each end
+    30 ms late still takes its simulated time plus one lateness, not one per tick."""
+    slept, clock = _fake_wall_clock(monkeypatch, late=0.03)
+    robot = Robot(make_arm(max_accel=180))
+    robot.pace = 1.0
+    robot.push(1, [50.0], 3.0)
+    robot.start()
+    robot.finish()
+    ticks = len(robot.recording) - 1
+    assert ticks > 30 and clock[0] == pytest.approx(ticks * robot.arm.dt + 0.03)
 
 
 def test_set_pose_validates_each_joint_and_reset_clears_everything():
