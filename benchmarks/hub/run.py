@@ -490,6 +490,9 @@ def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
         return result
     finally:
         hub.stop()
+        if result.get("dead_kernels") or result.get("dead_servers") or result.get("errors"):
+            # what the servers and their kernels said is in the hub's log: keep its end with the figures
+            print("the hub's log, last lines:\n" + hub.log.read_text(errors="replace")[-20000:], file=sys.stderr)
         shutil.rmtree(tmp, ignore_errors=True)
 
 

@@ -50,6 +50,10 @@ LANGUAGE_INFO = {
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 
 
+# Seconds after the kernel starts (its session is built by then) to import the viewer's libraries.
+VIEWER_IMPORT_DELAY = 1.0
+
+
 class JointLangKernel(IPythonKernel):
     """Runs notebook cells as JointLang against one persistent session."""
 
@@ -66,6 +70,26 @@ class JointLangKernel(IPythonKernel):
         self.help_links = []        # the help is in the kernel: %help, %lsmagic, Shift-Tab
         self.cells = process_runner()   # the session (being built already), the magics' host, the cell processing
         self.cells.log = self.log
+
+    def start(self) -> None:
+        super().start()
+        self.io_loop.call_later(VIEWER_IMPORT_DELAY, self._import_the_viewer)
+
+    def _import_the_viewer(self, tries: int = 30) -> None:
+        """Import the 3D view's libraries (ipywidgets, anywidget, meshcat: about 0.2 s of CPU, most of
+        a first %view's) while the kernel waits for its next request, so that a %view -- which a
+        whole class often runs at the same moment -- costs only its own work.  On the main thread,
+        between requests (a request that comes meanwhile waits for the import, at most that long),
+        once the session's build thread is done, so that no two threads import at once."""
+        if self.cells.session_if_built() is None:
+            if tries > 1:   # a session that never builds (its error is the first cell's) stops the asking
+                self.io_loop.call_later(VIEWER_IMPORT_DELAY, self._import_the_viewer, tries - 1)
+            return
+        try:
+            import jointlang_kernel.viewer.panel  # noqa: F401
+            import jointlang_kernel.viewer.publish  # noqa: F401
+        except Exception:   # %view says what is missing (e.g. meshcat) when it is asked for
+            self.log.debug("importing the viewer ahead of %view failed", exc_info=True)
 
     # ------------------------------------------------------------------ session
 
