@@ -38,7 +38,7 @@ def test_three_students_at_once_get_every_answer_and_every_frame():
     assert sent > 25  # a 3 s run at %speed 1: a frame per 0.1 s tick
     assert result["frames_received"] == [sent]
     (models,) = result["view_models"]
-    assert models > 10  # the panel's widgets and the meshcat view, over the websocket
+    assert models == 4  # the panel's Box, its one Layout, the 3D view and the controls, over the websocket
     assert result["rss_mb_per_student"][0] > 100  # a server and a kernel were measured
     assert result["kernel_processes_found"] == 3 and result["view_cpu_s"][0] > 0  # %view's kernel CPU was read
     assert result["student_cpu_s"][0] > result["view_cpu_s"][0]  # the lesson's CPU holds its %view's
