@@ -1,7 +1,7 @@
 """What a student's first kernel would build, built once for an image: ``python -m jointlang_kernel.prebuild``.
 
 ``python -m jointlang_kernel.prebuild [FOLDER]`` runs where an image is built (``binder/postBuild``),
-as the user who owns the installation: it writes the parser tables and matplotlib's font list into
+as the user who owns the installation: it writes the parser tables, matplotlib's font list and the 3D view's compressed bundle into
 the installation's shared read-only cache (:mod:`jointlang_kernel.shared_cache`; FOLDER overrides
 where), readable by all and writable by none but that user, and fails when a kernel would not
 trust what it wrote.
@@ -36,7 +36,9 @@ def write_font_lists(folder: Path) -> list[Path]:
 def prebuild(folder: Path) -> list[Path]:
     """Write the shared cache into ``folder``; the files written."""
     folder.mkdir(parents=True, exist_ok=True)
-    written = [Path(write_tables(folder)), *write_font_lists(folder / FONT_LISTS)]
+    from jointlang_kernel.viewer.widget import write_shared_bundle  # meshcat's, where it is installed
+
+    written = [Path(write_tables(folder)), *write_font_lists(folder / FONT_LISTS), write_shared_bundle(folder)]
     for path in {folder, folder / FONT_LISTS, *(p.parent for p in written)}:
         path.chmod(0o755)
     for path in written:

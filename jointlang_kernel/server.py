@@ -1,4 +1,5 @@
-"""The Jupyter server's kernel websocket with each message sent at once (TCP_NODELAY).
+"""The Jupyter server's kernel websocket with each message sent at once (TCP_NODELAY), and the
+configuration the image gives its single-user servers (:data:`IMAGE_SERVER_CONFIG`).
 
 jupyter_server leaves Nagle's algorithm on for its kernel websockets, so of the small messages
 one cell sends back (status, execute_input, execute_reply, status) the later ones wait until the
@@ -10,6 +11,14 @@ connection class is its default one with the flag set::
     c.ServerApp.kernel_websocket_connection_class = "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
 
 (``binder/postBuild`` writes that into the image's Jupyter configuration.)
+
+jupyter_client also keeps a kernel's first ports for its restarts (``cache_ports``, its default
+over TCP).  Each server picks free ports on its own, so where many servers start kernels at the
+same moment on one machine (a hub's local-process or systemd spawner, a class opening a notebook),
+two can pick the same port; the kernel that binds it second fails, and then fails its five
+restarts on that same port and is removed (seen once in three 20-student runs of
+``benchmarks/hub/run.py``).  Without the cache, each restart picks new ports, so such a kernel is
+back after one restart.
 """
 
 from __future__ import annotations
@@ -18,6 +27,13 @@ from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebso
 
 #: The dotted name the server's configuration takes.
 CLASS_NAME = "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
+
+#: The image's single-user server settings (``jupyter_server_config.json`` sections), read by
+#: ``binder/postBuild`` and by the hub benchmark's servers.
+IMAGE_SERVER_CONFIG = {
+    "ServerApp": {"kernel_websocket_connection_class": CLASS_NAME},
+    "KernelManager": {"cache_ports": False},
+}
 
 
 class NoDelayKernelWebsocketConnection(ZMQChannelsWebsocketConnection):

@@ -1,15 +1,16 @@
 """The installation's read-only cache: what a student's first kernel would otherwise build.
 
-A first kernel builds lark's parser tables and matplotlib's font list into the student's own
-cache, over a second on a small machine.  An image build runs ``python -m jointlang_kernel.prebuild``
-once, which writes both into ``<sys.prefix>/share/jointlang/cache`` (or ``$JOINTLANG_SHARED_CACHE``);
-a kernel then reads the tables from there, and copies the font list into the student's matplotlib
-cache before matplotlib is first imported.
+A first kernel builds lark's parser tables, matplotlib's font list and the 3D view's compressed
+meshcat bundle into the student's own cache, over a second on a small machine.  An image build
+runs ``python -m jointlang_kernel.prebuild`` once, which writes them into
+``<sys.prefix>/share/jointlang/cache`` (or ``$JOINTLANG_SHARED_CACHE``); a kernel then reads the
+tables and the bundle from there, and copies the font list into the student's matplotlib cache
+before matplotlib is first imported.
 
 A file there is used only when it and every folder above it belong to root or to this user and
 nobody else may write them (a folder with the sticky bit, like /tmp, may be shared): the tables
-are a pickle, and the font list names the files FreeType opens, so another user must not be able
-to plant either.
+are a pickle, the font list names the files FreeType opens and the bundle is script every page of
+a view runs, so another user must not be able to plant any of them.
 """
 
 from __future__ import annotations

@@ -41,10 +41,11 @@ def _python(code: str, **env: str) -> subprocess.CompletedProcess:
                           timeout=300)
 
 
-def test_prebuild_writes_the_parser_tables_and_the_font_list_readable_by_all_writable_by_none_else(prebuilt):
+def test_prebuild_writes_the_tables_the_font_list_and_the_bundle_readable_by_all_writable_by_none_else(prebuilt):
     tables = prebuilt / tables_name()
     (font_list,) = (prebuilt / "matplotlib").glob("fontlist-v*.json")
-    for path in (tables, font_list):
+    (bundle,) = prebuilt.glob("meshcat-*.js.gz")
+    for path in (tables, font_list, bundle):
         assert stat.S_IMODE(path.stat().st_mode) == 0o644
         assert trusted(path)
     for folder in (prebuilt, prebuilt / "matplotlib"):
@@ -148,3 +149,29 @@ def test_without_a_shared_cache_nothing_is_copied(tmp_path, monkeypatch):
     monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path / "mpl"))
     seed_font_list()
     assert not (tmp_path / "mpl").exists()
+
+
+_BUNDLE = ("from jointlang_kernel.viewer.widget import meshcat_bundle, meshcat_bundle_gzip\n"
+           "import gzip; assert gzip.decompress(meshcat_bundle_gzip()) == meshcat_bundle()")
+
+
+def test_a_view_reads_the_shared_compressed_bundle_and_writes_none_of_its_own(prebuilt, tmp_path):
+    done = _python(_BUNDLE, JOINTLANG_SHARED_CACHE=str(prebuilt), XDG_CACHE_HOME=str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert not list((tmp_path / "jointlang").glob("meshcat-*"))
+
+
+def test_a_shared_bundle_others_may_replace_or_cut_short_is_not_served(prebuilt, tmp_path):
+    (bundle,) = prebuilt.glob("meshcat-*.js.gz")
+    planted = tmp_path / "planted"
+    planted.mkdir()
+    (planted / bundle.name).write_bytes(b"\x1f\x8b" + b"alert(1)" + bundle.read_bytes()[-4:])
+    planted.chmod(0o777)
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    (cut / bundle.name).write_bytes(bundle.read_bytes()[:-100])
+    for folder in (planted, cut):
+        user = tmp_path / f"user-{folder.name}"
+        done = _python(_BUNDLE, JOINTLANG_SHARED_CACHE=str(folder), XDG_CACHE_HOME=str(user))
+        assert done.returncode == 0, done.stderr
+        assert (user / "jointlang" / bundle.name).is_file()     # made and kept in the user's own cache

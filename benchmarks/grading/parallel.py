@@ -11,7 +11,8 @@ which the course's per-cell timeout interrupts) graded
 - by ``W`` commands at once, each over its share of the students (every W-th one), the others left
   out with ``--CourseDirectory.student_id_exclude`` (the start-up paid once per worker).
 
-Every worker writes to the one SQLite gradebook (``gradebook.db``), so any "database is locked"
+A few submissions are graded first, untimed, so that the serial run does not pay for warming the
+machine's caches that the runs after it find warm. Every worker writes to the one SQLite gradebook (``gradebook.db``), so any "database is locked"
 in a worker's output is counted.
 
 Prints wall time, speed-up against the serial run, failed commands, locked-database messages,
@@ -40,6 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run import REPO, build, nbgrader  # noqa: E402  (the course tooling and the nbgrader runner)
 
 ENDLESS = "while (1) {\n}"
+WARM_UP = 3  # submissions graded, untimed, before the timed runs
 
 
 def submissions(name: str, count: int, endless_every: int) -> dict[str, tuple[set[str], dict[str, str]]]:
@@ -135,6 +137,10 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     with tempfile.TemporaryDirectory() as scratch:
+        # untimed: a few submissions graded first, so that every timed run below finds the same warm
+        # caches (the files nbgrader, the kernel and the course read; the kernel's own caches)
+        warm = {s: subs[s] for s in students[:WARM_UP]}
+        nbgrader(course_with(name, Path(scratch) / "warm-up", warm), "autograde", name, "--create")
         course = course_with(name, Path(scratch) / "serial", subs)
         serial_wall = nbgrader(course, "autograde", name, "--create")
         reference = scores(course, name, students)

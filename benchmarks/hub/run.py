@@ -5,10 +5,12 @@ local-process spawner on 127.0.0.1 (the configuration of ``tests/hub``), creates
 the hub's REST API with a token of its own, spawns their servers, takes a token per student, and
 starts one ``jointlang`` kernel per student. The single-user servers run with the configuration the
 image sets (``binder/postBuild``): JointLang's kernel websocket connection, which sends every message at
-once (``jointlang_kernel/server.py``). Then every student at once, over the kernel websocket
-through the proxy (protocol-level clients, no browser; each answers the 3D view as a page that
-draws at once would), runs ``%arm``, ``%view`` (its widget models arrive over the websocket),
-``%speed 1``, a paced 3 s run and 10 trivial cells. Reported per N:
+once (``jointlang_kernel/server.py``). Once every kernel has done what it does after it starts
+(as the kernels of students who have opened the lesson's notebook have), every student at once,
+over the kernel websocket through the proxy (protocol-level clients, no browser, speaking the
+websocket protocol JupyterLab 4 and Notebook 7 ask for, ``v1.kernel.websocket.jupyter.org``; each
+answers the 3D view as a page that draws at once would), runs ``%arm``, ``%view`` (its widget
+models arrive over the websocket), ``%speed 1``, a paced 3 s run and 10 trivial cells. Reported per N:
 
 - a trivial cell's round trip (request sent to reply received), median and p95 over all students;
 - the ``%view`` cell's time, the kernel CPU it cost (read from outside, the kernel process's own
@@ -40,7 +42,6 @@ import json
 import os
 import shutil
 import statistics
-import struct
 import subprocess
 import sys
 import tempfile
@@ -52,6 +53,7 @@ from pathlib import Path
 
 import psutil
 from tornado.httpclient import HTTPRequest
+from jupyter_server.services.kernels.connection.base import deserialize_msg_from_ws_v1, serialize_msg_to_ws_v1
 from tornado.websocket import websocket_connect
 
 REPO = Path(__file__).resolve().parents[2]
@@ -63,11 +65,13 @@ from test_hub_jupyterhub import _hub_config  # noqa: E402  (the hub configuratio
 sys.path.insert(0, str(REPO / "benchmarks" / "kernel"))
 import cold_start  # noqa: E402  (a first lesson against a returning one)
 
-NODELAY_CLASS = "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
+sys.path.insert(0, str(REPO))
+from jointlang_kernel.server import CLASS_NAME as NODELAY_CLASS, IMAGE_SERVER_CONFIG  # noqa: E402
+
 #: the targets a class's hub is sized by (at N = 20 on the 2-core machine)
 TARGET_P95_MS, TARGET_RUN_S, TARGET_VIEW_CPU_S, TARGET_COLD_S = 200.0, 3.5, 0.2, 0.3
 
-RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20/3];\nmatrix c2 = [0; -40; 40/3];\n"
+RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20.0/3];\nmatrix c2 = [0; -40; 40.0/3];\n"
        "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();\nWait(3);")
 TRIVIAL = "int x = 1;"
 TRIVIAL_CELLS = 10
@@ -144,8 +148,9 @@ c.JupyterHub.active_server_limit = 0
         for name in ("user-config",):
             (tmp / name).mkdir(exist_ok=True)
         server_config = {"LabApp": {"news_url": "", "check_for_updates_class": "jupyterlab.NeverCheckForUpdate"}}
-        if nodelay:  # what binder/postBuild configures in the image
-            server_config["ServerApp"] = {"kernel_websocket_connection_class": NODELAY_CLASS}
+        server_config.update(json.loads(json.dumps(IMAGE_SERVER_CONFIG)))  # what binder/postBuild configures
+        if not nodelay:  # jupyter_server's own kernel websocket, for the comparison
+            del server_config["ServerApp"]["kernel_websocket_connection_class"]
         (tmp / "user-config" / "jupyter_server_config.json").write_text(json.dumps(server_config))
         self.base = f"http://127.0.0.1:{self.port}"
         self.log = tmp / "hub.log"
@@ -215,14 +220,22 @@ c.JupyterHub.active_server_limit = 0
 
 # --- one student over the websocket --------------------------------------------------------------
 
-def decode(frame) -> dict:
-    """A kernel message from the server's websocket (JSON text, or binary with buffers)."""
-    if isinstance(frame, str):
-        return json.loads(frame)
-    (count,) = struct.unpack("!I", frame[:4])
-    offsets = struct.unpack(f"!{count}I", frame[4:4 + 4 * count])
-    end = offsets[1] if count > 1 else len(frame)
-    return json.loads(frame[offsets[0]:end])
+#: the kernel websocket protocol JupyterLab 4 and Notebook 7 ask for: the server forwards the
+#: kernel's message parts as they are, without parsing and re-encoding each message as JSON
+V1_PROTOCOL = "v1.kernel.websocket.jupyter.org"
+
+
+def decode(frame: bytes) -> dict:
+    """A kernel message from the server's websocket in the v1 protocol (its buffers left out)."""
+    channel, parts = deserialize_msg_from_ws_v1(frame)
+    header, parent, metadata, content = (json.loads(p) for p in parts[:4])
+    return {"channel": channel, "header": header, "parent_header": parent, "metadata": metadata,
+            "content": content, "msg_type": header.get("msg_type")}
+
+
+def encode(channel: str, header: dict, content: dict) -> bytes:
+    parts = [json.dumps(part).encode() for part in (header, {}, {}, content)]
+    return serialize_msg_to_ws_v1(parts, channel)
 
 
 class Channel:
@@ -237,10 +250,9 @@ class Channel:
 
     def send(self, msg_type: str, content: dict) -> str:
         msg_id = uuid.uuid4().hex
-        self.ws.write_message(json.dumps({
-            "header": {"msg_id": msg_id, "msg_type": msg_type, "session": self.session,
-                       "username": "student", "version": "5.3", "date": ""},
-            "parent_header": {}, "metadata": {}, "channel": "shell", "buffers": [], "content": content}))
+        header = {"msg_id": msg_id, "msg_type": msg_type, "session": self.session,
+                  "username": "student", "version": "5.3", "date": ""}
+        self.ws.write_message(encode("shell", header, content), binary=True)
         return msg_id
 
     def execute(self, code: str) -> str:
@@ -306,7 +318,9 @@ async def student_session(base: str, student: Student, start_gate: asyncio.Event
         ws = await websocket_connect(HTTPRequest(f"{url}?session_id={session}",
                                                  headers={"Authorization": f"token {student.token}"},
                                                  connect_timeout=timeout, request_timeout=timeout),
-                                     max_message_size=64 * 1024 * 1024)
+                                     max_message_size=64 * 1024 * 1024, subprotocols=[V1_PROTOCOL])
+        if ws.selected_subprotocol != V1_PROTOCOL:
+            raise RuntimeError(f"the server chose the protocol {ws.selected_subprotocol!r}, not {V1_PROTOCOL}")
     except Exception as exc:  # counted with the student's errors; the others go on
         student.errors.append(f"websocket: {type(exc).__name__}: {exc}")
         return
@@ -398,6 +412,22 @@ def wait_ready(hub: Hub, names: list[str], deadline: float) -> list[str]:
     return failed + sorted(pending)
 
 
+async def settled(kernels: list[psutil.Process], timeout: float, window: float = 1.0) -> float:
+    """Wait until every kernel has done what it does after it starts (its session, the viewer's
+    libraries: see ``VIEWER_IMPORT_DELAY``), as the kernels of students who have opened the lesson's
+    notebook have by the time they run it; the seconds it took (at most ``timeout``)."""
+    start = time.monotonic()
+    before = {k.pid: cpu_seconds([k]) for k in kernels}
+    while time.monotonic() - start < min(timeout, 120.0):
+        await asyncio.sleep(window)
+        now = {k.pid: cpu_seconds([k]) for k in kernels}
+        busy = [pid for pid in now if now[pid] - before[pid] > 0.02 * window]
+        before = now
+        if not busy:
+            break
+    return time.monotonic() - start
+
+
 def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
     """N students at once on a hub whose servers use JointLang's kernel websocket connection
     (``nodelay``) or jupyter_server's default one; the figures, stopping all it started."""
@@ -443,6 +473,8 @@ def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
             tasks = [asyncio.create_task(student_session(hub.base, s, gate, max(30.0, deadline - time.monotonic())))
                      for s in active]
             await asyncio.sleep(0.5)  # every websocket open before the first cell
+            result["settle_s"] = await settled([s.process for s in active if s.process is not None],
+                                               deadline - time.monotonic())
             gate.set()
             await asyncio.wait_for(asyncio.gather(*tasks), max(10.0, deadline - time.monotonic()))
 
@@ -527,6 +559,10 @@ def table(results: list[dict], sent: int, direct_ms: float) -> str:
     rows.append(f"\nA trivial cell over the kernel's own ZMQ sockets (no server, no proxy): {direct_ms:.1f} ms; "
                 f"the paced run sends {sent} frames. *CPU per student*: the student's server and kernel over the "
                 "whole lesson above (`%arm`, `%view`, the paced run, 10 cells).")
+    settles = [f"{r['students']}: {r['settle_s']:.0f} s" for r in results if "settle_s" in r]
+    if settles:
+        rows.append("The lesson began once every kernel had done its start-up work (the seconds from the last "
+                    "websocket opening, by N: " + ", ".join(settles) + ").")
     return "\n".join(rows)
 
 

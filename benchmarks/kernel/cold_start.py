@@ -37,7 +37,7 @@ import psutil
 from jupyter_client.manager import KernelManager
 
 REPO = Path(__file__).resolve().parents[2]
-RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20/3];\nmatrix c2 = [0; -40; 40/3];\n"
+RUN = ("Trace(1);\nmatrix c1 = [0; 20; -20.0/3];\nmatrix c2 = [0; -40; 40.0/3];\n"
        "PushJointPoly(1, c1, 3);\nPushJointPoly(2, c2, 3);\nStartTimer();\nWait(3);")
 #: (label, cell) of a lesson's first steps after the start; the start is timed to the first reply.
 STEPS = (("%arm", "%arm two_link_planar"), ("%view", "%view"), ("first run", RUN), ("first Plot()", "Plot();"))

@@ -23,6 +23,7 @@ as one "internal error" line, and the session (variables, arm, recording) is kep
 
 from __future__ import annotations
 
+import logging
 import re
 from typing import Any
 
@@ -54,6 +55,15 @@ _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 VIEWER_IMPORT_DELAY = 1.0
 
 
+def _skip_debug_records_no_handler_takes(log: logging.Logger) -> None:
+    """traitlets leaves the application's logger at DEBUG and lets its handlers drop what is below
+    the ``--log-level``; ipykernel logs every message it handles at debug level, so each cell made
+    and dropped records (about a twentieth of a trivial cell's kernel CPU).  The logger's own level
+    is raised to its most verbose handler's: nothing that was written is lost."""
+    if log.handlers and not log.propagate:
+        log.setLevel(max(log.level, min(handler.level for handler in log.handlers)))
+
+
 class JointLangKernel(IPythonKernel):
     """Runs notebook cells as JointLang against one persistent session."""
 
@@ -73,6 +83,7 @@ class JointLangKernel(IPythonKernel):
 
     def start(self) -> None:
         super().start()
+        _skip_debug_records_no_handler_takes(self.log)
         self.io_loop.call_later(VIEWER_IMPORT_DELAY, self._import_the_viewer)
 
     def _import_the_viewer(self, tries: int = 30) -> None:

@@ -18,7 +18,6 @@ import json
 from pathlib import Path, PurePosixPath
 
 import numpy as np
-import umsgpack
 from meshcat.animation import AnimationClip, AnimationTrack, js_position, js_quaternion
 
 from ..errors import JointLangError
@@ -26,6 +25,7 @@ from ..files import output_path, write_file
 from ..robot.camera import camera_of
 from ..resources import widgets_dir
 from .markup import text
+from .packing import pack
 from .scene import ArmScene, SceneOptions, WorkspaceScene, frame_path, path_of, thing_transform
 from .trace import TraceLayer, dot_mask
 from .widget import bundle_licenses, meshcat_bundle
@@ -200,7 +200,7 @@ def scene_commands(arm, recording, *, axes: bool = False,
             clip.tracks = {"visible": visible}
             clips[command.path] = clip
 
-    animation = umsgpack.packb(_Animation(clips).lower())
+    animation = pack(_Animation(clips).lower())
     return packed, animation, float(recording.t[-1]) - t0, dt
 
 

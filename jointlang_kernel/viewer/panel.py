@@ -303,11 +303,7 @@ class ViewPanel(RobotObserver):
             return
         note = (f"warning: the 3D view was not drawing after {DRAWING_WAIT:g} s; the run started without it, "
                 "so its first moments may not be shown (the replay slider shows them)")
-        warn = getattr(self.session, "warn", None)
-        if callable(warn):
-            warn(note)
-        else:
-            _say(self.controls, note, None)
+        self.session.warn(note)
 
     @staticmethod
     def _drawing_within(widgets, front_end_by: float, seconds: float) -> bool | None:

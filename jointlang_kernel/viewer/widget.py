@@ -35,6 +35,7 @@ import anywidget
 import traitlets
 
 from ..resources import cached_bytes, widgets_dir
+from ..shared_cache import shared_file
 from . import side_lane
 from .browser_input import BrowserInputError
 from .window import MeshcatWindow
@@ -69,26 +70,51 @@ def meshcat_bundle() -> bytes:
     return (_dist() / "main.min.js").read_bytes()
 
 
-@lru_cache(maxsize=1)
-def meshcat_bundle_gzip() -> bytes:
-    """The bundle gzip-compressed (about a quarter of its size), with fixed bytes (no timestamp).
-    Level 9 takes some 50 ms, so the compressed copy is kept in the per-user cache, named by
-    meshcat's version and the bundle's size and mtime; a copy whose gzip trailer does not give
-    the bundle's size is made again."""
+def _gzip_name_and_check() -> tuple[str, Callable[[bytes], bool]]:
+    """The cache file name of the compressed bundle (meshcat's version, the bundle's size and
+    mtime) and a check that a copy is whole (gzip's last 4 bytes: the size mod 2**32)."""
     from importlib.metadata import PackageNotFoundError, version
 
-    source = _dist() / "main.min.js"
-    stat = source.stat()
+    stat = (_dist() / "main.min.js").stat()
     try:
         release = version("meshcat")
     except PackageNotFoundError:
         release = "unknown"
 
-    def whole(data: bytes) -> bool:  # gzip's last 4 bytes: the uncompressed size mod 2**32
+    def whole(data: bytes) -> bool:
         return data[:2] == b"\x1f\x8b" and int.from_bytes(data[-4:], "little") == stat.st_size % 2**32
 
-    return cached_bytes(f"meshcat-{release}-{stat.st_size}-{stat.st_mtime_ns}.js.gz",
-                        lambda: gzip.compress(meshcat_bundle(), compresslevel=9, mtime=0), whole)
+    return f"meshcat-{release}-{stat.st_size}-{stat.st_mtime_ns}.js.gz", whole
+
+
+def _compress_bundle() -> bytes:
+    return gzip.compress(meshcat_bundle(), compresslevel=9, mtime=0)
+
+
+@lru_cache(maxsize=1)
+def meshcat_bundle_gzip() -> bytes:
+    """The bundle gzip-compressed (about a quarter of its size), with fixed bytes (no timestamp).
+    Level 9 takes some 50 ms, so the compressed copy is read from the installation's shared
+    cache (:mod:`jointlang_kernel.prebuild` writes it there) or else kept in the per-user cache;
+    a copy that is not whole is made again."""
+    name, whole = _gzip_name_and_check()
+    shared = shared_file(name)
+    if shared is not None:
+        try:
+            data = shared.read_bytes()
+            if whole(data):
+                return data
+        except OSError:
+            pass
+    return cached_bytes(name, _compress_bundle, whole)
+
+
+def write_shared_bundle(folder: Path) -> Path:
+    """Write the compressed bundle into the shared cache ``folder`` (an image's build); its path."""
+    name, _ = _gzip_name_and_check()
+    path = folder / name
+    path.write_bytes(_compress_bundle())
+    return path
 
 
 def bundle_licenses() -> str:

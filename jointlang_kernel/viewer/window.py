@@ -1,8 +1,8 @@
 """The meshcat window: packs commands as meshcat does and keeps what a late view must show.
 
 ``meshcat.Visualizer(window=MeshcatWindow(...))`` builds scenes with meshcat's
-ordinary API; instead of a ZMQ socket, each command is packed with
-``umsgpack.packb(command.lower())`` (the bytes meshcat's websocket carries) and
+ordinary API; instead of a ZMQ socket, each command is packed into the bytes
+meshcat's websocket carries (``umsgpack.packb(command.lower())``'s, by :mod:`.packing`) and
 handed to a *sink* -- the widget's comm, or a recorder in tests.  Commands are
 grouped into one message per :meth:`batch`, so a tick of a live run costs one
 comm message however many objects move.  The window also keeps the latest
@@ -19,6 +19,8 @@ from typing import Callable, Iterator
 
 import numpy as np
 import umsgpack
+
+from .packing import pack
 
 Sink = Callable[[list[bytes]], None]
 StateKey = tuple[str, str, str]
@@ -61,7 +63,7 @@ class MeshcatWindow:
     def send(self, command) -> None:
         """Pack one meshcat command (anything with ``lower()``), remember it, send it."""
         lowered = command.lower()
-        packed = umsgpack.packb(lowered)
+        packed = pack(lowered)
         key = _state_key(lowered)
         self._remember(key, packed)
         if self._batch is not None:

@@ -125,6 +125,7 @@ def test_the_recipe_installs_into_a_fresh_venv_whose_kernel_runs_a_program(tmp_p
     server_config = json.loads((env / "etc" / "jupyter" / "jupyter_server_config.json").read_text())
     assert server_config["ServerApp"]["kernel_websocket_connection_class"] == \
         "jointlang_kernel.server.NoDelayKernelWebsocketConnection"
+    assert server_config["KernelManager"]["cache_ports"] is False  # a restart picks new ports
 
     said = probe_kernel(env, ["%arm two_link_planar",
                               "matrix A = [2 1; 1 3];\nmatrix x = A \\ [3; 5];\n"
