@@ -27,10 +27,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import random
 import subprocess
 import sys
 import tempfile
 import time
+from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 from datetime import datetime
 from pathlib import Path
@@ -42,17 +44,20 @@ from run import REPO, build, nbgrader  # noqa: E402  (the course tooling and the
 
 ENDLESS = "while (1) {\n}"
 WARM_UP = 3  # submissions graded, untimed, before the timed runs
+ENDLESS_SEED = 2026
 
 
 def submissions(name: str, count: int, endless_every: int) -> dict[str, tuple[set[str], dict[str, str]]]:
     """student -> (solution cells filled in, cells replaced): in turn full, empty and each prefix of
-    the tasks; every ``endless_every``-th submission's first task never ends instead."""
+    the tasks; in one submission of every ``endless_every`` the first task never ends instead."""
     tasks = [c.metadata["nbgrader"]["grade_id"] for c in nbformat.read(build.source_path(name), as_version=4).cells
              if c.metadata.get("nbgrader", {}).get("solution")]
     kinds = [(set(tasks), {}), (set(), {})] + [(set(tasks[:k]), {}) for k in range(1, len(tasks))]
     endless = (set(), {tasks[0]: ENDLESS})
-    return {f"s{k:03d}": endless if k % endless_every == endless_every - 1 else kinds[k % len(kinds)]
-            for k in range(count)}
+    # which students hang is not in step with how the students are shared out (every W-th one):
+    # drawn with a fixed seed, so every run grades the same submissions
+    hanging = set(random.Random(ENDLESS_SEED).sample(range(count), count // endless_every))
+    return {f"s{k:03d}": endless if k in hanging else kinds[k % len(kinds)] for k in range(count)}
 
 
 def course_with(name: str, into: Path, subs: dict) -> Path:
@@ -129,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--modes", nargs="+", choices=("student", "share"), default=["student"],
                         help="student: one command per student; share: one command per worker over its share")
     parser.add_argument("--endless-every", type=int, default=5,
-                        help="every N-th submission's first task is an endless loop (the per-cell timeout ends it)")
+                        help="one submission in N has an endless loop as its first task (the per-cell timeout ends it)")
     args = parser.parse_args(argv)
     name = args.assignment
     subs = submissions(name, args.submissions, max(args.endless_every, 1))
@@ -155,7 +160,9 @@ def main(argv: list[str] | None = None) -> int:
                 label = "one command per worker over its share" if shares else "one command per student"
                 rows.append((f"{workers} worker(s), {label}", got["wall"], got["failed"], got["locked"],
                              same, slowest, stopped))
-    print(f"\n{name}, {len(students)} submissions (scores {sorted(v for v in reference.values() if v is not None)}); "
+    counts = Counter(v for v in reference.values() if v is not None)
+    scored = ", ".join(f"{counts[v]} × {v:g}" for v in sorted(counts))
+    print(f"\n{name}, {len(students)} submissions (scores {scored}; {WARM_UP} graded first, untimed); "
           f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| grading | wall (s) | speed-up vs serial | failed commands | 'database is locked' | scores = serial "
           "| slowest finished cell (s) | timed-out cell (s) |")
@@ -163,6 +170,9 @@ def main(argv: list[str] | None = None) -> int:
     for label, wall, failed, locked, same, slowest, stopped in rows:
         print(f"| {label} | {wall:.1f} | {serial_wall / wall:.2f} | {', '.join(failed) or 'none'} | {locked} "
               f"| {'yes' if same else 'NO'} | {slowest:.2f} | {stopped:.1f} |")
+    per_submission = serial_wall / max(len(students), 1)
+    print(f"\nSerially {per_submission:.1f} s a submission: 600 submissions a term take about "
+          f"{600 * per_submission / 60:.0f} minutes on one core; divide by the speed-up above for W workers.")
     return 0
 
 

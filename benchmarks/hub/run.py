@@ -333,11 +333,15 @@ async def student_session(base: str, student: Student, start_gate: asyncio.Event
                 student.errors.append(f"{code}: {got['error']}")
         cpu_before = cpu_seconds([student.process])
         got = await channel.cell("%view", timeout)
+        if "error" in got:
+            student.errors.append(f"%view: {got['error']}")
         if student.process is not None:
             student.view_cpu_s = cpu_seconds([student.process]) - cpu_before
         student.view_s = got["idle"]
         student.view_models = sum(1 for m in got["messages"] if m["header"]["msg_type"] == "comm_open")
-        await channel.cell("%speed 1", timeout)
+        got = await channel.cell("%speed 1", timeout)
+        if "error" in got:
+            student.errors.append(f"%speed 1: {got['error']}")
         got = await channel.cell(RUN, timeout)
         student.run_s = got["idle"]
         student.first_frame_s = got["first_frame"]
@@ -347,6 +351,8 @@ async def student_session(base: str, student: Student, start_gate: asyncio.Event
         for _ in range(TRIVIAL_CELLS):
             got = await channel.cell(TRIVIAL, timeout)
             student.round_trips.append(got["reply"])
+            if "error" in got:
+                student.errors.append(f"{TRIVIAL}: {got['error']}")
     except Exception as exc:  # noqa: BLE001 - a failed student is reported, the others go on
         student.errors.append(f"{type(exc).__name__}: {exc}")
     finally:
@@ -437,7 +443,7 @@ def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
     students = [Student(f"student{k:03d}") for k in range(n)]
     for s in students:
         (tmp / "home" / s.name).mkdir(parents=True)
-    result: dict = {"students": n, "nodelay": nodelay}
+    result: dict = {"students": n, "nodelay": nodelay, "kernels_restarted": []}
     try:
         hub.start(deadline)
         spawn_start = time.monotonic()
@@ -473,6 +479,13 @@ def measure(n: int, timeout: float, nodelay: bool = True) -> dict:
             tasks = [asyncio.create_task(student_session(hub.base, s, gate, max(30.0, deadline - time.monotonic())))
                      for s in active]
             await asyncio.sleep(0.5)  # every websocket open before the first cell
+            now = hub.processes()  # a kernel that lost a port at its start runs again in a new process
+            for s in active:
+                server = now.get(f"user:{s.name}")
+                found = kernel_process(server, s.kernel) if server is not None else None
+                if found is not None and s.process is not None and found.pid != s.process.pid:
+                    result["kernels_restarted"].append(s.name)
+                s.process = found or s.process
             result["settle_s"] = await settled([s.process for s in active if s.process is not None],
                                                deadline - time.monotonic())
             gate.set()
@@ -542,11 +555,12 @@ def table(results: list[dict], sent: int, direct_ms: float) -> str:
     """Every figure of every N, one row each."""
     rows = ["| students | round trip p50 / p95 (ms) | `%view` p50 / max (s) | `%view` kernel CPU p50 / max (s) "
             "| widget models | paced 3 s run p50 / max (s) | first frame p50 / max (s) | frames received / sent "
-            "| memory per student p50 / max (MB) | CPU per student p50 / max (s) | hub / proxy CPU (s) | died "
-            "| load average |",
+            "| memory per student p50 / max (MB) | CPU per student p50 / max (s) | hub / proxy CPU (s) "
+            "| died, or a cell failed | load average |",
             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"]
     for r in results:
         died = r["dead_kernels"] + r["dead_servers"] + r["servers_failed_to_start"]
+        died += [f"{name} (a cell failed)" for name in r["errors"] if name not in died]
         frames = ",".join(str(f) for f in r["frames_received"])
         models = ",".join(str(m) for m in r["view_models"])
         rows.append(
@@ -559,6 +573,12 @@ def table(results: list[dict], sent: int, direct_ms: float) -> str:
     rows.append(f"\nA trivial cell over the kernel's own ZMQ sockets (no server, no proxy): {direct_ms:.1f} ms; "
                 f"the paced run sends {sent} frames. *CPU per student*: the student's server and kernel over the "
                 "whole lesson above (`%arm`, `%view`, the paced run, 10 cells).")
+    for r in results:
+        if r.get("kernels_restarted"):
+            rows.append(f"At N = {r['students']}, kernels the server restarted before the lesson (its log says why): "
+                        f"{', '.join(r['kernels_restarted'])}.")
+        for name, errors in r["errors"].items():
+            rows.append(f"At N = {r['students']}, {name}: " + "; ".join(errors) + ".")
     settles = [f"{r['students']}: {r['settle_s']:.0f} s" for r in results if "settle_s" in r]
     if settles:
         rows.append("The lesson began once every kernel had done its start-up work (the seconds from the last "
@@ -569,7 +589,7 @@ def table(results: list[dict], sent: int, direct_ms: float) -> str:
 def meets(r: dict) -> bool:
     """Whether a row keeps the delays a class is sized by: trivial-cell p95 and the slowest paced run."""
     return bool(r.get("round_trip_ms") and r.get("run_s") and r["round_trip_ms"][1] < TARGET_P95_MS
-                and r["run_s"][1] < TARGET_RUN_S and not (r["dead_kernels"] or r["dead_servers"]))
+                and r["run_s"][1] < TARGET_RUN_S and not (r["dead_kernels"] or r["dead_servers"] or r["errors"]))
 
 
 def sizing(results: list[dict], cores: int, memory_bytes: int) -> str:
